@@ -1,0 +1,1 @@
+"""Post-processors: one module per robot controller, each writing a Plan's programs."""

@@ -1,0 +1,5 @@
+import sys
+
+from weldop.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""Benchmarks: commands that print figures (medians), never timed tests."""

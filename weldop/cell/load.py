@@ -1,0 +1,414 @@
+"""Load and validate a cell file (YAML, mm and degrees) into the SI data model.
+
+Every rejection is an ``InputError`` naming the file, the key path
+(``weld_joints[12].pose``) and what was expected, so the CLI can print one line
+and exit 2. Paths in the file are relative to the file.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, RobotSpec, Tool, WeldJoint, Workpiece
+from weldop.errors import InputError
+from weldop.geometry import quat_to_matrix, rpy_to_matrix, transform
+
+MM = 1e-3
+DEG = math.pi / 180.0
+IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
+WELD_ROUTINES = ("generic", "spotware")
+IO_KEYS = ("close_output", "open_output", "spotdata", "gundata")
+
+
+class _Reader:
+    """Typed access to the parsed YAML with key paths in every message."""
+
+    def __init__(self, file: Path) -> None:
+        self.file = file
+        self.base_dir = file.parent
+
+    def fail(self, key: str, expected: str) -> InputError:
+        return InputError(str(self.file), key, expected)
+
+    def mapping(self, node: Any, key: str, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> dict:
+        if not isinstance(node, dict):
+            raise self.fail(key or "(top level)", f"expected a mapping, got {_kind(node)}")
+        for k in node:
+            if not isinstance(k, str) or (k not in required and k not in optional):
+                allowed = ", ".join(required + optional)
+                raise self.fail(_join(key, str(k)), f"unknown key; expected one of: {allowed}")
+        for k in required:
+            if k not in node:
+                raise self.fail(_join(key, k), "missing key")
+        return node
+
+    def number(self, node: Any, key: str, *, positive: bool = False, non_negative: bool = False) -> float:
+        if isinstance(node, bool) or not isinstance(node, (int, float)):
+            raise self.fail(key, f"expected a number, got {_kind(node)}")
+        value = float(node)
+        if not math.isfinite(value):
+            raise self.fail(key, f"expected a finite number, got {node}")
+        if positive and value <= 0.0:
+            raise self.fail(key, f"expected a number > 0, got {node}")
+        if non_negative and value < 0.0:
+            raise self.fail(key, f"expected a number >= 0, got {node}")
+        return value
+
+    def integer(self, node: Any, key: str) -> int:
+        if isinstance(node, bool) or not isinstance(node, int):
+            raise self.fail(key, f"expected an integer, got {_kind(node)}")
+        return int(node)
+
+    def string(self, node: Any, key: str) -> str:
+        if not isinstance(node, str) or not node.strip():
+            raise self.fail(key, f"expected a non-empty string, got {_kind(node)}")
+        return node
+
+    def identifier(self, node: Any, key: str) -> str:
+        text = self.string(node, key)
+        if not IDENT.match(text):
+            raise self.fail(key, f"expected a RAPID identifier (letter first, letters/digits/_, <= 32 chars), got {text!r}")
+        return text
+
+    def vector(self, node: Any, key: str, n: int) -> np.ndarray:
+        if not isinstance(node, list) or len(node) != n:
+            raise self.fail(key, f"expected a list of {n} numbers, got {_kind(node)}")
+        return np.array([self.number(v, f"{key}[{i}]") for i, v in enumerate(node)])
+
+    def direction(self, node: Any, key: str) -> np.ndarray:
+        v = self.vector(node, key, 3)
+        norm = float(np.linalg.norm(v))
+        if not norm > 1e-9 or not math.isfinite(norm):
+            raise self.fail(key, "expected a direction of non-zero length")
+        return v / norm
+
+    def path(self, node: Any, key: str) -> Path:
+        p = self.base_dir / self.string(node, key)
+        if not p.is_file():
+            raise self.fail(key, f"file not found: {p}")
+        return p
+
+    def mesh(self, node: Any, key: str, scale: float) -> tuple[Path, Any]:
+        import trimesh
+
+        p = self.path(node, key)
+        try:
+            mesh = trimesh.load(p, force="mesh")
+        except Exception as exc:  # trimesh raises many types for bad files
+            raise self.fail(key, f"cannot read mesh {p} (STL/OBJ/PLY expected): {exc}") from None
+        if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+            raise self.fail(key, f"cannot read mesh {p}: no triangles found (STL/OBJ/PLY expected)")
+        if not np.all(np.isfinite(mesh.vertices)):
+            raise self.fail(key, f"mesh {p} has non-finite vertices")
+        mesh.apply_scale(scale)
+        return p, mesh
+
+    def pose(self, node: Any, key: str) -> np.ndarray:
+        """``{xyz_mm: [x, y, z], rpy_deg: [r, p, y]}`` or ``{xyz_mm, quat_wxyz}``; both parts optional."""
+        m = self.mapping(node, key, (), ("xyz_mm", "rpy_deg", "quat_wxyz"))
+        if "rpy_deg" in m and "quat_wxyz" in m:
+            raise self.fail(_join(key, "quat_wxyz"), "expected either rpy_deg or quat_wxyz, not both")
+        xyz = self.vector(m["xyz_mm"], _join(key, "xyz_mm"), 3) * MM if "xyz_mm" in m else np.zeros(3)
+        if "quat_wxyz" in m:
+            q = self.vector(m["quat_wxyz"], _join(key, "quat_wxyz"), 4)
+            if not np.linalg.norm(q) > 1e-9:
+                raise self.fail(_join(key, "quat_wxyz"), "expected a quaternion of non-zero length")
+            rot = quat_to_matrix(q)
+        elif "rpy_deg" in m:
+            rot = rpy_to_matrix(*(self.vector(m["rpy_deg"], _join(key, "rpy_deg"), 3) * DEG))
+        else:
+            rot = np.eye(3)
+        return transform(rot, xyz)
+
+    def primitive(self, node: Any, key: str, *, with_pose: bool) -> Primitive:
+        optional = ("box", "cylinder") + (("pose",) if with_pose else ())
+        m = self.mapping(node, key, (), optional)
+        pose = self.pose(m["pose"], _join(key, "pose")) if "pose" in m else np.eye(4)
+        return self._shape(m, key, pose)
+
+    def _shape(self, m: dict, key: str, pose: np.ndarray) -> Primitive:
+        kinds = [k for k in ("box", "cylinder") if k in m]
+        if len(kinds) != 1:
+            raise self.fail(key, "expected exactly one of: box, cylinder")
+        k = _join(key, kinds[0])
+        if kinds[0] == "box":
+            b = self.mapping(m["box"], k, ("size_mm",))
+            size = self.vector(b["size_mm"], _join(k, "size_mm"), 3)
+            for i, s in enumerate(size):
+                self.number(s, f"{k}.size_mm[{i}]", positive=True)
+            return Primitive("box", pose, size=tuple(float(s) * MM for s in size))
+        c = self.mapping(m["cylinder"], k, ("radius_mm", "length_mm"))
+        radius = self.number(c["radius_mm"], _join(k, "radius_mm"), positive=True) * MM
+        length = self.number(c["length_mm"], _join(k, "length_mm"), positive=True) * MM
+        return Primitive("cylinder", pose, radius=radius, length=length)
+
+
+def _kind(node: Any) -> str:
+    if node is None:
+        return "nothing"
+    if isinstance(node, bool):
+        return f"a boolean ({node})"
+    if isinstance(node, (int, float)):
+        return f"a number ({node})"
+    if isinstance(node, str):
+        return f"a string ({node!r})" if len(node) < 40 else "a string"
+    if isinstance(node, list):
+        return f"a list of {len(node)}"
+    if isinstance(node, dict):
+        return "a mapping"
+    return type(node).__name__
+
+
+def _join(key: str, sub: str) -> str:
+    return f"{key}.{sub}" if key else sub
+
+
+def load_cell(path: str | Path) -> Cell:
+    """Read a cell file; raise ``InputError`` on anything wrong with it or the files it names."""
+    file = Path(path)
+    if not file.is_file():
+        raise InputError(str(file), "", "cell file not found")
+    try:
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(str(file), "", f"cannot read the cell file: {exc}") from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise InputError(str(file), where, f"YAML syntax error: {problem}") from None
+    r = _Reader(file)
+    top = r.mapping(doc, "", ("name", "robots", "workpiece", "weld_joints"), ("seed", "process", "fixtures"))
+    name = r.string(top["name"], "name")
+    seed = r.integer(top.get("seed", 1), "seed")
+    process = _process(r, top.get("process", {}))
+    robots = _robots(r, top["robots"])
+    workpiece = _workpiece(r, top["workpiece"])
+    fixtures = _fixtures(r, top.get("fixtures", []))
+    joints = _joints(r, top["weld_joints"])
+    return Cell(name, file, seed, process, robots, workpiece, fixtures, joints)
+
+
+def _process(r: _Reader, node: Any) -> ProcessSettings:
+    keys = (
+        "tcp_speed_mm_s",
+        "reversal_time_s",
+        "approach_distance_mm",
+        "safety_distance_mm",
+        "clearance_margin_mm",
+        "grid_pitch_mm",
+        "obstacle_threshold_mm",
+        "weld_routine",
+        "postprocessor",
+        "io",
+    )
+    m = r.mapping(node, "process", (), keys)
+    d = ProcessSettings()
+
+    def num(k: str, default: float, scale: float = 1.0, positive: bool = True) -> float:
+        if k not in m:
+            return default
+        return r.number(m[k], f"process.{k}", positive=positive, non_negative=not positive) * scale
+
+    routine = m.get("weld_routine", d.weld_routine)
+    if routine not in WELD_ROUTINES:
+        raise r.fail("process.weld_routine", f"expected one of {', '.join(WELD_ROUTINES)}, got {_kind(routine)}")
+    io = {}
+    if "io" in m:
+        io_map = r.mapping(m["io"], "process.io", (), IO_KEYS)
+        io = {k: r.identifier(v, f"process.io.{k}") for k, v in io_map.items()}
+    if routine == "spotware":
+        for k in ("spotdata", "gundata"):
+            if k not in io:
+                raise r.fail(f"process.io.{k}", "missing key (weld_routine spotware needs the spotdata and gundata names)")
+    return ProcessSettings(
+        tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
+        reversal_time_s=num("reversal_time_s", d.reversal_time_s, positive=False),
+        approach_distance=num("approach_distance_mm", d.approach_distance, MM),
+        safety_distance=num("safety_distance_mm", d.safety_distance, MM, positive=False),
+        clearance_margin=num("clearance_margin_mm", d.clearance_margin, MM, positive=False),
+        grid_pitch=num("grid_pitch_mm", d.grid_pitch, MM),
+        obstacle_threshold=num("obstacle_threshold_mm", d.obstacle_threshold, MM),
+        weld_routine=routine,
+        postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),
+        io=io,
+    )
+
+
+def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
+    if not isinstance(node, list) or not node:
+        raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
+    robots = []
+    tasks: set[str] = set()
+    for i, item in enumerate(node):
+        key = f"robots[{i}]"
+        m = r.mapping(
+            item,
+            key,
+            ("task", "urdf", "base_frame", "tool", "home_deg", "accel_limits_deg_s2", "jerk_limits_deg_s3"),
+            ("flange_frame", "joint_limits_deg"),
+        )
+        task = r.identifier(m["task"], f"{key}.task")
+        if task in tasks:
+            raise r.fail(f"{key}.task", f"expected a unique task name, {task!r} is used twice")
+        tasks.add(task)
+        urdf = r.path(m["urdf"], f"{key}.urdf")
+        flange = r.string(m.get("flange_frame", "tool0"), f"{key}.flange_frame")
+        urdf_limits = _check_urdf(r, urdf, flange, key)
+        overrides: list[tuple[float, float] | None] = []
+        if "joint_limits_deg" in m:
+            lim = m["joint_limits_deg"]
+            lkey = f"{key}.joint_limits_deg"
+            if not isinstance(lim, list) or len(lim) != 6:
+                raise r.fail(lkey, f"expected a list of 6 entries ([lower, upper] or null), got {_kind(lim)}")
+            for j, entry in enumerate(lim):
+                if entry is None:
+                    overrides.append(None)
+                    continue
+                lo, hi = r.vector(entry, f"{lkey}[{j}]", 2) * DEG
+                if not lo < hi:
+                    raise r.fail(f"{lkey}[{j}]", "expected [lower, upper] with lower < upper")
+                u_lo, u_hi = urdf_limits[j]
+                if lo < u_lo - 1e-9 or hi > u_hi + 1e-9:
+                    raise r.fail(
+                        f"{lkey}[{j}]",
+                        f"expected limits within the URDF's [{math.degrees(u_lo):.1f}, {math.degrees(u_hi):.1f}] deg",
+                    )
+                overrides.append((float(lo), float(hi)))
+        robots.append(
+            RobotSpec(
+                task=task,
+                urdf=urdf,
+                flange_frame=flange,
+                base=r.pose(m["base_frame"], f"{key}.base_frame"),
+                tool=_tool(r, m["tool"], f"{key}.tool"),
+                home=r.vector(m["home_deg"], f"{key}.home_deg", 6) * DEG,
+                accel_limits=_positive_vector(r, m["accel_limits_deg_s2"], f"{key}.accel_limits_deg_s2") * DEG,
+                jerk_limits=_positive_vector(r, m["jerk_limits_deg_s3"], f"{key}.jerk_limits_deg_s3") * DEG,
+                limit_overrides=tuple(overrides),
+                key=key,
+            )
+        )
+    return tuple(robots)
+
+
+def _positive_vector(r: _Reader, node: Any, key: str) -> np.ndarray:
+    v = r.vector(node, key, 6)
+    for i, x in enumerate(v):
+        r.number(float(x), f"{key}[{i}]", positive=True)
+    return v
+
+
+def _check_urdf(r: _Reader, urdf: Path, flange: str, key: str) -> list[tuple[float, float]]:
+    """Parse the URDF, check the flange frame; return the joint limits (rad) for override checks."""
+    import pinocchio as pin
+
+    try:
+        model = pin.buildModelFromUrdf(str(urdf))
+    except Exception as exc:  # Pinocchio raises ValueError/RuntimeError for bad XML
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise r.fail(f"{key}.urdf", f"cannot read URDF {urdf}: {first}") from None
+    if not model.existFrame(flange):
+        frames = ", ".join(f.name for f in model.frames if f.name != "universe")
+        raise r.fail(f"{key}.flange_frame", f"expected a frame of {urdf.name}, {flange!r} is not one (frames: {frames})")
+    return list(zip(model.lowerPositionLimit.tolist(), model.upperPositionLimit.tolist()))
+
+
+def _tool(r: _Reader, node: Any, key: str) -> Tool:
+    m = r.mapping(node, key, ("name", "tcp", "mass_kg"), ("cog_mm", "geometry"))
+    geometry = m.get("geometry", [])
+    if not isinstance(geometry, list):
+        raise r.fail(f"{key}.geometry", f"expected a list of primitives, got {_kind(geometry)}")
+    cog = r.vector(m["cog_mm"], f"{key}.cog_mm", 3) * MM if "cog_mm" in m else np.zeros(3)
+    return Tool(
+        name=r.identifier(m["name"], f"{key}.name"),
+        tcp=r.pose(m["tcp"], f"{key}.tcp"),
+        mass_kg=r.number(m["mass_kg"], f"{key}.mass_kg", positive=True),
+        cog=tuple(float(c) for c in cog),
+        geometry=tuple(r.primitive(g, f"{key}.geometry[{i}]", with_pose=True) for i, g in enumerate(geometry)),
+    )
+
+
+def _workpiece(r: _Reader, node: Any) -> Workpiece:
+    m = r.mapping(node, "workpiece", ("mesh", "pose"), ("mesh_units",))
+    scale = _mesh_scale(r, m, "workpiece")
+    path, mesh = r.mesh(m["mesh"], "workpiece.mesh", scale)
+    return Workpiece(path, r.pose(m["pose"], "workpiece.pose"), mesh)
+
+
+def _mesh_scale(r: _Reader, m: dict, key: str) -> float:
+    units = m.get("mesh_units", "mm")
+    if units not in ("mm", "m"):
+        raise r.fail(f"{key}.mesh_units", f"expected 'mm' or 'm', got {_kind(units)}")
+    return MM if units == "mm" else 1.0
+
+
+def _fixtures(r: _Reader, node: Any) -> tuple[Fixture, ...]:
+    if not isinstance(node, list):
+        raise r.fail("fixtures", f"expected a list of fixtures, got {_kind(node)}")
+    out = []
+    names: set[str] = set()
+    for i, item in enumerate(node):
+        key = f"fixtures[{i}]"
+        m = r.mapping(item, key, ("name", "pose"), ("box", "cylinder", "mesh", "mesh_units"))
+        name = r.string(m["name"], f"{key}.name")
+        if name in names:
+            raise r.fail(f"{key}.name", f"expected a unique fixture name, {name!r} is used twice")
+        names.add(name)
+        pose = r.pose(m["pose"], f"{key}.pose")
+        shapes = [k for k in ("box", "cylinder", "mesh") if k in m]
+        if len(shapes) != 1:
+            raise r.fail(key, "expected exactly one of: box, cylinder, mesh")
+        if shapes[0] == "mesh":
+            path, mesh = r.mesh(m["mesh"], f"{key}.mesh", _mesh_scale(r, m, key))
+            out.append(Fixture(name, pose, mesh_path=path, mesh=mesh))
+        else:
+            if "mesh_units" in m:
+                raise r.fail(f"{key}.mesh_units", "only allowed with mesh")
+            out.append(Fixture(name, pose, primitive=r._shape(m, key, np.eye(4))))
+    return tuple(out)
+
+
+def _joints(r: _Reader, node: Any) -> tuple[WeldJoint, ...]:
+    if not isinstance(node, list) or not node:
+        raise r.fail("weld_joints", f"expected a non-empty list of weld joints, got {_kind(node)}")
+    out = []
+    seen: dict[int, int] = {}
+    for i, item in enumerate(node):
+        key = f"weld_joints[{i}]"
+        m = r.mapping(item, key, ("id", "position_mm", "normal", "pose"), ("weld_time_s", "tong_x"))
+        jid = r.integer(m["id"], f"{key}.id")
+        if jid < 0:
+            raise r.fail(f"{key}.id", f"expected a non-negative integer, got {jid}")
+        if jid in seen:
+            raise r.fail(f"{key}.id", f"expected a unique id, {jid} is also weld_joints[{seen[jid]}]")
+        seen[jid] = i
+        pose = m["pose"]
+        if isinstance(pose, bool) or pose not in (1, -1, 0):
+            raise r.fail(f"{key}.pose", f"expected 1, -1 or 0 (either), got {_kind(pose)}")
+        normal = r.direction(m["normal"], f"{key}.normal")
+        tong_x = None
+        if "tong_x" in m:
+            tong_x = r.direction(m["tong_x"], f"{key}.tong_x")
+            if abs(float(tong_x @ normal)) > 0.999:
+                raise r.fail(f"{key}.tong_x", "expected a direction not parallel to the normal")
+        out.append(
+            WeldJoint(
+                id=jid,
+                position=r.vector(m["position_mm"], f"{key}.position_mm", 3) * MM,
+                normal=normal,
+                pose=int(pose),
+                weld_time_s=r.number(m.get("weld_time_s", 0.5), f"{key}.weld_time_s", non_negative=True),
+                tong_x=tong_x,
+                key=key,
+            )
+        )
+    return tuple(out)

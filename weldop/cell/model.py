@@ -1,0 +1,133 @@
+"""Typed data model of a welding cell. SI units inside: metres, radians, seconds.
+
+The YAML file speaks millimetres and degrees; the loader converts once, at the edge,
+so no algorithm ever has to guess a unit. Poses are 4x4 homogeneous transforms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+
+@dataclass(frozen=True)
+class Primitive:
+    """Collision/visual primitive: a box (``size`` = full extents, m) or a cylinder
+    (``radius``, ``length`` along its local z, m), placed by ``pose`` in its parent frame."""
+
+    kind: str  # "box" | "cylinder"
+    pose: np.ndarray
+    size: tuple[float, float, float] | None = None
+    radius: float | None = None
+    length: float | None = None
+
+    def to_mesh(self) -> trimesh.Trimesh:
+        if self.kind == "box":
+            return trimesh.creation.box(extents=self.size, transform=self.pose)
+        return trimesh.creation.cylinder(radius=self.radius, height=self.length, transform=self.pose, sections=32)
+
+
+@dataclass(frozen=True)
+class Tool:
+    """The welding tong on the flange: TCP pose in the flange frame (tool0), load data."""
+
+    name: str
+    tcp: np.ndarray
+    mass_kg: float
+    cog: tuple[float, float, float]  # m, in the flange frame
+    geometry: tuple[Primitive, ...] = ()
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """One robot of the cell as the file describes it (kinematics are built from ``urdf``)."""
+
+    task: str
+    urdf: Path
+    flange_frame: str
+    base: np.ndarray  # base frame in world
+    tool: Tool
+    home: np.ndarray  # rad, ABB joint convention
+    accel_limits: np.ndarray  # rad/s^2
+    jerk_limits: np.ndarray  # rad/s^3
+    limit_overrides: tuple[tuple[float, float] | None, ...] = ()  # rad, per joint, None = URDF's
+    key: str = ""  # key path in the cell file, e.g. "robots[0]", for messages
+
+
+@dataclass(frozen=True)
+class Workpiece:
+    """The part. Its pose in world is the work object (RAPID wobjdata uframe)."""
+
+    mesh_path: Path
+    pose: np.ndarray
+    mesh: trimesh.Trimesh = field(repr=False)  # in the workpiece frame, metres
+
+
+@dataclass(frozen=True)
+class Fixture:
+    """A clamp, pillar or locator: a primitive or a mesh, placed in world."""
+
+    name: str
+    pose: np.ndarray  # in world
+    primitive: Primitive | None = None  # pose of the primitive is identity: ``pose`` places it
+    mesh_path: Path | None = None
+    mesh: trimesh.Trimesh | None = field(default=None, repr=False)  # local frame, metres
+
+    def world_mesh(self) -> trimesh.Trimesh:
+        local = self.primitive.to_mesh() if self.primitive is not None else self.mesh.copy()
+        local.apply_transform(self.pose)
+        return local
+
+
+@dataclass(frozen=True)
+class WeldJoint:
+    """One spot weld: position and approach direction in the workpiece frame.
+
+    ``normal`` is the surface normal pointing away from the part (unit); the tong's
+    z axis points the other way, into the part. ``pose`` is the allowed tong pose:
+    1, -1 (turned 180 degrees about the approach axis) or 0 (either).
+    ``tong_x`` optionally fixes the tong's x axis for pose 1 (unit, in the workpiece frame).
+    """
+
+    id: int
+    position: np.ndarray  # m
+    normal: np.ndarray
+    pose: int
+    weld_time_s: float
+    tong_x: np.ndarray | None = None
+    key: str = ""
+
+
+@dataclass(frozen=True)
+class ProcessSettings:
+    tcp_speed: float = 2.0  # m/s
+    reversal_time_s: float = 2.0  # s, tong reversal at a fixture transition point
+    approach_distance: float = 0.05  # m, approach and retract along the joint normal
+    safety_distance: float = 0.02  # m, TCP to fixtures
+    clearance_margin: float = 0.01  # m, whole-arm clearance
+    grid_pitch: float = 0.005  # m
+    obstacle_threshold: float = 0.006  # m
+    weld_routine: str = "generic"  # "generic" | "spotware"
+    postprocessor: str = "abb_rapid"
+    io: dict = field(default_factory=dict)  # RAPID signal / data names for the weld routine
+
+
+@dataclass(frozen=True)
+class Cell:
+    name: str
+    path: Path  # the cell file
+    seed: int
+    process: ProcessSettings
+    robots: tuple[RobotSpec, ...]
+    workpiece: Workpiece
+    fixtures: tuple[Fixture, ...]
+    joints: tuple[WeldJoint, ...]
+
+    def joint(self, joint_id: int) -> WeldJoint:
+        for j in self.joints:
+            if j.id == joint_id:
+                return j
+        raise KeyError(joint_id)

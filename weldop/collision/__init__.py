@@ -1,0 +1,1 @@
+"""Collision geometry of the cell for python-fcl distance queries."""

@@ -1,0 +1,18 @@
+"""The one error type that the CLI turns into a clear message and exit status 2."""
+
+from __future__ import annotations
+
+
+class InputError(Exception):
+    """Bad input: names the file, the key path and what was expected.
+
+    Raised by loaders and stages for anything the user can fix (a bad cell file,
+    a missing mesh, an unreachable joint). The CLI prints ``str(err)`` and exits 2.
+    """
+
+    def __init__(self, file: str, key: str, expected: str) -> None:
+        self.file = str(file)
+        self.key = key
+        self.expected = expected
+        where = f"{self.file}: {key}" if key else self.file
+        super().__init__(f"{where}: {expected}")
