@@ -1,0 +1,165 @@
+"""The loader: unit conversion at the edge, and one clear rejection per kind of bad input."""
+
+import copy
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yaml
+
+from conftest import BASE, IRB2400_URDF, write_cell
+from weldop.cell import load_cell
+from weldop.errors import InputError
+
+def mutated(fn):
+    doc = copy.deepcopy(BASE)
+    fn(doc)
+    return doc
+
+
+def rejected(tmp_path, doc=None, text=None) -> InputError:
+    path = write_cell(tmp_path, doc, text)
+    with pytest.raises(InputError) as info:
+        load_cell(path)
+    assert info.value.file == str(path)
+    return info.value
+
+
+def test_sample_cell_converts_units(sample_cell):
+    cell = sample_cell
+    assert cell.name == "whitebody_dual_irb2400"
+    assert [r.task for r in cell.robots] == ["T_ROB1", "T_ROB2"]
+    assert len(cell.joints) == 31 and sorted(j.id for j in cell.joints) == list(range(1, 32))
+    j1 = cell.joint(1)
+    np.testing.assert_allclose(j1.position, [-0.5, 0.33, 0.15])
+    assert j1.pose == -1 and j1.weld_time_s == 0.5
+    np.testing.assert_allclose(cell.robots[0].home, np.radians([0, -30, 0, 0, 60, 0]))
+    np.testing.assert_allclose(cell.robots[0].tool.tcp[:3, 3], [0, 0, 0.25])
+    np.testing.assert_allclose(cell.robots[1].base[:3, 3], [0, 1.25, 0])
+    # yaw -90 deg: robot 2's x axis points to -y
+    np.testing.assert_allclose(cell.robots[1].base[:3, 0], [0, -1, 0], atol=1e-12)
+    assert cell.process.tcp_speed == pytest.approx(2.0)
+    assert cell.process.approach_distance == pytest.approx(0.05)
+    # the part mesh is scaled from mm to m: 1.2 m long
+    assert cell.workpiece.mesh.extents[0] == pytest.approx(1.2)
+    assert {f.name for f in cell.fixtures} == {"clamp_pillar", "support_left", "support_right"}
+
+
+def test_defaults_apply(tmp_path):
+    doc = mutated(lambda d: d.pop("process"))
+    cell = load_cell(write_cell(tmp_path, doc))
+    assert cell.process.tcp_speed == 2.0 and cell.process.reversal_time_s == 2.0
+    assert cell.process.grid_pitch == pytest.approx(0.005) and cell.process.obstacle_threshold == pytest.approx(0.006)
+
+
+def test_yaml_syntax_error(tmp_path):
+    err = rejected(tmp_path, text="name: [unclosed\nrobots: 1\n")
+    assert "YAML syntax error" in str(err) and "line" in err.key
+
+
+@pytest.mark.parametrize(
+    "mutate, key, expected",
+    [
+        (lambda d: d["weld_joints"][0].update(colour="red"), "weld_joints[0].colour", "unknown key"),
+        (lambda d: d.update(robot=[]), "robot", "unknown key"),
+        (lambda d: d["robots"][1]["tool"].pop("mass_kg"), "robots[1].tool.mass_kg", "missing key"),
+        (lambda d: d.pop("workpiece"), "workpiece", "missing key"),
+        (lambda d: d["weld_joints"][3].update(position_mm="abc"), "weld_joints[3].position_mm", "list of 3 numbers"),
+        (lambda d: d["weld_joints"][3].update(position_mm=[1, 2]), "weld_joints[3].position_mm", "list of 3 numbers"),
+        (lambda d: d["weld_joints"][3].update(id="7"), "weld_joints[3].id", "integer"),
+        (lambda d: d["weld_joints"][3].update(id=7.5), "weld_joints[3].id", "integer"),
+        (lambda d: d["process"].update(tcp_speed_mm_s=True), "process.tcp_speed_mm_s", "number"),
+        (lambda d: d["process"].update(tcp_speed_mm_s=-5), "process.tcp_speed_mm_s", "> 0"),
+        (lambda d: d["robots"][0].update(home_deg=[0, 0, 0, 0, 0]), "robots[0].home_deg", "list of 6"),
+        (lambda d: d["weld_joints"][2]["position_mm"].__setitem__(1, float("nan")), "weld_joints[2].position_mm[1]", "finite"),
+        (lambda d: d["robots"][0]["base_frame"]["xyz_mm"].__setitem__(0, float("inf")), "robots[0].base_frame.xyz_mm[0]", "finite"),
+        (lambda d: d["weld_joints"][4].update(normal=[0, 0, 0]), "weld_joints[4].normal", "non-zero length"),
+        (lambda d: d["weld_joints"][4].update(normal=[1e-300, 0, 0]), "weld_joints[4].normal", "non-zero length"),
+        (lambda d: d["weld_joints"][5].update(id=1), "weld_joints[5].id", "unique id"),
+        (lambda d: d["weld_joints"][6].update(pose=2), "weld_joints[6].pose", "1, -1 or 0"),
+        (lambda d: d["weld_joints"][6].update(pose="1"), "weld_joints[6].pose", "1, -1 or 0"),
+        (lambda d: d["weld_joints"][6].update(pose=True), "weld_joints[6].pose", "1, -1 or 0"),
+        (lambda d: d["robots"][1].update(task="T_ROB1"), "robots[1].task", "unique task"),
+        (lambda d: d["robots"][0].update(task="1ROB"), "robots[0].task", "RAPID identifier"),
+        (lambda d: d["robots"][0]["base_frame"].update(quat_wxyz=[1, 0, 0, 0]), "robots[0].base_frame.quat_wxyz", "not both"),
+        (lambda d: d["process"].update(weld_routine="laser"), "process.weld_routine", "generic, spotware"),
+        (lambda d: d["process"].update(weld_routine="spotware"), "process.io.spotdata", "missing key"),
+        (lambda d: d["fixtures"][0].update(cylinder={"radius_mm": 5, "length_mm": 5}), "fixtures[0]", "exactly one of"),
+        (lambda d: d["fixtures"][0]["box"].update(size_mm=[60, 0, 950]), "fixtures[0].box.size_mm[1]", "> 0"),
+        (lambda d: d["robots"][0].update(joint_limits_deg=[None, [-120, 90], None, None, None, None]),
+         "robots[0].joint_limits_deg[1]", "within the URDF"),
+        (lambda d: d["robots"][0].update(joint_limits_deg=[None, [30, 10], None, None, None, None]),
+         "robots[0].joint_limits_deg[1]", "lower < upper"),
+        (lambda d: d["weld_joints"].clear(), "weld_joints", "non-empty list"),
+    ],
+)
+def test_rejects_bad_values(tmp_path, mutate, key, expected):
+    err = rejected(tmp_path, mutated(mutate))
+    assert err.key == key
+    assert expected in err.expected
+
+
+def test_missing_mesh(tmp_path):
+    err = rejected(tmp_path, mutated(lambda d: d["workpiece"].update(mesh="nothere.stl")))
+    assert err.key == "workpiece.mesh" and "file not found" in err.expected
+
+
+def test_unreadable_mesh(tmp_path):
+    (tmp_path / "garbage.stl").write_bytes(b"\x00\x01 this is not a mesh")
+    err = rejected(tmp_path, mutated(lambda d: d["workpiece"].update(mesh="garbage.stl")))
+    assert err.key == "workpiece.mesh" and "cannot read mesh" in err.expected
+
+
+def test_missing_urdf(tmp_path):
+    doc = mutated(lambda d: None)
+    path = write_cell(tmp_path, doc)
+    text = path.read_text().replace(str(IRB2400_URDF), "missing.urdf", 1)
+    err = rejected(tmp_path, text=text)
+    assert err.key == "robots[0].urdf" and "file not found" in err.expected
+
+
+def test_unreadable_urdf(tmp_path):
+    (tmp_path / "bad.urdf").write_text("<robot name='x'><link name='a'><joint oops")
+    path = write_cell(tmp_path)
+    text = path.read_text().replace(str(IRB2400_URDF), "bad.urdf", 1)
+    err = rejected(tmp_path, text=text)
+    assert err.key == "robots[0].urdf" and "cannot read URDF" in err.expected
+
+
+def test_urdf_without_flange_frame(tmp_path):
+    err = rejected(tmp_path, mutated(lambda d: d["robots"][1].update(flange_frame="flange_plate")))
+    assert err.key == "robots[1].flange_frame" and "'flange_plate' is not one" in err.expected
+
+
+def test_cli_bad_input_is_one_line_exit_2(tmp_path):
+    path = write_cell(tmp_path, mutated(lambda d: d["weld_joints"][12].update(pose=3)))
+    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
+    assert res.returncode == 2
+    assert "Traceback" not in res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert str(path) in lines[0] and "weld_joints[12].pose" in lines[0] and "expected 1, -1 or 0" in lines[0]
+
+
+def test_cli_missing_cell_file(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(tmp_path / "none.yaml")],
+                         capture_output=True, text=True)
+    assert res.returncode == 2 and "cell file not found" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_tong_x_parallel_to_normal_rejected(tmp_path):
+    err = rejected(tmp_path, mutated(lambda d: d["weld_joints"][0].update(tong_x=[0, 0, 2])))
+    assert err.key == "weld_joints[0].tong_x" and "not parallel" in err.expected
+
+
+def test_quaternion_pose(tmp_path):
+    s = math.sqrt(0.5)
+    doc = mutated(lambda d: d["robots"][0]["base_frame"].update(rpy_deg=None))
+    doc["robots"][0]["base_frame"] = {"xyz_mm": [0, -1250, 0], "quat_wxyz": [s, 0, 0, s]}
+    cell = load_cell(write_cell(tmp_path, doc))
+    np.testing.assert_allclose(cell.robots[0].base[:3, :3], BASE_ROT_Z90, atol=1e-12)
+
+
+BASE_ROT_Z90 = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
