@@ -30,6 +30,53 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0 if all(r.reachable for r in reports) else 1
 
 
+def _progress(quiet: bool):
+    import time
+
+    start = time.perf_counter()
+
+    def report(message: str) -> None:
+        if not quiet:
+            print(f"[{time.perf_counter() - start:6.2f} s] {message}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    import postprocessors
+    from weldop.output import check_target, staged_output
+    from weldop.plan.pipeline import plan_cell
+    from weldop.report import write_reports
+
+    out_dir = Path(args.out)
+    check_target(out_dir, args.force)  # refuse before any work
+    progress = _progress(args.quiet)
+    progress(f"load {args.cell}")
+    cell, robots = _load(args.cell)
+    if args.postprocessor:
+        name, post = args.postprocessor, postprocessors.get(args.postprocessor)
+    else:
+        name = cell.process.postprocessor
+        post = postprocessors.get(name, source=str(cell.path), key="process.postprocessor")
+    plan = plan_cell(cell, robots, seed=args.seed, progress=progress)
+    with staged_output(out_dir, args.force) as tmp:
+        progress(f"write {name} programs and reports")
+        post.write(plan, tmp)
+        write_reports(plan, tmp, name)
+    progress(f"done: {out_dir} (makespan {plan.makespan:.3f} s, {plan.timing_model} timing)")
+    return 0
+
+
+def cmd_diff(args: argparse.Namespace) -> int:
+    from weldop.diff import diff_outputs, format_diff
+
+    changes = diff_outputs(args.old, args.new, tol_mm=args.tol_mm, tol_deg=args.tol_deg, tol_s=args.tol_s)
+    print(format_diff(args.old, args.new, changes))
+    return 1 if changes else 0
+
+
 def cmd_bench_ik(args: argparse.Namespace) -> int:
     from weldop.bench.ik import run
 
@@ -45,6 +92,23 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check", help="report, for every weld joint, whether and how each robot reaches it")
     p.add_argument("cell", help="cell file (YAML)")
     p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("plan", help="plan the cell and write the robot programs, CSV reports and plan.json")
+    p.add_argument("cell", help="cell file (YAML)")
+    p.add_argument("--out", required=True, help="output folder (written to a temporary folder, then moved in place)")
+    p.add_argument("--seed", type=int, default=None, help="random seed (default: the cell's seed)")
+    p.add_argument("--force", action="store_true", help="replace an existing output folder")
+    p.add_argument("--postprocessor", default=None, help="post-processor name (default: the cell's, abb_rapid)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("diff", help="what changed between two output folders of weldop plan")
+    p.add_argument("old")
+    p.add_argument("new")
+    p.add_argument("--tol-mm", type=float, default=0.01, help="target position tolerance (mm)")
+    p.add_argument("--tol-deg", type=float, default=0.01, help="target orientation and joint tolerance (deg)")
+    p.add_argument("--tol-s", type=float, default=0.001, help="cycle time tolerance (s)")
+    p.set_defaults(func=cmd_diff)
 
     bench = sub.add_parser("bench", help="benchmarks that print figures")
     bsub = bench.add_subparsers(dest="bench", required=True)

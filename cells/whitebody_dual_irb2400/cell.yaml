@@ -5,7 +5,10 @@ name: whitebody_dual_irb2400
 seed: 1
 
 process:
-  tcp_speed_mm_s: 2000          # the paper's v = 2 m/s
+  tcp_speed_mm_s: 2000          # the paper's v = 2 m/s (air moves)
+  approach_speed_mm_s: 500      # linear approach to / retract from the weld
+  air_zone_mm: 20               # corner zone of air moves
+  approach_zone_mm: 5           # corner zone at the approach / retract points
   reversal_time_s: 2.0          # tong reversal at a fixture transition point
   approach_distance_mm: 50      # approach and retract along the joint normal
   safety_distance_mm: 20        # TCP to fixtures

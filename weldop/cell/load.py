@@ -200,6 +200,9 @@ def load_cell(path: str | Path) -> Cell:
 def _process(r: _Reader, node: Any) -> ProcessSettings:
     keys = (
         "tcp_speed_mm_s",
+        "approach_speed_mm_s",
+        "air_zone_mm",
+        "approach_zone_mm",
         "reversal_time_s",
         "approach_distance_mm",
         "safety_distance_mm",
@@ -231,6 +234,9 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
                 raise r.fail(f"process.io.{k}", "missing key (weld_routine spotware needs the spotdata and gundata names)")
     return ProcessSettings(
         tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
+        approach_speed=num("approach_speed_mm_s", d.approach_speed, MM),
+        air_zone=num("air_zone_mm", d.air_zone, MM, positive=False),
+        approach_zone=num("approach_zone_mm", d.approach_zone, MM, positive=False),
         reversal_time_s=num("reversal_time_s", d.reversal_time_s, positive=False),
         approach_distance=num("approach_distance_mm", d.approach_distance, MM),
         safety_distance=num("safety_distance_mm", d.safety_distance, MM, positive=False),
@@ -248,6 +254,7 @@ def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
         raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
     robots = []
     tasks: set[str] = set()
+    tools: set[str] = set()
     for i, item in enumerate(node):
         key = f"robots[{i}]"
         m = r.mapping(
@@ -283,13 +290,17 @@ def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
                         f"expected limits within the URDF's [{math.degrees(u_lo):.1f}, {math.degrees(u_hi):.1f}] deg",
                     )
                 overrides.append((float(lo), float(hi)))
+        tool = _tool(r, m["tool"], f"{key}.tool")
+        if tool.name in tools:  # RAPID PERS data of the same name would be shared between tasks
+            raise r.fail(f"{key}.tool.name", f"expected a tool name unique among the robots, {tool.name!r} is used twice")
+        tools.add(tool.name)
         robots.append(
             RobotSpec(
                 task=task,
                 urdf=urdf,
                 flange_frame=flange,
                 base=r.pose(m["base_frame"], f"{key}.base_frame"),
-                tool=_tool(r, m["tool"], f"{key}.tool"),
+                tool=tool,
                 home=r.vector(m["home_deg"], f"{key}.home_deg", 6) * DEG,
                 accel_limits=_positive_vector(r, m["accel_limits_deg_s2"], f"{key}.accel_limits_deg_s2") * DEG,
                 jerk_limits=_positive_vector(r, m["jerk_limits_deg_s3"], f"{key}.jerk_limits_deg_s3") * DEG,

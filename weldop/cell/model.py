@@ -103,7 +103,10 @@ class WeldJoint:
 
 @dataclass(frozen=True)
 class ProcessSettings:
-    tcp_speed: float = 2.0  # m/s
+    tcp_speed: float = 2.0  # m/s, air moves
+    approach_speed: float = 0.5  # m/s, linear approach to and retract from a weld
+    air_zone: float = 0.02  # m, corner zone of air moves (via and transition points)
+    approach_zone: float = 0.005  # m, corner zone at approach/retract points
     reversal_time_s: float = 2.0  # s, tong reversal at a fixture transition point
     approach_distance: float = 0.05  # m, approach and retract along the joint normal
     safety_distance: float = 0.02  # m, TCP to fixtures

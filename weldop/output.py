@@ -1,0 +1,52 @@
+"""Safe output: everything is written into a temporary folder beside DIR and moved
+into place only when complete, so a failure never leaves DIR half-written and an
+existing DIR is replaced only when asked (``force``)."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterator
+
+from weldop.errors import InputError
+
+
+def check_target(out_dir: Path, force: bool) -> None:
+    if out_dir.exists() and not force:
+        raise InputError(str(out_dir), "--out", "output folder exists; expected a new folder, or --force to replace it")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(str(out_dir), "--out", "expected a folder, found a file")
+
+
+@contextmanager
+def staged_output(out_dir: Path, force: bool) -> Iterator[Path]:
+    """Yield a fresh temporary folder; on success it replaces ``out_dir`` atomically
+    (one rename, after moving any old DIR aside); on any exception it is removed."""
+    out_dir = Path(out_dir)
+    check_target(out_dir, force)
+    parent = out_dir.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=parent))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    old = None
+    if out_dir.exists():
+        old = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.old-", dir=parent))
+        os.rmdir(old)
+        os.replace(out_dir, old)
+    try:
+        os.replace(tmp, out_dir)
+    except BaseException:
+        if old is not None:
+            os.replace(old, out_dir)
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    os.chmod(out_dir, 0o755)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)

@@ -1,0 +1,69 @@
+"""The Plan: what post-processors and reports read. SI units inside.
+
+A robot's plan is its program in order: one ``Step`` per programmed target, with the
+joint solution that was checked for it and its times on the plan's clock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from weldop.cell.model import Cell
+from weldop.kinematics.robot import Robot
+
+KINDS = ("home", "approach", "weld", "retract", "via", "transition")
+
+
+@dataclass(frozen=True)
+class Step:
+    kind: str  # one of KINDS
+    target: str  # RAPID identifier of the target
+    joint_id: int | None  # weld joint for approach/weld/retract, else None
+    pose: np.ndarray  # TCP pose in the work-object frame, 4x4, m
+    q: np.ndarray  # joint solution checked for this target, rad
+    conf: tuple[int, int, int, int]  # ABB confdata of q
+    move: str  # "abs_joint" (MoveAbsJ), "joint" (MoveJ) or "linear" (MoveL)
+    speed: str  # "air" or "approach"
+    zone: str  # "air", "approach" or "fine"
+    t_start: float  # s, arrival at the target
+    t_end: float  # s, leaving the target
+    weld_time: float = 0.0  # s, for weld steps
+    tong_pose: int | None = None  # 1 or -1 for approach/weld/retract
+    length: float = 0.0  # m, TCP travel of the motion into this target
+
+
+@dataclass(frozen=True)
+class RobotPlan:
+    robot: Robot
+    joints: tuple[int, ...]  # weld order
+    steps: tuple[Step, ...]
+    path_length: float  # m, TCP path home -> ... -> home
+    end_time: float  # s, on the plan's clock
+    paper_time: float  # s, length / speed + weld times + reversals
+    weld_time: float  # s, total
+    waits: float = 0.0  # s, interlock waits
+
+    @property
+    def task(self) -> str:
+        return self.robot.task
+
+
+@dataclass(frozen=True)
+class Plan:
+    cell: Cell
+    seed: int
+    robots: tuple[RobotPlan, ...]
+    timing_model: str  # "paper" until jerk-limited timing lands
+    input_hash: str  # sha256 of the cell file and every file it names
+    unreached: tuple[int, ...] = ()
+    notes: tuple[str, ...] = field(default=())
+
+    @property
+    def makespan(self) -> float:
+        return max((r.end_time for r in self.robots), default=0.0)
+
+    @property
+    def paper_makespan(self) -> float:
+        return max((r.paper_time for r in self.robots), default=0.0)
