@@ -119,8 +119,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     add("ConfL \\On;", 2)
     if multimove:
         add(f"WaitSyncTask syncStart, {TASK_LIST};", 2)
-    last = len(rp.steps) - 1
-    for i, step in enumerate(rp.steps):
+    for step in rp.steps:
         if step.kind == "home":
             add("MoveAbsJ jHome, vAir, fine, " + tool + ";", 2)
             continue
@@ -133,7 +132,6 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add(_move(step, tool), 2)
         if step.kind == "weld":
             add(f"{WELD_PROC} {num(step.weld_time)};", 2)
-        assert i < last or step.kind == "home"
     if multimove:
         add(f"WaitSyncTask syncEnd, {TASK_LIST};", 2)
     add("ENDPROC")

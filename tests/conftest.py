@@ -40,3 +40,26 @@ def write_cell(tmp_path, doc=None, text=None):
     return path
 
 
+
+
+SAMPLE_OUTPUT = ROOT / "samples" / "whitebody_dual_irb2400"
+
+
+def run_weldop(*args, **kw):
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-m", "weldop", *map(str, args)], capture_output=True, text=True, **kw)
+
+
+@pytest.fixture(scope="session")
+def sample_plan_dir(tmp_path_factory):
+    """The sample cell planned once for the session (read-only for the tests)."""
+    out = tmp_path_factory.mktemp("plan") / "out"
+    res = run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet")
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def tree_bytes(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}

@@ -8,7 +8,6 @@ and exit 2. Paths in the file are relative to the file.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +17,10 @@ import yaml
 from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, RobotSpec, Tool, WeldJoint, Workpiece
 from weldop.errors import InputError
 from weldop.geometry import quat_to_matrix, rpy_to_matrix, transform
+from weldop.rapid.names import identifier_problem
 
 MM = 1e-3
 DEG = math.pi / 180.0
-IDENT = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
 WELD_ROUTINES = ("generic", "spotware")
 IO_KEYS = ("close_output", "open_output", "spotdata", "gundata")
 
@@ -72,8 +71,10 @@ class _Reader:
 
     def identifier(self, node: Any, key: str) -> str:
         text = self.string(node, key)
-        if not IDENT.match(text):
-            raise self.fail(key, f"expected a RAPID identifier (letter first, letters/digits/_, <= 32 chars), got {text!r}")
+        problem = identifier_problem(text)
+        if problem:
+            raise self.fail(key, f"expected a RAPID identifier, {text!r} {problem}" if "RAPID" in problem
+                            else f"expected a RAPID identifier ({problem}), got {text!r}")
         return text
 
     def vector(self, node: Any, key: str, n: int) -> np.ndarray:

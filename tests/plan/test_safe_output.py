@@ -1,0 +1,58 @@
+"""Output is staged: an existing folder is refused without --force, replaced whole with
+it, and left untouched when a stage fails in the middle."""
+
+import json
+
+import pytest
+
+import postprocessors.abb_rapid as abb_rapid
+from conftest import SAMPLE_CELL, run_weldop, tree_bytes
+from weldop import cli
+
+
+def test_existing_folder_refused_without_force(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("mine")
+    res = run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet")
+    assert res.returncode == 2 and "--force" in res.stderr and "Traceback" not in res.stderr
+    assert tree_bytes(out) == {"keep.txt": b"mine"}
+
+
+def test_force_replaces_whole_folder(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "stale.mod").write_text("old")
+    assert run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet", "--force").returncode == 0
+    files = tree_bytes(out)
+    assert "stale.mod" not in files and "plan.json" in files
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no temporary folders left
+
+
+def test_failure_mid_stage_leaves_previous_output(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["plan", str(SAMPLE_CELL), "--out", str(out), "--quiet"]) == 0
+    before = tree_bytes(out)
+
+    def broken_write(plan, out_dir):
+        (out_dir / "T_ROB1").mkdir(parents=True)
+        (out_dir / "T_ROB1" / "half.mod").write_text("MODULE half")
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(abb_rapid, "write", broken_write)
+    with pytest.raises(RuntimeError, match="disk full"):
+        cli.main(["plan", str(SAMPLE_CELL), "--out", str(out), "--quiet", "--force"])
+    assert tree_bytes(out) == before
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def test_unknown_postprocessor(tmp_path):
+    res = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "o", "--postprocessor", "kuka_krl9")
+    assert res.returncode == 2 and "abb_rapid" in res.stderr and "Traceback" not in res.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_postprocessor_by_name(tmp_path):
+    res = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
+    assert res.returncode == 0
+    assert json.loads((tmp_path / "o" / "plan.json").read_text())["postprocessor"] == "abb_rapid"

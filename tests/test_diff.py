@@ -1,0 +1,86 @@
+"""`weldop diff`: equal within tolerance, and the changes a cell edit makes."""
+
+import copy
+import shutil
+
+from conftest import BASE, SAMPLE_OUTPUT, run_weldop, write_cell
+
+
+def plan(tmp_path, name, mutate=None):
+    doc = copy.deepcopy(BASE)
+    if mutate:
+        mutate(doc)
+    sub = tmp_path / f"cell_{name}"
+    sub.mkdir()
+    out = tmp_path / name
+    res = run_weldop("plan", write_cell(sub, doc), "--out", out, "--quiet")
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def test_same_cell_no_differences(tmp_path):
+    a = plan(tmp_path, "a")
+    res = run_weldop("diff", SAMPLE_OUTPUT, a)
+    assert res.returncode == 0, res.stdout
+    assert "no differences within tolerance" in res.stdout
+
+
+def test_moved_joint_and_speed_change_reported(tmp_path):
+    a = plan(tmp_path, "a")
+
+    def edit(d):
+        j = next(j for j in d["weld_joints"] if j["id"] == 21)
+        j["position_mm"][0] += 5.0
+        d["process"]["tcp_speed_mm_s"] = 1500
+
+    b = plan(tmp_path, "b", edit)
+    res = run_weldop("diff", a, b)
+    assert res.returncode == 1
+    out = res.stdout
+    assert "T_ROB1:" in out
+    assert "target pW021 moved 5.000 mm" in out and "target pA021 moved 5.000 mm" in out
+    assert "speeddata vAir: [2000,500,5000,1000] -> [1500,500,5000,1000]" in out
+    assert "makespan_s" in out
+    # a tolerance larger than the move hides it
+    res = run_weldop("diff", a, b, "--tol-mm", "6")
+    assert "pW021 moved" not in res.stdout and res.returncode == 1  # the speed change remains
+
+
+def test_order_confdata_and_tool_changes(tmp_path):
+    a = plan(tmp_path, "a")
+
+    def edit(d):
+        d["robots"][0]["tool"]["tcp"] = {"xyz_mm": [0, 0, 260]}
+        d["weld_joints"] = [j for j in d["weld_joints"] if j["id"] != 20]
+
+    b = plan(tmp_path, "b", edit)
+    res = run_weldop("diff", a, b)
+    assert res.returncode == 1
+    assert "weld order:" in res.stdout and "joints lost: 20" in res.stdout
+    assert "targets removed: pA020 pR020 pW020" in res.stdout
+    assert "tooldata tGun1: frame moved 10.000 mm" in res.stdout
+    assert "tool_tcp moved 10.000 mm" in res.stdout
+
+
+def test_hand_edited_module(tmp_path):
+    b = tmp_path / "b"
+    shutil.copytree(SAMPLE_OUTPUT, b)
+    mod = b / "T_ROB2" / "Weld_T_ROB2.mod"
+    text = mod.read_text()
+    first = next(ln for ln in text.splitlines() if "CONST robtarget pW" in ln)
+    name = first.split()[2]
+    conf_start = first.index("],[", first.index("],[") + 3)
+    edited = first[: conf_start + 3] + "9," + first[first.index(",", conf_start + 3) + 1:]
+    mod.write_text(text.replace(first, edited))
+    res = run_weldop("diff", SAMPLE_OUTPUT, b)
+    assert res.returncode == 1 and f"target {name} confdata" in res.stdout and "-> [9," in res.stdout
+
+
+def test_bad_input(tmp_path):
+    res = run_weldop("diff", SAMPLE_OUTPUT, tmp_path / "missing")
+    assert res.returncode == 2 and "plan.json" in res.stderr and "Traceback" not in res.stderr
+    b = tmp_path / "b"
+    shutil.copytree(SAMPLE_OUTPUT, b)
+    (b / "T_ROB1" / "Weld_T_ROB1.mod").write_text("MODULE broken\n    PROC main(\nENDMODULE\n")
+    res = run_weldop("diff", SAMPLE_OUTPUT, b)
+    assert res.returncode == 2 and "Weld_T_ROB1.mod" in res.stderr and "line" in res.stderr
