@@ -7,6 +7,7 @@ expected, and exit status 2 (never a traceback).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from weldop import __version__
@@ -84,6 +85,14 @@ def cmd_bench_ik(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_tsp(args: argparse.Namespace) -> int:
+    from weldop.bench.tsp import run
+
+    print(run(args.instances, args.algorithms.split(","), args.runs, args.pop, args.iters, args.seed,
+              args.optimum, args.json, args.plot, _progress(args.quiet)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldop", description="Offline programming of dual-robot welding cells.")
     parser.add_argument("--version", action="version", version=f"weldop {__version__}")
@@ -117,6 +126,21 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeat", type=int, default=5, help="timed passes over the poses")
     b.add_argument("--seed", type=int, default=1)
     b.set_defaults(func=cmd_bench_ik)
+    from weldop.bench.tsp import DEFAULT_INSTANCES
+
+    b = bsub.add_parser("tsp", help="the paper's sequencer comparison on TSPLIB instances")
+    b.add_argument("--instances", nargs="+", default=list(DEFAULT_INSTANCES),
+                   help="TSPLIB files, or names of the bundled ones (default: all five bundled)")
+    b.add_argument("--algorithms", default="gcpso,gcpso-ls,pso,ga,gpso,cpso", help="comma-separated")
+    b.add_argument("--runs", type=int, default=30)
+    b.add_argument("--pop", type=int, default=100)
+    b.add_argument("--iters", type=int, default=500)
+    b.add_argument("--seed", type=int, default=1, help="run r uses seed + r")
+    b.add_argument("--optimum", type=float, default=None, help="optimum length (default: from the file's comment)")
+    b.add_argument("--json", default=None, help="write every run's record and convergence curve here")
+    b.add_argument("--plot", default=None, help="PNG of the mean convergence curves (needs matplotlib)")
+    b.add_argument("--quiet", action="store_true")
+    b.set_defaults(func=cmd_bench_tsp)
     return parser
 
 
@@ -128,6 +152,9 @@ def main(argv: list[str] | None = None) -> int:
     except InputError as exc:
         print(f"weldop: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # e.g. `weldop diff A B | head`
+        sys.stdout = open(os.devnull, "w")
+        return 0
     except KeyboardInterrupt:
         print("weldop: interrupted", file=sys.stderr)
         return 130

@@ -93,6 +93,8 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["robots"][0].update(joint_limits_deg=[None, [30, 10], None, None, None, None]),
          "robots[0].joint_limits_deg[1]", "lower < upper"),
         (lambda d: d["weld_joints"].clear(), "weld_joints", "non-empty list"),
+        (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
+        (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
     ],
 )
 def test_rejects_bad_values(tmp_path, mutate, key, expected):

@@ -211,6 +211,9 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         "grid_pitch_mm",
         "obstacle_threshold_mm",
         "weld_routine",
+        "sequencer",
+        "sequencer_population",
+        "sequencer_iterations",
         "postprocessor",
         "io",
     )
@@ -225,6 +228,16 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
     routine = m.get("weld_routine", d.weld_routine)
     if routine not in WELD_ROUTINES:
         raise r.fail("process.weld_routine", f"expected one of {', '.join(WELD_ROUTINES)}, got {_kind(routine)}")
+    from weldop.sequence import ALGORITHMS
+
+    sequencer = m.get("sequencer", d.sequencer)
+    if sequencer not in ALGORITHMS:
+        raise r.fail("process.sequencer", f"expected one of {', '.join(ALGORITHMS)}, got {_kind(sequencer)}")
+    counts = {}
+    for k, default in (("sequencer_population", d.sequencer_population), ("sequencer_iterations", d.sequencer_iterations)):
+        counts[k] = r.integer(m.get(k, default), f"process.{k}")
+        if counts[k] < 2:
+            raise r.fail(f"process.{k}", f"expected an integer >= 2, got {counts[k]}")
     io = {}
     if "io" in m:
         io_map = r.mapping(m["io"], "process.io", (), IO_KEYS)
@@ -245,6 +258,9 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         grid_pitch=num("grid_pitch_mm", d.grid_pitch, MM),
         obstacle_threshold=num("obstacle_threshold_mm", d.obstacle_threshold, MM),
         weld_routine=routine,
+        sequencer=sequencer,
+        sequencer_population=counts["sequencer_population"],
+        sequencer_iterations=counts["sequencer_iterations"],
         postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),
         io=io,
     )

@@ -113,6 +113,9 @@ class ProcessSettings:
     clearance_margin: float = 0.01  # m, whole-arm clearance
     grid_pitch: float = 0.005  # m
     obstacle_threshold: float = 0.006  # m
+    sequencer: str = "gcpso-ls"  # weldop.sequence.ALGORITHMS
+    sequencer_population: int = 100
+    sequencer_iterations: int = 500
     weld_routine: str = "generic"  # "generic" | "spotware"
     postprocessor: str = "abb_rapid"
     io: dict = field(default_factory=dict)  # RAPID signal / data names for the weld routine

@@ -44,6 +44,7 @@ class RobotPlan:
     paper_time: float  # s, length / speed + weld times + reversals
     weld_time: float  # s, total
     waits: float = 0.0  # s, interlock waits
+    curve: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)  # sequencer's best cost per iteration
 
     @property
     def task(self) -> str:

@@ -21,7 +21,7 @@ from weldop.plan.assign import assign_by_margin
 from weldop.plan.configs import Candidate, choose_configurations, joint_candidates
 from weldop.plan.model import Plan, RobotPlan, Step
 from weldop.plan.timing import paper_step_times, tcp_lengths
-from weldop.sequence import Problem, nearest_neighbour
+from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
 
@@ -43,17 +43,23 @@ def reach(cell: Cell, robots: list[Robot]) -> dict[tuple[str, int], list[Candida
     return {(r.task, j.id): joint_candidates(cell, r, j) for r in robots for j in cell.joints}
 
 
-def order_joints(cell: Cell, robot: Robot, joint_ids: list[int]) -> list[int]:
-    """Nearest-neighbour order of the weld points from and back to the home TCP (interim)."""
+def order_joints(cell: Cell, robot: Robot, joint_ids: list[int], rng: np.random.Generator) -> tuple[list[int], np.ndarray]:
+    """Order of the joints by the cell's sequencer (default gcpso-ls) on the paper's cost:
+    TCP distance between approach points, from and back to the home TCP.
+    Returns the order and the sequencer's convergence curve (best cost per iteration)."""
     if not joint_ids:
-        return []
+        return [], np.zeros(0)
     wobj = cell.workpiece.pose
-    pts = np.array([(wobj @ np.append(cell.joint(j).position, 1.0))[:3] for j in joint_ids])
+    d = cell.process.approach_distance
+    pts = np.array([(wobj @ np.append(cell.joint(j).position + d * cell.joint(j).normal, 1.0))[:3]
+                    for j in joint_ids])
     home = fk_tcp(robot, robot.spec.home)[:3, 3]
     dist = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
     to_home = np.linalg.norm(pts - home, axis=1)
-    order = nearest_neighbour(Problem(dist, to_home, to_home))
-    return [joint_ids[i] for i in order]
+    proc = cell.process
+    res = solve(Problem(dist, to_home, to_home), proc.sequencer, proc.sequencer_population,
+                proc.sequencer_iterations, rng)
+    return [joint_ids[i] for i in res.order], res.curve
 
 
 def build_steps(cell: Cell, robot: Robot, order: list[int], chosen: list[Candidate]) -> list[Step]:
@@ -105,15 +111,17 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     progress("assign: each joint to the robot that reaches it with the largest limit margin")
     assignment = assign_by_margin(cell, [r.task for r in robots], candidates)
     plans = []
-    for robot in robots:
-        progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, nearest neighbour")
-        order = order_joints(cell, robot, assignment[robot.task])
+    for index, robot in enumerate(robots):
+        progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
+        rng = np.random.default_rng([seed, index])
+        order, curve = order_joints(cell, robot, assignment[robot.task], rng)
         chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
         steps = build_steps(cell, robot, order, chosen)
         weld_total = float(sum(s.weld_time for s in steps))
         length = float(sum(s.length for s in steps))
         paper = length / cell.process.tcp_speed + weld_total
-        plans.append(RobotPlan(robot, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total))
+        plans.append(RobotPlan(robot, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
+                               curve=curve))
     return Plan(cell, seed, tuple(plans), "paper", input_hash(cell), (),
                 (f"weldop {__version__}: times from the paper's model (length / TCP speed + weld + reversal), "
                  "until jerk-limited timing lands",))

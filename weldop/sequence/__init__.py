@@ -1,5 +1,49 @@
-"""Sequencing: order a robot's weld joints (closed tours for TSPLIB, open paths for robots)."""
+"""Sequencing: order a robot's weld joints (closed tours for TSPLIB, open paths for robots).
+
+Every algorithm takes a ``Problem`` and a seed and returns a ``Result``; ``ALGORITHMS``
+maps the names the CLI and the cell file use to them. The planner's default is
+``gcpso-ls``.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
 
 from weldop.sequence.problem import Problem, nearest_neighbour
 
-__all__ = ["Problem", "nearest_neighbour"]
+
+def _gcpso(problem, population, iterations, seed, local_search):
+    from weldop.sequence.gcpso import GCPSOOptions, optimise
+
+    return optimise(problem, GCPSOOptions(population=population, iterations=iterations,
+                                          local_search=local_search), seed)
+
+
+def _pso_family(kind):
+    def run(problem, population, iterations, seed):
+        from weldop.sequence import baselines as B
+
+        if kind == "ga":
+            return B.ga(problem, B.GAOptions(population=population, iterations=iterations), seed)
+        opts = {"pso": {}, "gpso": {"crossover": 0.7, "mutation": 0.05}, "cpso": {"chaotic_search": True}}[kind]
+        return B.pso(problem, B.PSOOptions(population=population, iterations=iterations, **opts), seed, kind)
+
+    return run
+
+
+ALGORITHMS: dict[str, Callable] = {
+    "gcpso": lambda p, pop, it, seed: _gcpso(p, pop, it, seed, False),
+    "gcpso-ls": lambda p, pop, it, seed: _gcpso(p, pop, it, seed, True),
+    "pso": _pso_family("pso"),
+    "ga": _pso_family("ga"),
+    "gpso": _pso_family("gpso"),
+    "cpso": _pso_family("cpso"),
+}
+
+
+def solve(problem: Problem, algorithm: str = "gcpso-ls", population: int = 100, iterations: int = 500, seed=0):
+    """Run a named sequencer on a Problem; returns its Result (order, cost, curve)."""
+    return ALGORITHMS[algorithm](problem, population, iterations, seed)
+
+
+__all__ = ["ALGORITHMS", "Problem", "nearest_neighbour", "solve"]

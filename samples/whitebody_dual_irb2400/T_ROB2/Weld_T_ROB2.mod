@@ -1,8 +1,8 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 fbfcbe81a1a6767f7ab26d9a3ad8987a54508b761e024a711c96f9229a55c3c2
-    ! timing model: paper; cycle time 11.999 s
-    ! weld order: 5 4 3 2 1 6 7 8 9 10 16 11 13 12 14 15 18 17
+    ! timing model: paper; cycle time 11.885 s
+    ! weld order: 5 4 3 2 1 6 7 8 9 10 16 17 18 15 14 12 11 13
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
@@ -56,10 +56,30 @@ MODULE Weld_T_ROB2
     CONST robtarget pA010 := [[100.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW010 := [[100.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR010 := [[100.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 16, tong pose 1
-    CONST robtarget pA016 := [[100.000,200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-3,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW016 := [[100.000,200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-3,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR016 := [[100.000,200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-3,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 16, tong pose -1
+    CONST robtarget pA016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW016 := [[100.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 17, tong pose -1
+    CONST robtarget pA017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW017 := [[300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 18, tong pose -1
+    CONST robtarget pA018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW018 := [[500.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 15, tong pose -1
+    CONST robtarget pA015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW015 := [[540.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 14, tong pose -1
+    CONST robtarget pA014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW014 := [[420.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 12, tong pose -1
+    CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 11, tong pose -1
     CONST robtarget pA011 := [[250.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW011 := [[250.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -68,26 +88,6 @@ MODULE Weld_T_ROB2
     CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 12, tong pose -1
-    CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 14, tong pose -1
-    CONST robtarget pA014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW014 := [[420.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 15, tong pose -1
-    CONST robtarget pA015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW015 := [[540.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 18, tong pose -1
-    CONST robtarget pA018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW018 := [[500.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 17, tong pose -1
-    CONST robtarget pA017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW017 := [[300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -149,6 +149,31 @@ MODULE Weld_T_ROB2
         MoveL pW016, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR016, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 17
+        MoveJ pA017, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW017, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR017, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 18
+        MoveJ pA018, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 15
+        MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW015, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR015, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 14
+        MoveJ pA014, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW014, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR014, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 12
+        MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
         ! joint 11
         MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -159,31 +184,6 @@ MODULE Weld_T_ROB2
         MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 12
-        MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 14
-        MoveJ pA014, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW014, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR014, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 15
-        MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW015, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR015, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 18
-        MoveJ pA018, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 17
-        MoveJ pA017, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW017, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR017, vApproach, zApproach, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         WaitSyncTask syncEnd, taskList;
     ENDPROC

@@ -1,0 +1,285 @@
+"""Compiled (numba) kernels of the sequencers: swap algebra, tour costs, local search.
+
+The optimisers update a whole population per iteration; these loops are sequential
+integer code, which numba compiles to machine code (pure numpy would need a Python
+loop per position). Random numbers are drawn by the caller from a seeded
+``numpy.random.Generator`` and passed in, so results are deterministic.
+Semantics match ``weldop.sequence.swaps`` exactly (tested).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def minus_into(a, b, out_i, out_j, cur, pos):
+    """Basic swap sequence turning b into a; returns its length. ``cur``/``pos`` are scratch."""
+    n = a.shape[0]
+    for k in range(n):
+        cur[k] = b[k]
+        pos[b[k]] = k
+    m = 0
+    for i in range(n):
+        want = a[i]
+        if cur[i] != want:
+            j = pos[want]
+            out_i[m] = i
+            out_j[m] = j
+            m += 1
+            other = cur[i]
+            pos[other] = j
+            pos[want] = i
+            cur[i] = want
+            cur[j] = other
+    return m
+
+
+@njit(cache=True)
+def apply_swaps(x, vi, vj, m):
+    for k in range(m):
+        i = vi[k]
+        j = vj[k]
+        t = x[i]
+        x[i] = x[j]
+        x[j] = t
+
+
+@njit(cache=True)
+def union_scaled(dst_i, dst_j, dlen, src_i, src_j, slen, c, u, mark, cap):
+    """Append to dst the swaps of src kept with probability c (u: one draw per swap) that
+    dst does not hold yet; ``mark`` (n x n bool) records dst's swaps. Returns the new length."""
+    for k in range(slen):
+        if dlen >= cap:
+            break
+        if u[k] < c:
+            i = src_i[k]
+            j = src_j[k]
+            a = i if i < j else j
+            b = j if i < j else i
+            if not mark[a, b]:
+                mark[a, b] = True
+                dst_i[dlen] = i
+                dst_j[dlen] = j
+                dlen += 1
+    return dlen
+
+
+@njit(cache=True)
+def clear_marks(mark, vi, vj, m):
+    for k in range(m):
+        i = vi[k]
+        j = vj[k]
+        if i < j:
+            mark[i, j] = False
+        else:
+            mark[j, i] = False
+
+
+@njit(cache=True)
+def path_cost(x, cost, start, end, closed):
+    n = x.shape[0]
+    s = 0.0
+    for k in range(n - 1):
+        s += cost[x[k], x[k + 1]]
+    if closed:
+        s += cost[x[n - 1], x[0]]
+    else:
+        s += start[x[0]] + end[x[n - 1]]
+    return s
+
+
+@njit(cache=True)
+def population_cost(xs, cost, start, end, closed):
+    out = np.empty(xs.shape[0])
+    for p in range(xs.shape[0]):
+        out[p] = path_cost(xs[p], cost, start, end, closed)
+    return out
+
+
+def augmented(cost, start, end, closed):
+    """The matrix of the closed-tour form used by local search: an open path from a fixed
+    start to a fixed end becomes a closed tour through an extra node D = n, with
+    C[D, j] = start[j] and C[i, D] = end[i]; tours keep D (or a closed tour's first node)
+    at position 0."""
+    if closed:
+        return np.ascontiguousarray(cost, dtype=np.float64)
+    n = cost.shape[0]
+    c = np.zeros((n + 1, n + 1))
+    c[:n, :n] = cost
+    c[n, :n] = start
+    c[:n, n] = end
+    return c
+
+
+@njit(cache=True)
+def tour_cost(t, c):
+    n = t.shape[0]
+    s = 0.0
+    for k in range(n - 1):
+        s += c[t[k], t[k + 1]]
+    return s + c[t[n - 1], t[0]]
+
+
+@njit(cache=True)
+def two_opt(t, c):
+    """First-improvement 2-opt on a closed tour with t[0] fixed, in place, to a local
+    optimum; c symmetric between the other nodes. Returns the tour cost."""
+    n = t.shape[0]
+    improved = True
+    while improved:
+        improved = False
+        for i in range(1, n - 1):
+            a = t[i - 1]
+            b = t[i]
+            for j in range(i + 1, n):
+                d = t[j]
+                e = t[(j + 1) % n]
+                delta = c[a, d] + c[b, e] - c[a, b] - c[d, e]
+                if delta < -1e-10:
+                    lo = i
+                    hi = j
+                    while lo < hi:
+                        tmp = t[lo]
+                        t[lo] = t[hi]
+                        t[hi] = tmp
+                        lo += 1
+                        hi -= 1
+                    improved = True
+                    b = t[i]
+    return tour_cost(t, c)
+
+
+@njit(cache=True)
+def or_opt(t, c, buf):
+    """First-improvement Or-opt on a closed tour with t[0] fixed, in place: move a segment
+    of 1-3 nodes, forwards or reversed, between two other neighbours. Returns the cost."""
+    n = t.shape[0]
+    improved = True
+    while improved:
+        improved = False
+        for seg in range(1, 4):
+            for i in range(1, n - seg + 1):
+                last = i + seg - 1
+                p = t[i - 1]
+                nx = t[(last + 1) % n]
+                s0 = t[i]
+                s1 = t[last]
+                gain_remove = c[p, s0] + c[s1, nx] - c[p, nx]
+                done = False
+                for k in range(n):
+                    if k >= i - 1 and k <= last:
+                        continue
+                    a = t[k]
+                    b = t[(k + 1) % n]
+                    fwd = c[a, s0] + c[s1, b] - c[a, b]
+                    rev = c[a, s1] + c[s0, b] - c[a, b]
+                    reverse = rev < fwd
+                    add = rev if reverse else fwd
+                    if add - gain_remove < -1e-10:
+                        # rebuild: t without the segment, segment inserted after a
+                        m = 0
+                        for q in range(n):
+                            if q >= i and q <= last:
+                                continue
+                            buf[m] = t[q]
+                            m += 1
+                            if q == k:
+                                for r in range(seg):
+                                    buf[m] = t[last - r] if reverse else t[i + r]
+                                    m += 1
+                        for q in range(n):
+                            t[q] = buf[q]
+                        improved = True
+                        done = True
+                        break
+                if done:
+                    break
+    return tour_cost(t, c)
+
+
+@njit(cache=True)
+def local_search(t, c, buf):
+    """2-opt and Or-opt alternately until neither improves. Returns the cost."""
+    best = tour_cost(t, c)
+    while True:
+        two_opt(t, c)
+        cost = or_opt(t, c, buf)
+        if cost >= best - 1e-10:
+            return cost
+        best = cost
+
+
+@njit(cache=True)
+def random_velocities(vi, vj, vlen, lengths, picks):
+    """Initial velocities: lengths[p] random swaps, positions from picks (P, n, 2)."""
+    for p in range(vi.shape[0]):
+        m = lengths[p]
+        for k in range(m):
+            vi[p, k] = picks[p, k, 0]
+            vj[p, k] = picks[p, k, 1]
+        vlen[p] = m
+
+
+@njit(cache=True)
+def move_particles(xs, vi, vj, vlen, attract, coeff, keep_w, u, mark, ti, tj, cur, pos, nvi, nvj):
+    """One discrete PSO move for every particle p:
+        v <- keep_w[p] (x) v  +  coeff[p, k] (x) (attract[p, k] - x)   for k = 0, 1
+        x <- x (+) v
+    ``attract[p, k]`` is a row of the snapshot ``xs`` (before any particle moved) or -1
+    for none; for k < 0 rows use -1. ``u`` (P, 3, n) are the uniform draws for keeping
+    swaps. A velocity is capped at n swaps (a permutation needs at most n - 1)."""
+    P, n = xs.shape
+    snap = xs.copy()
+    for p in range(P):
+        m = union_scaled(nvi, nvj, 0, vi[p], vj[p], vlen[p], keep_w[p], u[p, 0], mark, n)
+        for k in range(attract.shape[1]):
+            a = attract[p, k]
+            if a < 0:
+                continue
+            t = minus_into(snap[a], snap[p], ti, tj, cur, pos)
+            m = union_scaled(nvi, nvj, m, ti, tj, t, coeff[p, k], u[p, 1 + k], mark, n)
+        clear_marks(mark, nvi, nvj, m)
+        for k in range(m):
+            vi[p, k] = nvi[k]
+            vj[p, k] = nvj[k]
+        vlen[p] = m
+        apply_swaps(xs[p], vi[p], vj[p], m)
+
+
+@njit(cache=True)
+def move_toward(xs, p, target, vi, vj, vlen, keep_w, c1, c2, t1, t2, u, mark, ti, tj, cur, pos, nvi, nvj):
+    """PSO move of particle p toward two given permutations t1, t2 (pbest, gbest)."""
+    n = xs.shape[1]
+    m = union_scaled(nvi, nvj, 0, vi[p], vj[p], vlen[p], keep_w, u[0], mark, n)
+    t = minus_into(t1, xs[p], ti, tj, cur, pos)
+    m = union_scaled(nvi, nvj, m, ti, tj, t, c1, u[1], mark, n)
+    t = minus_into(t2, xs[p], ti, tj, cur, pos)
+    m = union_scaled(nvi, nvj, m, ti, tj, t, c2, u[2], mark, n)
+    clear_marks(mark, nvi, nvj, m)
+    for k in range(m):
+        vi[p, k] = nvi[k]
+        vj[p, k] = nvj[k]
+    vlen[p] = m
+    apply_swaps(xs[p], vi[p], vj[p], m)
+
+
+@njit(cache=True)
+def order_crossover(p1, p2, a, b, child, used):
+    """OX: child keeps p1[a:b] in place, the other positions take p2's remaining
+    elements in p2's order starting after b."""
+    n = p1.shape[0]
+    for k in range(n):
+        used[k] = False
+    for k in range(a, b):
+        child[k] = p1[k]
+        used[p1[k]] = True
+    pos = b % n
+    for k in range(n):
+        g = p2[(b + k) % n]
+        if not used[g]:
+            child[pos] = g
+            used[g] = True
+            pos = (pos + 1) % n
+
