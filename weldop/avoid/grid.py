@@ -1,0 +1,94 @@
+"""The paper's 3-D grid model of the workpiece.
+
+The part's triangles over cubes of the grid pitch (5 mm): a cube is an obstacle when
+its centre projects inside a triangle and lies within the obstacle threshold (6 mm)
+of the triangle's plane. Built per triangle over the cubes of its bounding box
+(vectorised), never per cube. Everything here is in the workpiece frame, metres.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+
+@dataclass(frozen=True)
+class Grid:
+    origin: np.ndarray  # centre of cube (0, 0, 0), m
+    pitch: float  # m
+    occupied: np.ndarray  # bool (nx, ny, nz)
+
+    def index(self, points: np.ndarray) -> np.ndarray:
+        """Integer cube index of each point (k, 3); may lie outside the array."""
+        return np.floor((np.asarray(points) - self.origin) / self.pitch + 0.5).astype(np.int64)
+
+    def centre(self, idx: np.ndarray) -> np.ndarray:
+        return self.origin + np.asarray(idx, dtype=float) * self.pitch
+
+    def blocked(self, points: np.ndarray) -> np.ndarray:
+        """Whether each point falls in an obstacle cube (outside the grid is free)."""
+        idx = self.index(np.atleast_2d(points))
+        shape = np.array(self.occupied.shape)
+        inside = np.all((idx >= 0) & (idx < shape), axis=1)
+        out = np.zeros(len(idx), dtype=bool)
+        ii = idx[inside]
+        out[inside] = self.occupied[ii[:, 0], ii[:, 1], ii[:, 2]]
+        return out
+
+    def segment_free(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Whether the straight segment a-b crosses no obstacle cube (sampled at pitch / 2)."""
+        return not self.blocked(sample_segment(a, b, self.pitch / 2.0)).any()
+
+
+def sample_segment(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return a + t * (b - a)
+
+
+def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
+    """Grid of the mesh (workpiece frame, m): cubes of ``pitch`` over the mesh bounds
+    grown by ``threshold``, obstacle where the paper's rule says so."""
+    lo = mesh.bounds[0] - threshold - pitch
+    hi = mesh.bounds[1] + threshold + pitch
+    origin = np.floor(lo / pitch) * pitch
+    shape = (np.ceil((hi - origin) / pitch).astype(int) + 1)
+    occ = np.zeros(shape, dtype=bool)
+    tris = np.asarray(mesh.triangles, dtype=float)
+    for v0, v1, v2 in tris:
+        e1, e2 = v1 - v0, v2 - v0
+        normal = np.cross(e1, e2)
+        area2 = np.linalg.norm(normal)
+        if area2 < 1e-15:
+            continue
+        normal /= area2
+        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold
+        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold
+        i_lo = np.maximum(np.ceil((t_lo - origin) / pitch).astype(int), 0)
+        i_hi = np.minimum(np.floor((t_hi - origin) / pitch).astype(int), shape - 1)
+        if np.any(i_hi < i_lo):
+            continue
+        ax = [np.arange(i_lo[k], i_hi[k] + 1) for k in range(3)]
+        gi, gj, gk = np.meshgrid(*ax, indexing="ij")
+        idx = np.stack([gi.ravel(), gj.ravel(), gk.ravel()], axis=1)
+        c = origin + idx * pitch
+        rel = c - v0
+        dist = rel @ normal
+        near = np.abs(dist) < threshold
+        if not near.any():
+            continue
+        idx, rel, dist = idx[near], rel[near], dist[near]
+        p = rel - dist[:, None] * normal  # projection onto the plane, relative to v0
+        # barycentric coordinates of the projection
+        d00, d01, d11 = e1 @ e1, e1 @ e2, e2 @ e2
+        d20, d21 = p @ e1, p @ e2
+        den = d00 * d11 - d01 * d01
+        v = (d11 * d20 - d01 * d21) / den
+        w = (d00 * d21 - d01 * d20) / den
+        inside = (v >= -1e-12) & (w >= -1e-12) & (v + w <= 1 + 1e-12)
+        hit = idx[inside]
+        occ[hit[:, 0], hit[:, 1], hit[:, 2]] = True
+    return Grid(origin, pitch, occ)
