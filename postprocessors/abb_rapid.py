@@ -90,7 +90,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     add = lambda text="", level=1: lines.append(INDENT * level + text if text else "")  # noqa: E731
     add(f"! weldop {__version__} - cell {comment(cell.name)} - task {rp.task}")
     add(f"! seed {plan.seed} - inputs sha256 {plan.input_hash}")
-    add(f"! timing model: {plan.timing_model}; cycle time {rp.end_time:.3f} s")
+    add(f"! timing model: {plan.timing_model}; cycle time {rp.end_time:.3f} s, interlock waits {rp.waits:.3f} s")
     add("! weld order: " + " ".join(str(j) for j in rp.joints))
     add("! generated: change the cell file and plan again rather than editing this module")
     add()
@@ -98,6 +98,8 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add(f"PERS tasks {TASK_LIST}{{{len(tasks)}}} := [" + ",".join(f'["{t}"]' for t in tasks) + "];")
         add("VAR syncident syncStart;")
         add("VAR syncident syncEnd;")
+        for name in plan.interlocks:
+            add(f"VAR syncident {name};")
     add(f"PERS tooldata {tool} := {tooldata(plan, rp)};")
     add(f"PERS wobjdata {WOBJ} := {wobjdata(plan)};")
     add(f"CONST speeddata vAir := {speeddata(proc.tcp_speed)};")
@@ -120,6 +122,8 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     if multimove:
         add(f"WaitSyncTask syncStart, {TASK_LIST};", 2)
     for step in rp.steps:
+        for name in step.interlocks:
+            add(f"WaitSyncTask {name}, {TASK_LIST};  ! interlock with the other robot", 2)
         if step.kind == "home":
             add("MoveAbsJ jHome, vAir, fine, " + tool + ";", 2)
             continue

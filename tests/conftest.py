@@ -63,3 +63,18 @@ def sample_plan_dir(tmp_path_factory):
 
 def tree_bytes(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+SMALL_JOINTS = (1, 2, 6, 19, 20, 29)  # a few joints of each robot: quick plans for variant tests
+
+
+def small_doc():
+    """The sample cell as a dict with only SMALL_JOINTS, for tests that plan many variants."""
+    doc = copy.deepcopy(BASE)
+    doc["weld_joints"] = [j for j in doc["weld_joints"] if j["id"] in SMALL_JOINTS]
+    return doc
+
+
+@pytest.fixture()
+def small_cell(tmp_path):
+    return write_cell(tmp_path, small_doc())

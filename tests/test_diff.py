@@ -1,13 +1,12 @@
 """`weldop diff`: equal within tolerance, and the changes a cell edit makes."""
 
-import copy
 import shutil
 
-from conftest import BASE, SAMPLE_OUTPUT, run_weldop, write_cell
+from conftest import SAMPLE_OUTPUT, run_weldop, small_doc, write_cell
 
 
 def plan(tmp_path, name, mutate=None):
-    doc = copy.deepcopy(BASE)
+    doc = small_doc()
     if mutate:
         mutate(doc)
     sub = tmp_path / f"cell_{name}"
@@ -18,9 +17,8 @@ def plan(tmp_path, name, mutate=None):
     return out
 
 
-def test_same_cell_no_differences(tmp_path):
-    a = plan(tmp_path, "a")
-    res = run_weldop("diff", SAMPLE_OUTPUT, a)
+def test_same_cell_no_differences(sample_plan_dir):
+    res = run_weldop("diff", SAMPLE_OUTPUT, sample_plan_dir)
     assert res.returncode == 0, res.stdout
     assert "no differences within tolerance" in res.stdout
 
@@ -29,7 +27,7 @@ def test_moved_joint_and_speed_change_reported(tmp_path):
     a = plan(tmp_path, "a")
 
     def edit(d):
-        j = next(j for j in d["weld_joints"] if j["id"] == 21)
+        j = next(j for j in d["weld_joints"] if j["id"] == 20)
         j["position_mm"][0] += 5.0
         d["process"]["tcp_speed_mm_s"] = 1500
 
@@ -38,12 +36,12 @@ def test_moved_joint_and_speed_change_reported(tmp_path):
     assert res.returncode == 1
     out = res.stdout
     assert "T_ROB1:" in out
-    assert "target pW021 moved 5.000 mm" in out and "target pA021 moved 5.000 mm" in out
+    assert "target pW020 moved 5.000 mm" in out and "target pA020 moved 5.000 mm" in out
     assert "speeddata vAir: [2000,500,5000,1000] -> [1500,500,5000,1000]" in out
     assert "makespan_s" in out
     # a tolerance larger than the move hides it
     res = run_weldop("diff", a, b, "--tol-mm", "6")
-    assert "pW021 moved" not in res.stdout and res.returncode == 1  # the speed change remains
+    assert "pW020 moved" not in res.stdout and res.returncode == 1  # the speed change remains
 
 
 def test_order_confdata_and_tool_changes(tmp_path):
@@ -51,13 +49,14 @@ def test_order_confdata_and_tool_changes(tmp_path):
 
     def edit(d):
         d["robots"][0]["tool"]["tcp"] = {"xyz_mm": [0, 0, 260]}
-        d["weld_joints"] = [j for j in d["weld_joints"] if j["id"] != 20]
+        d["weld_joints"] = [j for j in d["weld_joints"] if j["id"] != 19]
 
     b = plan(tmp_path, "b", edit)
     res = run_weldop("diff", a, b)
     assert res.returncode == 1
-    assert "weld order:" in res.stdout and "joints lost: 20" in res.stdout
-    assert "targets removed: pA020 pR020 pW020" in res.stdout
+    assert "weld order:" in res.stdout and "joints lost: 19" in res.stdout
+    removed = next(ln for ln in res.stdout.splitlines() if "targets removed:" in ln).split(":")[1].split()
+    assert {"pA019", "pR019", "pW019"} <= set(removed)
     assert "tooldata tGun1: frame moved 10.000 mm" in res.stdout
     assert "tool_tcp moved 10.000 mm" in res.stdout
 

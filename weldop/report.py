@@ -15,7 +15,7 @@ from weldop.units import deg, mm, quat
 CSV_COLUMNS = [
     "step", "kind", "joint_id", "target", "x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz",
     "q1_deg", "q2_deg", "q3_deg", "q4_deg", "q5_deg", "q6_deg", "cf1", "cf4", "cf6", "cfx",
-    "pose", "t_start_s", "t_end_s",
+    "pose", "t_start_s", "t_end_s", "clearance_mm",
 ]
 
 
@@ -32,7 +32,8 @@ def sequence_csv(rp: RobotPlan) -> str:
             + [quat(v) for v in q]
             + [deg(v) for v in s.q]
             + list(s.conf)
-            + ["" if s.tong_pose is None else s.tong_pose, f"{s.t_start:.3f}", f"{s.t_end:.3f}"]
+            + ["" if s.tong_pose is None else s.tong_pose, f"{s.t_start:.3f}", f"{s.t_end:.3f}",
+               f"{s.clearance * 1000.0:.1f}"]
         )
     return buf.getvalue()
 
@@ -61,13 +62,17 @@ def plan_summary(plan: Plan, postprocessor: str) -> dict:
                 "paper_time_s": round(rp.paper_time, 6),
                 "weld_time_s": round(rp.weld_time, 6),
                 "waits_s": round(rp.waits, 6),
+                "min_clearance_mm": round(rp.min_clearance * 1000.0, 3),
                 "base_frame": _frame(rp.robot.spec.base),
                 "wobj_uframe": _frame(plan.cell.workpiece.pose),
                 "tool_tcp": _frame(rp.robot.spec.tool.tcp),
             }
             for rp in plan.robots
         ],
+        "robot_clearance_mm": round(plan.robot_clearance * 1000.0, 3) if plan.robot_clearance != float("inf") else None,
+        "interlocks": list(plan.interlocks),
         "unreached": list(plan.unreached),
+        "assignment_trace": list(plan.assignment_trace),
         "notes": list(plan.notes),
     }
 

@@ -22,7 +22,7 @@ robots:
   - task: T_ROB1
     urdf: ../abb_irb2400/irb2400.urdf
     flange_frame: tool0
-    base_frame: {xyz_mm: [0, -1250, 0], rpy_deg: [0, 0, 90]}      # faces +y
+    base_frame: {xyz_mm: [0, -1400, 0], rpy_deg: [0, 0, 90]}      # faces +y
     tool:
       name: tGun1
       tcp: {xyz_mm: [0, 0, 250]}                                 # electrode tip in tool0
@@ -32,12 +32,12 @@ robots:
         - {cylinder: {radius_mm: 70, length_mm: 150}, pose: {xyz_mm: [0, 0, 75]}}
         - {box: {size_mm: [40, 40, 90]}, pose: {xyz_mm: [0, 0, 195]}}
     home_deg: [0, -30, 0, 0, 60, 0]
-    accel_limits_deg_s2: [300, 300, 300, 1000, 1000, 1500]
-    jerk_limits_deg_s3: [1500, 1500, 1500, 5000, 5000, 7500]
+    accel_limits_deg_s2: [600, 600, 600, 1500, 1500, 2000]
+    jerk_limits_deg_s3: [3000, 3000, 3000, 8000, 8000, 10000]
   - task: T_ROB2
     urdf: ../abb_irb2400/irb2400.urdf
     flange_frame: tool0
-    base_frame: {xyz_mm: [0, 1250, 0], rpy_deg: [0, 0, -90]}      # faces -y
+    base_frame: {xyz_mm: [0, 1400, 0], rpy_deg: [0, 0, -90]}      # faces -y
     tool:
       name: tGun2
       tcp: {xyz_mm: [0, 0, 250]}
@@ -47,8 +47,8 @@ robots:
         - {cylinder: {radius_mm: 70, length_mm: 150}, pose: {xyz_mm: [0, 0, 75]}}
         - {box: {size_mm: [40, 40, 90]}, pose: {xyz_mm: [0, 0, 195]}}
     home_deg: [0, -30, 0, 0, 60, 0]
-    accel_limits_deg_s2: [300, 300, 300, 1000, 1000, 1500]
-    jerk_limits_deg_s3: [1500, 1500, 1500, 5000, 5000, 7500]
+    accel_limits_deg_s2: [600, 600, 600, 1500, 1500, 2000]
+    jerk_limits_deg_s3: [3000, 3000, 3000, 8000, 8000, 10000]
 
 workpiece:                       # its pose is the work object (wobjdata uframe)
   mesh: part.stl                 # built by make_part.py
@@ -57,8 +57,8 @@ workpiece:                       # its pose is the work object (wobjdata uframe)
 
 fixtures:                        # poses in world
   - name: clamp_pillar           # between joints 10 and 11, blocks the straight move
-    box: {size_mm: [60, 60, 950]}
-    pose: {xyz_mm: [175, 350, 475]}
+    box: {size_mm: [20, 120, 810]}
+    pose: {xyz_mm: [175, 370, 405]}
   - name: support_left
     box: {size_mm: [200, 200, 690]}
     pose: {xyz_mm: [-450, 0, 345]}
@@ -78,8 +78,8 @@ weld_joints:
   - {id: 7, position_mm: [-300, 200, 2], normal: [0, 0, 1], pose: 0}   # floor inside, robot 2 side
   - {id: 8, position_mm: [-150, 200, 2], normal: [0, 0, 1], pose: 0}   # floor inside, robot 2 side
   - {id: 9, position_mm: [0, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall
-  - {id: 10, position_mm: [100, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall (pillar between 10 and 11)
-  - {id: 11, position_mm: [250, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall (pillar between 10 and 11)
+  - {id: 10, position_mm: [80, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall (pillar between 10 and 11)
+  - {id: 11, position_mm: [270, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall (pillar between 10 and 11)
   - {id: 12, position_mm: [350, 300, 75], normal: [0, 1, 0], pose: -1}   # robot 2 wall
   - {id: 13, position_mm: [300, 330, 150], normal: [0, 0, 1], pose: -1}   # robot 2 lip
   - {id: 14, position_mm: [420, 330, 150], normal: [0, 0, 1], pose: -1}   # robot 2 lip

@@ -37,7 +37,7 @@ def test_sample_cell_converts_units(sample_cell):
     assert j1.pose == -1 and j1.weld_time_s == 0.5
     np.testing.assert_allclose(cell.robots[0].home, np.radians([0, -30, 0, 0, 60, 0]))
     np.testing.assert_allclose(cell.robots[0].tool.tcp[:3, 3], [0, 0, 0.25])
-    np.testing.assert_allclose(cell.robots[1].base[:3, 3], [0, 1.25, 0])
+    np.testing.assert_allclose(cell.robots[1].base[:3, 3], [0, 1.4, 0])
     # yaw -90 deg: robot 2's x axis points to -y
     np.testing.assert_allclose(cell.robots[1].base[:3, 0], [0, -1, 0], atol=1e-12)
     assert cell.process.tcp_speed == pytest.approx(2.0)

@@ -53,7 +53,10 @@ def test_plan_json_contract(sample_plan_dir, sample_cell):
     # every joint welded exactly once, by some robot
     welded = sorted(j for r in s["robots"] for j in r["joints"])
     assert welded == sorted(j.id for j in sample_cell.joints)
-    assert s["timing_model"] == "paper" and "paper" in s["notes"][0]
+    assert s["timing_model"] == "ruckig" and "Ruckig" in s["notes"][0] and "paper" in s["notes"][0]
+    assert s["robot_clearance_mm"] >= 10.0 and s["interlocks"] == []
+    for r in s["robots"]:
+        assert r["end_time_s"] > r["weld_time_s"] and r["min_clearance_mm"] >= 0.0
 
 
 def test_csv_rows_match_rapid_and_kinematics(sample_plan_dir, sample_cell, sample_robots):
@@ -132,16 +135,47 @@ def test_deterministic_and_golden(tmp_path, sample_plan_dir):
     assert res.returncode == 0 and "no differences" in res.stdout
 
 
-def test_seed_is_recorded(tmp_path):
+def test_seed_is_recorded(tmp_path, small_cell):
     out = tmp_path / "s7"
-    assert run_weldop("plan", SAMPLE_CELL, "--out", out, "--seed", "7", "--quiet").returncode == 0
+    assert run_weldop("plan", small_cell, "--out", out, "--seed", "7", "--quiet").returncode == 0
     assert json.loads((out / "plan.json").read_text())["seed"] == 7
     assert "! seed 7 -" in (out / "T_ROB1" / "Weld_T_ROB1.mod").read_text()
 
 
-def test_progress_on_stderr_and_quiet(tmp_path):
-    loud = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "a")
-    quiet = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "b", "--quiet")
+def test_progress_on_stderr_and_quiet(tmp_path, small_cell):
+    loud = run_weldop("plan", small_cell, "--out", tmp_path / "a")
+    quiet = run_weldop("plan", small_cell, "--out", tmp_path / "b", "--quiet")
     assert loud.returncode == quiet.returncode == 0
     assert "reach" in loud.stderr and "done" in loud.stderr
     assert quiet.stderr == "" and quiet.stdout == ""
+
+
+def test_every_written_motion_passes_the_whole_arm_check(sample_plan_dir, sample_cell, sample_robots):
+    from weldop.collision.arm import build_arm_collision
+    from weldop.collision.motion import check_motion
+    from weldop.kinematics import ik_all
+
+    margin = sample_cell.process.clearance_margin
+    for robot in sample_robots:
+        ac = build_arm_collision(sample_cell, robot)
+        rows = read_csv(sample_plan_dir / robot.task / "sequence.csv")
+        qs = [np.radians([float(r[f"q{k}_deg"]) for k in range(1, 7)]) for r in rows]
+        for i in range(1, len(rows)):
+            kind = rows[i]["kind"]
+            if kind in ("weld", "retract"):  # MoveL: follow the line, only the tip may come close
+                a, b = rows[i - 1], rows[i]
+                pa = np.array([float(a[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
+                pb = np.array([float(b[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
+                rot = quat_to_matrix([float(b[c]) for c in ("qw", "qx", "qy", "qz")])
+                path, q = [qs[i - 1]], qs[i - 1]
+                for t in np.linspace(0, 1, 11)[1:]:
+                    pose = np.eye(4)
+                    pose[:3, :3], pose[:3, 3] = rot, pa + t * (pb - pa)
+                    q = min(ik_all(robot, sample_cell.workpiece.pose @ pose),
+                            key=lambda s: np.abs(s.q - q).max()).q
+                    path.append(q)
+                res = check_motion(ac, path, margin, tip_contact_allowed=True)
+            else:  # MoveJ / MoveAbsJ: joint interpolation
+                res = check_motion(ac, [qs[i - 1], qs[i]], margin)
+            assert res.ok, (robot.task, rows[i]["target"], res.worst)
+            assert float(rows[i]["clearance_mm"]) >= margin * 1000 - 0.05 or kind in ("weld", "retract")

@@ -6,32 +6,32 @@ import json
 import pytest
 
 import postprocessors.abb_rapid as abb_rapid
-from conftest import SAMPLE_CELL, run_weldop, tree_bytes
+from conftest import run_weldop, tree_bytes
 from weldop import cli
 
 
-def test_existing_folder_refused_without_force(tmp_path):
-    out = tmp_path / "out"
-    out.mkdir()
+def test_existing_folder_refused_without_force(tmp_path, small_cell):
+    out = tmp_path / "run" / "out"
+    out.mkdir(parents=True)
     (out / "keep.txt").write_text("mine")
-    res = run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet")
+    res = run_weldop("plan", small_cell, "--out", out, "--quiet")
     assert res.returncode == 2 and "--force" in res.stderr and "Traceback" not in res.stderr
     assert tree_bytes(out) == {"keep.txt": b"mine"}
 
 
-def test_force_replaces_whole_folder(tmp_path):
-    out = tmp_path / "out"
-    out.mkdir()
+def test_force_replaces_whole_folder(tmp_path, small_cell):
+    out = tmp_path / "run" / "out"
+    out.mkdir(parents=True)
     (out / "stale.mod").write_text("old")
-    assert run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet", "--force").returncode == 0
+    assert run_weldop("plan", small_cell, "--out", out, "--quiet", "--force").returncode == 0
     files = tree_bytes(out)
     assert "stale.mod" not in files and "plan.json" in files
-    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no temporary folders left
+    assert [p.name for p in out.parent.iterdir()] == ["out"]  # no temporary folders left
 
 
-def test_failure_mid_stage_leaves_previous_output(tmp_path, monkeypatch, capsys):
-    out = tmp_path / "out"
-    assert cli.main(["plan", str(SAMPLE_CELL), "--out", str(out), "--quiet"]) == 0
+def test_failure_mid_stage_leaves_previous_output(tmp_path, monkeypatch, small_cell):
+    out = tmp_path / "run" / "out"
+    assert cli.main(["plan", str(small_cell), "--out", str(out), "--quiet"]) == 0
     before = tree_bytes(out)
 
     def broken_write(plan, out_dir):
@@ -41,18 +41,18 @@ def test_failure_mid_stage_leaves_previous_output(tmp_path, monkeypatch, capsys)
 
     monkeypatch.setattr(abb_rapid, "write", broken_write)
     with pytest.raises(RuntimeError, match="disk full"):
-        cli.main(["plan", str(SAMPLE_CELL), "--out", str(out), "--quiet", "--force"])
+        cli.main(["plan", str(small_cell), "--out", str(out), "--quiet", "--force"])
     assert tree_bytes(out) == before
-    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+    assert [p.name for p in out.parent.iterdir()] == ["out"]
 
 
-def test_unknown_postprocessor(tmp_path):
-    res = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "o", "--postprocessor", "kuka_krl9")
+def test_unknown_postprocessor(tmp_path, small_cell):
+    res = run_weldop("plan", small_cell, "--out", tmp_path / "o", "--postprocessor", "kuka_krl9")
     assert res.returncode == 2 and "abb_rapid" in res.stderr and "Traceback" not in res.stderr
     assert not (tmp_path / "o").exists()
 
 
-def test_postprocessor_by_name(tmp_path):
-    res = run_weldop("plan", SAMPLE_CELL, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
+def test_postprocessor_by_name(tmp_path, small_cell):
+    res = run_weldop("plan", small_cell, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
     assert res.returncode == 0
     assert json.loads((tmp_path / "o" / "plan.json").read_text())["postprocessor"] == "abb_rapid"

@@ -2,12 +2,12 @@
 
 import copy
 
-from conftest import BASE, run_weldop, write_cell
+from conftest import BASE, run_weldop, small_doc, write_cell
 from rapid_checker import check_module
 
 
 def plan_variant(tmp_path, mutate):
-    doc = copy.deepcopy(BASE)
+    doc = small_doc()
     mutate(doc)
     cell = write_cell(tmp_path, doc)
     out = tmp_path / "out"

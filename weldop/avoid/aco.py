@@ -147,3 +147,149 @@ def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
                    OFFSETS, options.alpha, options.beta, options.rho, options.q, options.iterations, options.ants,
                    options.tau0, max_steps, int(seed))
     return path
+
+
+
+@njit(cache=True)
+def _astar(free, start, goal, offsets):
+    """Weighted A* (heuristic x 3) over 26-neighbour moves with Euclidean step costs (binary heap)."""
+    nx, ny, nz = free.shape
+    size = nx * ny * nz
+    g = np.full(size, np.inf)
+    parent = np.full(size, -1, dtype=np.int64)
+    closed = np.zeros(size, dtype=np.bool_)
+    heap_f = np.empty(size + 16)
+    heap_i = np.empty(size + 16, dtype=np.int64)
+    steps = np.empty(26)
+    for k in range(26):
+        steps[k] = np.sqrt(offsets[k, 0] ** 2 + offsets[k, 1] ** 2 + offsets[k, 2] ** 2)
+    s_id = (start[0] * ny + start[1]) * nz + start[2]
+    goal_id = (goal[0] * ny + goal[1]) * nz + goal[2]
+    g[s_id] = 0.0
+    n = 0
+    heap_f[0] = 0.0
+    heap_i[0] = s_id
+    n = 1
+    while n > 0:
+        # pop
+        cur = heap_i[0]
+        n -= 1
+        last_f = heap_f[n]
+        last_i = heap_i[n]
+        pos = 0
+        while True:
+            c = 2 * pos + 1
+            if c >= n:
+                break
+            if c + 1 < n and heap_f[c + 1] < heap_f[c]:
+                c += 1
+            if heap_f[c] < last_f:
+                heap_f[pos] = heap_f[c]
+                heap_i[pos] = heap_i[c]
+                pos = c
+            else:
+                break
+        heap_f[pos] = last_f
+        heap_i[pos] = last_i
+        if closed[cur]:
+            continue
+        closed[cur] = True
+        if cur == goal_id:
+            break
+        x = cur // (ny * nz)
+        y = (cur // nz) % ny
+        z = cur % nz
+        for k in range(26):
+            xx = x + offsets[k, 0]
+            yy = y + offsets[k, 1]
+            zz = z + offsets[k, 2]
+            if not (0 <= xx < nx and 0 <= yy < ny and 0 <= zz < nz) or not free[xx, yy, zz]:
+                continue
+            nid = (xx * ny + yy) * nz + zz
+            ng = g[cur] + steps[k]
+            if ng < g[nid] and not closed[nid] and n < heap_f.shape[0]:
+                g[nid] = ng
+                parent[nid] = cur
+                h = np.sqrt((xx - goal[0]) ** 2 + (yy - goal[1]) ** 2 + (zz - goal[2]) ** 2)
+                # push
+                pos = n
+                n += 1
+                fval = ng + 3.0 * h  # weighted A*: a quick estimate, shortcut afterwards
+                while pos > 0:
+                    par = (pos - 1) // 2
+                    if heap_f[par] > fval:
+                        heap_f[pos] = heap_f[par]
+                        heap_i[pos] = heap_i[par]
+                        pos = par
+                    else:
+                        break
+                heap_f[pos] = fval
+                heap_i[pos] = nid
+    if not closed[goal_id]:
+        return np.empty((0, 3), dtype=np.int64)
+    count = 0
+    c = goal_id
+    while c != -1:
+        count += 1
+        c = parent[c]
+    out = np.empty((count, 3), dtype=np.int64)
+    c = goal_id
+    for k in range(count - 1, -1, -1):
+        out[k, 0] = c // (ny * nz)
+        out[k, 1] = (c // nz) % ny
+        out[k, 2] = c % nz
+        c = parent[c]
+    return out
+
+
+def shortest_grid_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """A short 26-neighbour path (weighted A*, deterministic); the planner's quick detour estimate."""
+    return _astar(np.ascontiguousarray(free), np.asarray(start, dtype=np.int64), np.asarray(goal, dtype=np.int64),
+                  OFFSETS)
+
+
+@njit(cache=True)
+def dilate_kernel(occ, offsets):
+    nx, ny, nz = occ.shape
+    out = occ.copy()
+    for x in range(nx):
+        for y in range(ny):
+            for z in range(nz):
+                if not occ[x, y, z]:
+                    continue
+                # interior cubes (all 6 face neighbours occupied) add nothing new beyond their neighbours
+                if 0 < x < nx - 1 and 0 < y < ny - 1 and 0 < z < nz - 1 and occ[x - 1, y, z] and occ[x + 1, y, z] \
+                        and occ[x, y - 1, z] and occ[x, y + 1, z] and occ[x, y, z - 1] and occ[x, y, z + 1]:
+                    continue
+                for k in range(offsets.shape[0]):
+                    xx = x + offsets[k, 0]
+                    yy = y + offsets[k, 1]
+                    zz = z + offsets[k, 2]
+                    if 0 <= xx < nx and 0 <= yy < ny and 0 <= zz < nz:
+                        out[xx, yy, zz] = True
+    return out
+
+
+@njit(cache=True)
+def segment_mask_check(free, lo, origin, pitch, a, b, step):
+    """Sample the segment a-b every ``step``; return 0 if a sample inside the mask is blocked,
+    1 if all samples are inside the mask and free, 2 if all inside ones are free but some lie
+    outside the mask (the caller checks those exactly)."""
+    d = np.sqrt(((b - a) ** 2).sum())
+    n = max(1, int(np.ceil(d / step)))
+    nx, ny, nz = free.shape
+    outside = False
+    for k in range(n + 1):
+        t = k / n
+        px = a[0] + t * (b[0] - a[0])
+        py = a[1] + t * (b[1] - a[1])
+        pz = a[2] + t * (b[2] - a[2])
+        i = int(np.floor((px - origin[0]) / pitch + 0.5)) - lo[0]
+        j = int(np.floor((py - origin[1]) / pitch + 0.5)) - lo[1]
+        m = int(np.floor((pz - origin[2]) / pitch + 0.5)) - lo[2]
+        if 0 <= i < nx and 0 <= j < ny and 0 <= m < nz:
+            if not free[i, j, m]:
+                return 0
+        else:
+            outside = True
+    return 2 if outside else 1

@@ -92,3 +92,19 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
         hit = idx[inside]
         occ[hit[:, 0], hit[:, 1], hit[:, 2]] = True
     return Grid(origin, pitch, occ)
+
+
+def ball_offsets(radius_cells: float) -> np.ndarray:
+    r = int(np.ceil(radius_cells))
+    ax = np.arange(-r, r + 1)
+    g = np.stack(np.meshgrid(ax, ax, ax, indexing="ij"), axis=-1).reshape(-1, 3)
+    return g[(g ** 2).sum(axis=1) <= radius_cells ** 2 + 1e-9].astype(np.int64)
+
+
+def dilate(occupied: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Occupied cubes grown by a ball of ``radius_cells`` (Euclidean, in cubes)."""
+    from weldop.avoid.aco import dilate_kernel
+
+    if radius_cells <= 0:
+        return occupied.copy()
+    return dilate_kernel(np.ascontiguousarray(occupied), ball_offsets(radius_cells))

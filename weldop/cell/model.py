@@ -111,6 +111,7 @@ class ProcessSettings:
     approach_distance: float = 0.05  # m, approach and retract along the joint normal
     safety_distance: float = 0.02  # m, TCP to fixtures
     clearance_margin: float = 0.01  # m, whole-arm clearance
+    floor_z: float = 0.0  # m, world height of the floor (air moves stay a safety distance above it)
     grid_pitch: float = 0.005  # m
     obstacle_threshold: float = 0.006  # m
     sequencer: str = "gcpso-ls"  # weldop.sequence.ALGORITHMS

@@ -1,25 +1,96 @@
-"""Joint-to-robot assignment.
+"""Joint-to-robot assignment by the paper's principles (Steps 1-7).
 
-``assign_by_margin``: each joint to the robot that reaches it with the largest
-joint-limit margin (the interim rule until the paper's balancing loop lands).
+1. A joint only one robot reaches goes to that robot.
+2. Joints with the same tong pose go to the same robot: each pose group (1 and -1) goes to
+   the robot that reaches most of its joints (ties: the nearer robot on average).
+3. Either-pose joints (0) go to the nearer robot, so the workspaces do not overlap.
+4. Balance: while the robots' times differ, move the movable joint (pose 0, reachable by
+   both) of the slower robot that lies farthest from it to the other robot, re-sequence
+   both, and keep the move only if the makespan improves; stop when it no longer does.
+Times here are the paper's model (air-path length / TCP speed + weld times + the
+approach and retract moves), from a quick run of the sequencer. Every decision is
+recorded in the trace so an engineer can see why a joint went where it went.
 """
 
 from __future__ import annotations
 
+from typing import Callable
+
+import numpy as np
+
 from weldop.cell.model import Cell
 from weldop.plan.configs import Candidate
 
+QUICK_POPULATION = 30
+QUICK_ITERATIONS = 60
 
-def assign_by_margin(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int], list[Candidate]]) -> dict[str, list[int]]:
+
+def _distance(cell: Cell, robot_spec, joint) -> float:
+    p = (cell.workpiece.pose @ np.append(joint.position, 1.0))[:3]
+    return float(np.linalg.norm(p - robot_spec.base[:3, 3]))
+
+
+def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int], list[Candidate]],
+                  robot_time: Callable[[str, list[int]], float]) -> tuple[dict[str, list[int]], list[dict]]:
+    """``robot_time(task, joint_ids)`` estimates a robot's time for a set of joints (s)."""
+    specs = {r.task: r for r in cell.robots}
+    reach = {j.id: [t for t in tasks if candidates.get((t, j.id))] for j in cell.joints}
     out: dict[str, list[int]] = {t: [] for t in tasks}
-    for joint in cell.joints:
-        best_task, best_margin = None, -1.0
-        for task in tasks:  # ties go to the first robot listed
-            cands = candidates.get((task, joint.id), [])
-            if cands:
-                margin = max(c.margin for c in cands)
-                if margin > best_margin:
-                    best_task, best_margin = task, margin
-        if best_task is not None:
-            out[best_task].append(joint.id)
-    return out
+    trace: list[dict] = []
+
+    def give(jid: int, task: str, rule: str) -> None:
+        out[task].append(jid)
+        trace.append({"step": len(trace), "joint": jid, "to": task, "rule": rule})
+
+    pending = []
+    for j in cell.joints:
+        if len(reach[j.id]) == 1:
+            give(j.id, reach[j.id][0], "only this robot reaches it")
+        else:
+            pending.append(j)
+    for pose in (1, -1):
+        group = [j for j in pending if j.pose == pose]
+        if not group:
+            continue
+        owned = [j for j in cell.joints if j.pose == pose and j.id in sum(out.values(), [])]
+
+        def score(t: str) -> tuple:
+            reached = sum(1 for j in group if t in reach[j.id]) + sum(1 for j in owned if j.id in out[t])
+            return (-reached, np.mean([_distance(cell, specs[t], j) for j in group]))
+
+        task = min(tasks, key=score)
+        for j in group:
+            give(j.id, task, f"tong pose {pose} joints go to one robot")
+    for j in pending:
+        if j.pose == 0:
+            task = min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))
+            give(j.id, task, "either pose: the nearer robot")
+    if len(tasks) != 2:
+        return out, trace
+    times = {t: robot_time(t, out[t]) for t in tasks}
+    trace.append({"step": len(trace), "rule": "balance: start", "times_s": {t: round(v, 3) for t, v in times.items()},
+                  "makespan_s": round(max(times.values()), 3)})
+    tried: set[int] = set()
+    while True:
+        slow = max(tasks, key=lambda t: times[t])
+        fast = [t for t in tasks if t != slow][0]
+        movable = [jid for jid in out[slow] if jid not in tried and cell.joint(jid).pose == 0
+                   and fast in reach[jid]]
+        if not movable or len(out[slow]) <= 1:
+            break
+        jid = max(movable, key=lambda k: _distance(cell, specs[slow], cell.joint(k)))
+        tried.add(jid)
+        new_slow = [k for k in out[slow] if k != jid]
+        new_fast = out[fast] + [jid]
+        t_slow, t_fast = robot_time(slow, new_slow), robot_time(fast, new_fast)
+        before, after = max(times.values()), max(t_slow, t_fast)
+        keep = after < before - 1e-6
+        trace.append({"step": len(trace), "joint": jid, "from": slow, "to": fast,
+                      "rule": "balance: farthest movable joint of the slower robot",
+                      "times_s": {slow: round(t_slow, 3), fast: round(t_fast, 3)},
+                      "makespan_s": round(after, 3), "kept": keep})
+        if not keep:
+            break
+        out[slow], out[fast] = new_slow, new_fast
+        times[slow], times[fast] = t_slow, t_fast
+    return out, trace

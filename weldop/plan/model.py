@@ -32,6 +32,9 @@ class Step:
     weld_time: float = 0.0  # s, for weld steps
     tong_pose: int | None = None  # 1 or -1 for approach/weld/retract
     length: float = 0.0  # m, TCP travel of the motion into this target
+    clearance: float = float("inf")  # m, smallest whole-arm clearance over the motion into this target
+    reversal: bool = False  # the tong reverses here (a transition point between two tong poses)
+    interlocks: tuple[str, ...] = ()  # WaitSyncTask names to pass before moving into this step
 
 
 @dataclass(frozen=True)
@@ -45,6 +48,7 @@ class RobotPlan:
     weld_time: float  # s, total
     waits: float = 0.0  # s, interlock waits
     curve: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)  # sequencer's best cost per iteration
+    min_clearance: float = float("inf")  # m, over every checked motion
 
     @property
     def task(self) -> str:
@@ -56,10 +60,13 @@ class Plan:
     cell: Cell
     seed: int
     robots: tuple[RobotPlan, ...]
-    timing_model: str  # "paper" until jerk-limited timing lands
+    timing_model: str  # "ruckig" (jerk-limited, both robots on one clock) or "paper"
     input_hash: str  # sha256 of the cell file and every file it names
     unreached: tuple[int, ...] = ()
     notes: tuple[str, ...] = field(default=())
+    interlocks: tuple[str, ...] = ()  # every interlock name (declared in every task)
+    robot_clearance: float = float("inf")  # m, smallest robot-robot distance on the common clock
+    assignment_trace: tuple[dict, ...] = ()  # why each joint went where it went
 
     @property
     def makespan(self) -> float:

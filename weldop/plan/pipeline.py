@@ -1,8 +1,10 @@
 """``plan_cell``: the pipeline from a loaded cell to a checked, timed Plan.
 
 Stages: reach (every IK candidate of every joint, with a clean linear approach) ->
-assign -> order -> configuration choice -> targets and times. Each stage is a function
-of its own module; this one only wires them and reports progress.
+avoid (the part's grid, fixture distances) -> assign -> order (sequencer on a cost
+matrix that includes detours and reversals) -> configuration choice -> program
+(routed air moves, whole-arm checked motions) -> times. Each stage is a function of
+its own module; this one wires them and reports progress.
 """
 
 from __future__ import annotations
@@ -13,17 +15,21 @@ from typing import Callable
 import numpy as np
 
 from weldop import __version__
+from weldop.avoid.route import AvoidContext, air_path, make_context
 from weldop.cell.model import Cell
+from weldop.collision.arm import build_arm_collision
 from weldop.errors import InputError
-from weldop.geometry import inverse
-from weldop.kinematics import Robot, confdata, fk_tcp, weld_tcp_pose
-from weldop.plan.assign import assign_by_margin
+from weldop.kinematics import Robot
+from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
 from weldop.plan.configs import Candidate, choose_configurations, joint_candidates
-from weldop.plan.model import Plan, RobotPlan, Step
-from weldop.plan.timing import paper_step_times, tcp_lengths
+from weldop.plan.model import Plan, RobotPlan
+from weldop.plan.program import build_program, home_pose, seed_for, to_steps
+from weldop.plan.schedule import PairDistance, coordinate, time_program
+from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
+REFINE_ROUNDS = 3
 
 
 def input_hash(cell: Cell) -> str:
@@ -43,55 +49,70 @@ def reach(cell: Cell, robots: list[Robot]) -> dict[tuple[str, int], list[Candida
     return {(r.task, j.id): joint_candidates(cell, r, j) for r in robots for j in cell.joints}
 
 
-def order_joints(cell: Cell, robot: Robot, joint_ids: list[int], rng: np.random.Generator) -> tuple[list[int], np.ndarray]:
-    """Order of the joints by the cell's sequencer (default gcpso-ls) on the paper's cost:
-    TCP distance between approach points, from and back to the home TCP.
-    Returns the order and the sequencer's convergence curve (best cost per iteration)."""
+def approach_point(cell: Cell, joint_id: int) -> np.ndarray:
+    j = cell.joint(joint_id)
+    return j.position + cell.process.approach_distance * j.normal
+
+
+def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict,
+                 seed: int) -> Problem:
+    """The paper's objective in seconds between consecutive joints: air-path length / TCP
+    speed, plus the reversal time where the move needs a transition point and the two
+    joints' tong poses differ. Air paths: the ant colony's (``exact``, once known for a
+    pair) or the quick grid estimate."""
+    v, rev = cell.process.tcp_speed, cell.process.reversal_time_s
+    pts = [approach_point(cell, j) for j in joint_ids]
+    home = home_pose(cell, robot)[:3, 3]
+    n = len(joint_ids)
+    cost = np.zeros((n, n))
+
+    def leg(a, b, pa, pb):
+        key = (a, b)
+        air = exact.get(key) or exact.get((b, a)) or air_path(ctx, pa, pb, None)
+        t = air.length / v
+        if air.method == "transition" and a is not None and b is not None:
+            pa_, pb_ = cell.joint(a).pose, cell.joint(b).pose
+            if pa_ != 0 and pb_ != 0 and pa_ != pb_:
+                t += rev
+        return t
+
+    for i, a in enumerate(joint_ids):
+        for k, b in enumerate(joint_ids):
+            if i != k:
+                cost[i, k] = leg(a, b, pts[i], pts[k])
+    start = np.array([leg(None, b, home, pts[k]) for k, b in enumerate(joint_ids)])
+    end = np.array([leg(a, None, pts[i], home) for i, a in enumerate(joint_ids)])
+    return Problem(cost, start, end)
+
+
+def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
+                 index: int) -> tuple[list[int], np.ndarray]:
+    """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``; then the pairs
+    the order uses get their ant-colony routes and the order is solved again, until it
+    uses only pairs whose programmed route is known (at most REFINE_ROUNDS rounds)."""
     if not joint_ids:
         return [], np.zeros(0)
-    wobj = cell.workpiece.pose
-    d = cell.process.approach_distance
-    pts = np.array([(wobj @ np.append(cell.joint(j).position + d * cell.joint(j).normal, 1.0))[:3]
-                    for j in joint_ids])
-    home = fk_tcp(robot, robot.spec.home)[:3, 3]
-    dist = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
-    to_home = np.linalg.norm(pts - home, axis=1)
     proc = cell.process
-    res = solve(Problem(dist, to_home, to_home), proc.sequencer, proc.sequencer_population,
-                proc.sequencer_iterations, rng)
-    return [joint_ids[i] for i in res.order], res.curve
-
-
-def build_steps(cell: Cell, robot: Robot, order: list[int], chosen: list[Candidate]) -> list[Step]:
-    """Program steps home -> (approach, weld, retract) per joint -> home, timed by the paper's model."""
-    wobj_inv = inverse(cell.workpiece.pose)
-    d = cell.process.approach_distance
-    home_q = robot.spec.home
-    home_pose = wobj_inv @ fk_tcp(robot, home_q)
-    raw = [dict(kind="home", target="pHome", joint_id=None, pose=home_pose, q=home_q, move="abs_joint",
-                speed="air", zone="fine", dwell=0.0, tong=None)]
-    for jid, cand in zip(order, chosen):
-        joint = cell.joint(jid)
-        tag = f"{jid:03d}"
-        app = weld_tcp_pose(joint, cand.tong_pose, d)
-        weld = weld_tcp_pose(joint, cand.tong_pose)
-        common = dict(joint_id=jid, tong=cand.tong_pose)
-        raw.append(dict(kind="approach", target=f"pA{tag}", pose=app, q=cand.approach_q, move="joint",
-                        speed="air", zone="approach", dwell=0.0, **common))
-        raw.append(dict(kind="weld", target=f"pW{tag}", pose=weld, q=cand.weld.q, move="linear",
-                        speed="approach", zone="fine", dwell=joint.weld_time_s, **common))
-        raw.append(dict(kind="retract", target=f"pR{tag}", pose=app, q=cand.approach_q, move="linear",
-                        speed="approach", zone="approach", dwell=0.0, **common))
-    raw.append(dict(raw[0]))
-    lengths = tcp_lengths(np.array([r["pose"][:3, 3] for r in raw]))
-    times = paper_step_times(lengths, [r["dwell"] for r in raw], [False] * len(raw),
-                             cell.process.tcp_speed, cell.process.reversal_time_s)
-    return [
-        Step(kind=r["kind"], target=r["target"], joint_id=r["joint_id"], pose=r["pose"], q=np.array(r["q"]),
-             conf=confdata(robot, r["q"]), move=r["move"], speed=r["speed"], zone=r["zone"],
-             t_start=t0, t_end=t1, weld_time=r["dwell"], tong_pose=r["tong"], length=length)
-        for r, (t0, t1), length in zip(raw, times, lengths)
-    ]
+    exact: dict = {}
+    order, curve = None, np.zeros(0)
+    home = home_pose(cell, robot)[:3, 3]
+    for rnd in range(REFINE_ROUNDS):
+        problem = cost_problem(cell, robot, ctx, joint_ids, exact, seed)
+        res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
+                    np.random.default_rng([seed, index, rnd]))
+        new = [joint_ids[i] for i in res.order]
+        curve = res.curve
+        pairs = list(zip([None] + new, new + [None]))
+        missing = [p for p in pairs if p not in exact and p[::-1] not in exact]
+        if not missing and new == order:
+            break
+        order = new
+        for a, b in missing:
+            pa = home if a is None else approach_point(cell, a)
+            pb = home if b is None else approach_point(cell, b)
+            label = f"from {'home' if a is None else f'joint {a}'} to {'home' if b is None else f'joint {b}'}"
+            exact[(a, b)] = air_path(ctx, pa, pb, seed_for(seed, a, b), label)
+    return order, curve
 
 
 def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
@@ -108,20 +129,52 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         raise InputError(str(cell.path), unreached[0].key if len(unreached) == 1 else "weld_joints",
                          f"no robot reaches weld joint(s) {ids} in an allowed pose with a straight approach "
                          "(run weldop check for details)")
-    progress("assign: each joint to the robot that reaches it with the largest limit margin")
-    assignment = assign_by_margin(cell, [r.task for r in robots], candidates)
-    plans = []
+    progress("avoid: 3-D grid of the part and free space around the fixtures")
+    ctx = make_context(cell)
+    progress("assign: the paper's principles, then balance the two robots' times")
+    by_task = {r.task: (i, r) for i, r in enumerate(robots)}
+
+    def robot_time(task: str, joint_ids: list[int]) -> float:
+        index, robot = by_task[task]
+        if not joint_ids:
+            return 0.0
+        problem = cost_problem(cell, robot, ctx, joint_ids, {}, seed)
+        res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
+        d = cell.process.approach_distance
+        return res.cost + sum(cell.joint(j).weld_time_s + 2 * d / cell.process.approach_speed for j in joint_ids)
+
+    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time)
+    programs = []
     for index, robot in enumerate(robots):
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
-        rng = np.random.default_rng([seed, index])
-        order, curve = order_joints(cell, robot, assignment[robot.task], rng)
+        order, curve = order_joints(cell, robot, ctx, assignment[robot.task], seed, index)
         chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
-        steps = build_steps(cell, robot, order, chosen)
+        progress(f"program {robot.task}: routes and whole-arm collision checks")
+        ac = build_arm_collision(cell, robot)
+        raws = build_program(cell, robot, ac, ctx, order, chosen, seed)
+        programs.append((robot, order, curve, ac, raws))
+    progress("time: Ruckig jerk-limited segments, both robots on one clock")
+    proc = cell.process
+    timelines = []
+    for robot, _, _, _, raws in programs:
+        limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
+        timelines.append(time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws]))
+    pair = PairDistance(programs[0][3], programs[1][3]) if len(programs) == 2 else None
+    robot_clear, interlocks = coordinate(timelines, pair, proc.clearance_margin, [p[0].task for p in programs],
+                                         str(cell.path))
+    plans = []
+    for (robot, order, curve, ac, raws), timeline in zip(programs, timelines):
+        lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))
+        steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks)
         weld_total = float(sum(s.weld_time for s in steps))
         length = float(sum(s.length for s in steps))
-        paper = length / cell.process.tcp_speed + weld_total
+        reversals = sum(1 for s in steps if s.reversal)
+        paper = length / proc.tcp_speed + weld_total + reversals * proc.reversal_time_s
         plans.append(RobotPlan(robot, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
-                               curve=curve))
-    return Plan(cell, seed, tuple(plans), "paper", input_hash(cell), (),
-                (f"weldop {__version__}: times from the paper's model (length / TCP speed + weld + reversal), "
-                 "until jerk-limited timing lands",))
+                               waits=float(sum(timeline.waits)), curve=curve,
+                               min_clearance=min(s.clearance for s in steps)))
+    return Plan(cell, seed, tuple(plans), "ruckig", input_hash(cell), (),
+                ("makespan_s: Ruckig jerk-limited joint-space segments, rest to rest at every target (fly-by "
+                 "zones not modelled, so an upper bound), TCP speed held to the move's speeddata, both robots on "
+                 "one clock with interlock waits; paper_makespan_s: path length / TCP speed + weld times + "
+                 "reversal times",), tuple(interlocks), robot_clear, tuple(trace))

@@ -110,14 +110,21 @@ def update_bests(s: Swarm) -> None:
 
 
 def improve(problem: Problem, order: np.ndarray) -> tuple[np.ndarray, float]:
-    """2-opt + Or-opt local optimum of ``order`` (returns a new array and its cost)."""
+    """2-opt + Or-opt local optimum of ``order`` (returns a new array and its cost).
+
+    The moves' gains assume costs symmetric between nodes (start and end costs may
+    differ); on an asymmetric matrix the result is re-costed exactly and the original
+    order kept if the search made it worse."""
     cost, start, end, closed = problem_arrays(problem)
     c = K.augmented(cost, start, end, closed)
     n = problem.n
-    t = np.asarray(order, dtype=np.int64) if closed else np.concatenate([[n], order]).astype(np.int64)
+    before = np.asarray(order, dtype=np.int64)
+    t = before.copy() if closed else np.concatenate([[n], before]).astype(np.int64)
     K.local_search(t, c, np.zeros_like(t))
-    out = t if closed else t[1:]
-    return out.copy(), float(K.path_cost(out, cost, start, end, closed))
+    out = (t if closed else t[1:]).copy()
+    after = float(K.path_cost(out, cost, start, end, closed))
+    old = float(K.path_cost(before, cost, start, end, closed))
+    return (out, after) if after <= old else (before.copy(), old)
 
 
 def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int | np.random.Generator = 0) -> Result:

@@ -128,8 +128,10 @@ def two_opt(t, c):
     optimum; c symmetric between the other nodes. Returns the tour cost."""
     n = t.shape[0]
     improved = True
-    while improved:
+    passes = 0
+    while improved and passes < 50 * n:  # the cap only matters for asymmetric costs
         improved = False
+        passes += 1
         for i in range(1, n - 1):
             a = t[i - 1]
             b = t[i]
@@ -157,8 +159,10 @@ def or_opt(t, c, buf):
     of 1-3 nodes, forwards or reversed, between two other neighbours. Returns the cost."""
     n = t.shape[0]
     improved = True
-    while improved:
+    passes = 0
+    while improved and passes < 50 * n:
         improved = False
+        passes += 1
         for seg in range(1, 4):
             for i in range(1, n - seg + 1):
                 last = i + seg - 1
@@ -203,12 +207,13 @@ def or_opt(t, c, buf):
 def local_search(t, c, buf):
     """2-opt and Or-opt alternately until neither improves. Returns the cost."""
     best = tour_cost(t, c)
-    while True:
+    for _ in range(100):
         two_opt(t, c)
         cost = or_opt(t, c, buf)
         if cost >= best - 1e-10:
             return cost
         best = cost
+    return tour_cost(t, c)
 
 
 @njit(cache=True)

@@ -1,0 +1,121 @@
+"""The paper's avoidance: grid rule on hand-counted cubes, ant paths and shortcutting,
+transition points, and the sample cell's pillar."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from weldop.avoid.aco import aco_path
+from weldop.avoid.fixtures import fixture_distance
+from weldop.avoid.grid import build_grid, sample_segment
+from weldop.avoid.route import air_path, grid_route, make_context, path_length, segment_clear, shortcut, transition_point
+from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, Workpiece
+
+
+def test_single_triangle_grid_matches_hand_count():
+    # right triangle with legs of 20 mm in z = 0; 5 mm cubes, 6 mm threshold:
+    # centres at multiples of 5 mm; in-plane (i, j) with i, j >= 0 and i + j <= 4 -> 15;
+    # |z| < 6 mm -> z in {-5, 0, 5} mm: 3 layers -> 45 cubes
+    mesh = trimesh.Trimesh(vertices=[[0, 0, 0], [0.02, 0, 0], [0, 0.02, 0]], faces=[[0, 1, 2]], process=False)
+    g = build_grid(mesh, 0.005, 0.006)
+    assert int(g.occupied.sum()) == 45
+    idx = np.argwhere(g.occupied)
+    centres = g.centre(idx)
+    assert set(np.round(centres[:, 2] * 1000).astype(int)) == {-5, 0, 5}
+    assert np.all(np.round((centres[:, 0] + centres[:, 1]) * 1000) <= 20)
+    # the 6 mm threshold is strict: a triangle 6 mm below a layer does not reach it
+    assert not g.blocked(np.array([[0.005, 0.005, 0.010]]))[0]
+
+
+def wall_cell(tmp_path, fixtures=()):
+    """A cell whose part is a 300 x 10 x 200 mm wall (x in [-5, 5] mm)."""
+    mesh = trimesh.creation.box(extents=[0.01, 0.3, 0.2], transform=trimesh.transformations.translation_matrix([0, 0, 0.1]))
+    proc = ProcessSettings(safety_distance=0.02, clearance_margin=0.0)
+    return Cell("wall", Path(tmp_path) / "cell.yaml", 1, proc, (), Workpiece(Path("wall.stl"), np.eye(4), mesh),
+                tuple(fixtures), ())
+
+
+def test_blocked_segment_gets_an_ant_path_shortened_by_the_second_optimisation(tmp_path):
+    ctx = make_context(wall_cell(tmp_path))
+    s, e = np.array([-0.1, 0.0, 0.1]), np.array([0.1, 0.0, 0.1])
+    assert not segment_clear(ctx, s, e)
+    ants = grid_route(ctx, s, e, seed=3)
+    assert ants is not None and len(ants) > 2
+    for p, q in zip(ants[:-1], ants[1:]):  # the ant path itself is clear step by step
+        assert segment_clear(ctx, p, q)
+    short = shortcut(ctx, ants)
+    assert len(short) < len(ants)
+    assert path_length(short) <= path_length(ants) + 1e-12
+    for p, q in zip(short[:-1], short[1:]):
+        assert segment_clear(ctx, p, q)
+    # the detour goes over the wall (top at 200 mm + threshold)
+    assert max(p[2] for p in short) > 0.2
+    res = air_path(ctx, s, e, seed=3)
+    assert res.method == "aco" and res.length == pytest.approx(path_length(short))
+
+
+def test_aco_is_seeded():
+    free = np.ones((30, 20, 20), dtype=bool)
+    free[15, :, :12] = False
+    a = aco_path(free, np.array([3, 10, 3]), np.array([27, 10, 3]), 5)
+    b = aco_path(free, np.array([3, 10, 3]), np.array([27, 10, 3]), 5)
+    assert np.array_equal(a, b) and len(a) > 0
+    assert not any(not free[tuple(p)] for p in a)
+
+
+def test_transition_point_on_a_thin_plate(tmp_path):
+    # part far away; a plate 10 mm thick (x), 200 mm wide (y), top edge at z = 100 mm,
+    # standing between s and e: Line 1 (bisector plane x = 0) meets the plate's top
+    # edges (x = -5 and +5 mm); the point is pushed up until both legs keep 20 mm
+    plate = Fixture("plate", np.eye(4) @ trimesh.transformations.translation_matrix([0, 0, 0.05]),
+                    primitive=Primitive("box", np.eye(4), size=(0.01, 0.2, 0.1)))
+    cell = wall_cell(tmp_path, [plate])
+    cell = Cell("plate", cell.path, 1, cell.process, (),
+                Workpiece(Path("x"), trimesh.transformations.translation_matrix([5.0, 5.0, 0.0]),
+                          cell.workpiece.mesh), (plate,), ())
+    ctx = make_context(cell)
+    s, e = np.array([-0.1, 0.0, 0.05]) - 5.0 * np.array([1, 1, 0]), np.array([0.1, 0.0, 0.05]) - 5.0 * np.array([1, 1, 0])
+    t = transition_point(ctx, s, e)
+    assert t is not None
+    tw = t + np.array([5.0, 5.0, 0.0])
+    assert abs(tw[0]) == pytest.approx(0.005, abs=1e-9)  # on a top edge's line
+    assert tw[1] == pytest.approx(0.0, abs=1e-9)  # where Line 1 meets it
+    assert tw[2] > 0.1 + 0.02  # above the edge by more than the safety distance
+    for a, b in ((s, t), (t, e)):
+        pts = sample_segment(a, b, 0.001) + np.array([5.0, 5.0, 0.0])
+        assert fixture_distance(plate, pts).min() >= 0.02 - 1e-9
+    # hand check of the construction: one 5 mm step lower fails the safety distance
+    lower = t - np.array([0, 0, 0.005])
+    assert not (segment_clear(ctx, s, lower) and segment_clear(ctx, lower, e))
+
+
+def test_sample_pillar_move_uses_a_transition_point_and_passes_the_arm_check(sample_cell, sample_robots):
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.configs import joint_candidates
+    from weldop.plan.program import Raw, air_move, seed_for
+    from weldop.kinematics import weld_tcp_pose
+
+    ctx = make_context(sample_cell)
+    d = sample_cell.process.approach_distance
+    j10, j11 = sample_cell.joint(10), sample_cell.joint(11)
+    s, e = j10.position + d * j10.normal, j11.position + d * j11.normal
+    assert ctx.grid.segment_free(s, e) and not segment_clear(ctx, s, e)  # only the pillar is in the way
+    route = air_path(ctx, s, e, seed_for(1, 10, 11))
+    assert route.method == "transition" and route.kinds == ("transition",)
+    t = route.points[0]
+    pillar = next(f for f in sample_cell.fixtures if f.name == "clamp_pillar")
+    world = lambda p: sample_cell.workpiece.pose[:3, :3] @ p + sample_cell.workpiece.pose[:3, 3]  # noqa: E731
+    for a, b in ((s, t), (t, e)):
+        pts = np.array([world(p) for p in sample_segment(a, b, 0.002)])
+        assert fixture_distance(pillar, pts).min() >= sample_cell.process.safety_distance
+    # the whole arm follows it without coming closer than the margin
+    robot = sample_robots[1]
+    ac = build_arm_collision(sample_cell, robot)
+    ca, cb = joint_candidates(sample_cell, robot, j10)[0], joint_candidates(sample_cell, robot, j11)[0]
+    a = Raw("retract", "pR010", 10, weld_tcp_pose(j10, -1, d), ca.approach_q, "linear", "approach", "approach")
+    b = Raw("approach", "pA011", 11, weld_tcp_pose(j11, -1, d), cb.approach_q, "joint", "air", "approach")
+    vias = air_move(sample_cell, robot, ac, ctx, a, b, seed_for(1, 10, 11), False)
+    assert [v.kind for v in vias] == ["transition"] and vias[0].target == "pT010_011_1"
+    assert b.clearance >= sample_cell.process.clearance_margin

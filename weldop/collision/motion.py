@@ -1,0 +1,55 @@
+"""Whole-arm checks of motions at a fine step: at most 1 degree of any joint and 5 mm
+of TCP travel between two checked configurations (discrete distance queries; python-fcl's
+continuous collision is not used: it crashes on primitive-vs-mesh and misses hits)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from weldop.collision.arm import ArmCollision, Clearance, clearance
+from weldop.kinematics import fk_tcp
+
+MAX_JOINT_STEP = math.radians(1.0)
+MAX_TCP_STEP = 0.005
+
+
+def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
+    """Joint-interpolated configurations through ``qs`` (first excluded) so that no joint moves
+    more than 1 degree and the TCP no more than 5 mm between consecutive ones."""
+    out = []
+    for qa, qb in zip(qs[:-1], qs[1:]):
+        n = max(1, math.ceil(float(np.max(np.abs(qb - qa))) / MAX_JOINT_STEP))
+        while True:
+            ts = np.linspace(0.0, 1.0, n + 1)[1:]
+            seg = [qa + t * (qb - qa) for t in ts]
+            pts = np.array([fk_tcp(robot, q)[:3, 3] for q in [qa] + seg])
+            if np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) <= MAX_TCP_STEP or n > 4096:
+                break
+            n *= 2
+        out += seg
+    return out
+
+
+@dataclass(frozen=True)
+class MotionCheck:
+    ok: bool
+    worst: Clearance  # the smallest clearance over the motion
+    samples: int
+
+
+def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float, tip_contact_allowed: bool = False) -> MotionCheck:
+    """Check a motion through the configurations ``qs`` (joint interpolation between them)."""
+    worst = None
+    dense = densify(ac.robot, qs)
+    for q in dense:
+        c = clearance(ac, q, tip_contact_allowed)
+        if worst is None or c.distance < worst.distance:
+            worst = c
+        if tip_contact_allowed and c.tip_distance <= 0.0:
+            return MotionCheck(False, Clearance(c.tip_distance, ac.robot_names[ac.tip], "workpiece", c.tip_distance),
+                               len(dense))
+    ok = worst is None or worst.distance >= margin
+    return MotionCheck(ok, worst, len(dense))

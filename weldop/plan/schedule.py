@@ -1,0 +1,157 @@
+"""Both robots on one clock: Ruckig-timed programs, the robot-robot distance along the
+common timeline, and interlocks where they would come closer than the margin.
+
+The later robot waits: at the first time the two robots come closer than the clearance
+margin, the robot whose current motion started later waits before that motion until
+the other robot has finished its own; both programs get the same ``WaitSyncTask``
+(the first robot after its motion, the second before its own). Repeated until the
+whole timeline keeps the margin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from weldop.collision.arm import ArmCollision
+from weldop.errors import InputError
+from weldop.plan.jerk import Segment, time_segment
+
+DT = 0.01  # s, sampling of the common clock
+MAX_INTERLOCKS = 40
+
+
+@dataclass
+class Timeline:
+    """One robot's program on the clock: segment k leads into step k (segment 0 is empty)."""
+
+    segments: list[Segment]
+    dwell: list[float]
+    waits: list[float] = field(default_factory=list)  # s, before segment k
+    interlocks: dict = field(default_factory=dict)  # step index -> sync name (wait before moving into it)
+
+    def times(self) -> list[tuple[float, float]]:
+        out, t = [], 0.0
+        for k, (seg, dwell) in enumerate(zip(self.segments, self.dwell)):
+            t += self.waits[k] + seg.duration
+            out.append((t, t + dwell))
+            t += dwell
+        return out
+
+    def end(self) -> float:
+        return self.times()[-1][1]
+
+    def state(self, t: float) -> tuple[np.ndarray, int, bool]:
+        """(joints, index of the step being moved into or dwelt at, moving?) at time t."""
+        start = 0.0
+        for k, (seg, dwell) in enumerate(zip(self.segments, self.dwell)):
+            move_start = start + self.waits[k]
+            if t < move_start:
+                return seg.qa, k, False
+            if t < move_start + seg.duration:
+                return seg.at(t - move_start), k, True
+            start = move_start + seg.duration + dwell
+            if t < start:
+                return seg.qb, k, False
+        return self.segments[-1].qb, len(self.segments) - 1, False
+
+    def move_start(self, k: int) -> float:
+        t = 0.0
+        for i in range(k):
+            t += self.waits[i] + self.segments[i].duration + self.dwell[i]
+        return t + self.waits[k]
+
+
+def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[float]) -> Timeline:
+    """Ruckig segments into every step (the first step is the start: an empty segment)."""
+    segs = [Segment(qs[0], qs[0], 0.0, None)]
+    for k in range(1, len(qs)):
+        segs.append(time_segment(robot, qs[k - 1], qs[k], limits[k]))
+    return Timeline(segs, list(dwell), [0.0] * len(qs))
+
+
+class PairDistance:
+    """Distance between two robots' links and tools (world), with bounding-sphere culling."""
+
+    def __init__(self, a: ArmCollision, b: ArmCollision) -> None:
+        self.arms = (a, b)
+        self.parts = []
+        for ac in self.arms:
+            items = []
+            for k in range(len(ac.robot_names)):
+                geom = ac.gmodel.geometryObjects[k].geometry
+                geom.computeLocalAABB()
+                items.append((k, geom, float(geom.aabb_radius), np.array(geom.aabb_center)))
+            self.parts.append(items)
+        self.req = coal.DistanceRequest()
+
+    def _placements(self, i: int, q: np.ndarray):
+        ac = self.arms[i]
+        pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
+        base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
+        return [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
+
+    def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
+        """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
+        ``cutoff`` apart are skipped, and if all are, the spheres' gap (a lower bound) is returned."""
+        pa, pb = self._placements(0, qa), self._placements(1, qb)
+        best = (math.inf, "", "")
+        bound = math.inf  # lower bound from the bounding spheres of the culled pairs
+        for (ka, ga, ra, ca), ta in zip(self.parts[0], pa):
+            centre_a = ta.act(ca)
+            for (kb, gb, rb, cb), tb in zip(self.parts[1], pb):
+                gap = float(np.linalg.norm(centre_a - tb.act(cb))) - ra - rb
+                if gap > cutoff or gap > best[0]:
+                    bound = min(bound, gap)
+                    continue
+                res = coal.DistanceResult()
+                d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
+                                  coal.Transform3s(tb.rotation, tb.translation), self.req, res)
+                if d < best[0]:
+                    best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
+        if best[0] == math.inf:
+            return bound, "", ""
+        return best
+
+
+def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: float, tasks: list[str],
+               cell_path: str) -> tuple[float, list[str]]:
+    """Insert waits/interlocks until the robots keep ``margin`` all along; returns the
+    smallest robot-robot distance and the interlock names."""
+    if pair is None or len(timelines) != 2:
+        return math.inf, []
+    names: list[str] = []
+    a, b = timelines
+    while True:
+        horizon = max(a.end(), b.end())
+        worst = math.inf
+        conflict = None
+        for t in np.arange(0.0, horizon + DT, DT):
+            qa, ka, moving_a = a.state(t)
+            qb, kb, moving_b = b.state(t)
+            d, part_a, part_b = pair.distance(qa, qb, margin)
+            worst = min(worst, d)
+            if d < margin:
+                conflict = (t, ka, moving_a, kb, moving_b, d, part_a, part_b)
+                break
+        if conflict is None:
+            return worst, names
+        if len(names) >= MAX_INTERLOCKS:
+            t, ka, _, kb, _, d, part_a, part_b = conflict
+            raise InputError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} come {d * 1000:.1f} mm close "
+                             f"({part_a} / {part_b}) at t = {t:.2f} s and interlocks could not separate them")
+        t, ka, moving_a, kb, moving_b, _, _, _ = conflict
+        # the robot whose current motion started later waits before it
+        later_is_b = (b.move_start(kb) >= a.move_start(ka)) if (moving_a and moving_b) else moving_b
+        first, second, k_first, k_second = (a, b, ka, kb) if later_is_b else (b, a, kb, ka)
+        first_done = first.times()[k_first][1]
+        extra = max(DT, first_done - second.move_start(k_second) + DT)
+        second.waits[k_second] += extra
+        name = f"syncI{len(names) + 1}"
+        names.append(name)
+        first.interlocks.setdefault(min(k_first + 1, len(first.segments) - 1), []).append(name)
+        second.interlocks.setdefault(k_second, []).append(name)
