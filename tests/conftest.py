@@ -56,7 +56,7 @@ def run_weldop(*args, **kw):
 def sample_plan_dir(tmp_path_factory):
     """The sample cell planned once for the session (read-only for the tests)."""
     out = tmp_path_factory.mktemp("plan") / "out"
-    res = run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet")
+    res = run_weldop("plan", SAMPLE_CELL, "--out", out, "--quiet", "--no-report")
     assert res.returncode == 0, res.stderr
     return out
 

@@ -66,6 +66,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
         progress(f"write {name} programs and reports")
         post.write(plan, tmp)
         write_reports(plan, tmp, name)
+        if not args.no_report:
+            progress("report: pictures")
+            try:
+                from weldop.pictures import write_pictures
+
+                write_pictures(plan, tmp)
+            except ImportError:
+                print("weldop: note: pictures skipped: matplotlib is not installed "
+                      "(pip install 'weldop[plots]', or use --no-report)", file=sys.stderr)
     progress(f"done: {out_dir} (makespan {plan.makespan:.3f} s, {plan.timing_model} timing)")
     return 0
 
@@ -93,6 +102,16 @@ def cmd_bench_tsp(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_cells(args: argparse.Namespace) -> int:
+    from weldop.bench.cells import run_quality, run_scaling
+
+    if args.quality:
+        print(run_quality(args.joints, args.samples, args.seed))
+    else:
+        print(run_scaling(args.joints, args.seed, _progress(args.quiet)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldop", description="Offline programming of dual-robot welding cells.")
     parser.add_argument("--version", action="version", version=f"weldop {__version__}")
@@ -109,6 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.add_argument("--postprocessor", default=None, help="post-processor name (default: the cell's, abb_rapid)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--no-report", action="store_true", help="skip the pictures in DIR/report/")
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("diff", help="what changed between two output folders of weldop plan")
@@ -141,6 +161,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--plot", default=None, help="PNG of the mean convergence curves (needs matplotlib)")
     b.add_argument("--quiet", action="store_true")
     b.set_defaults(func=cmd_bench_tsp)
+    b = bsub.add_parser("cells", help="synthetic cells: planner scaling, or quality against the exact optimum")
+    b.add_argument("--joints", type=int, nargs="+", default=[60, 120, 240])
+    b.add_argument("--seed", type=int, default=1)
+    b.add_argument("--quality", action="store_true", help="compare with the exact two-robot min-max (<= 14 joints)")
+    b.add_argument("--samples", type=int, default=5, help="cells per size for --quality")
+    b.add_argument("--quiet", action="store_true")
+    b.set_defaults(func=cmd_bench_cells)
     return parser
 
 

@@ -125,11 +125,11 @@ def test_rapid_shape(sample_plan_dir):
 
 def test_deterministic_and_golden(tmp_path, sample_plan_dir):
     again = tmp_path / "again"
-    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet")
+    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet", "--no-report")
     assert res.returncode == 0, res.stderr
     assert tree_bytes(again) == tree_bytes(sample_plan_dir)
     # the committed golden output: regenerate with
-    #   weldop plan cells/whitebody_dual_irb2400/cell.yaml --out samples/whitebody_dual_irb2400 --force
+    #   weldop plan cells/whitebody_dual_irb2400/cell.yaml --out samples/whitebody_dual_irb2400 --force --no-report
     assert tree_bytes(sample_plan_dir) == tree_bytes(SAMPLE_OUTPUT)
     res = run_weldop("diff", SAMPLE_OUTPUT, sample_plan_dir)
     assert res.returncode == 0 and "no differences" in res.stdout

@@ -7,6 +7,8 @@
 4. Balance: while the robots' times differ, move the movable joint (pose 0, reachable by
    both) of the slower robot that lies farthest from it to the other robot, re-sequence
    both, and keep the move only if the makespan improves; stop when it no longer does.
+   Then (beyond the paper) try every movable joint either way and keep the best move
+   while one shortens the makespan, and try the pose groups swapped between the robots.
 Times here are the paper's model (air-path length / TCP speed + weld times + the
 approach and retract moves), from a quick run of the sequencer. Every decision is
 recorded in the trace so an engineer can see why a joint went where it went.
@@ -67,6 +69,45 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
             give(j.id, task, "either pose: the nearer robot")
     if len(tasks) != 2:
         return out, trace
+    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time)
+    # the paper's rule fixes which robot takes each tong pose only up to a swap: try the other
+    # mapping too (where every joint of a group can be reached) and keep the better plan
+    swapped = _swap_pose_groups(cell, tasks, reach, out)
+    if swapped is not None:
+        alt_trace = [{"step": 0, "rule": "alternative: tong pose groups swapped between the robots"}]
+        alt, alt_trace = _balance(cell, tasks, reach, specs, swapped, alt_trace, robot_time)
+        if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
+            for rec in alt_trace:
+                rec["step"] = len(trace)
+                trace.append(rec)
+            trace.append({"step": len(trace), "rule": "kept the swapped pose groups (shorter makespan)",
+                          "makespan_s": alt_trace[-1]["makespan_s"]})
+            return alt, trace
+        trace.append({"step": len(trace), "rule": "swapping the pose groups was tried and was not shorter",
+                      "makespan_s": alt_trace[-1]["makespan_s"]})
+    return out, trace
+
+
+def _swap_pose_groups(cell, tasks, reach, out):
+    a, b = tasks
+    new = {a: [], b: []}
+    for t in tasks:
+        other = b if t == a else a
+        for jid in out[t]:
+            joint = cell.joint(jid)
+            target = other if joint.pose != 0 else t
+            if target not in reach[jid]:
+                if joint.pose != 0:
+                    return None
+                target = t
+            new[target].append(jid)
+    if new == out:
+        return None
+    return new
+
+
+def _balance(cell, tasks, reach, specs, out, trace, robot_time):
+    out = {t: list(v) for t, v in out.items()}
     times = {t: robot_time(t, out[t]) for t in tasks}
     trace.append({"step": len(trace), "rule": "balance: start", "times_s": {t: round(v, 3) for t, v in times.items()},
                   "makespan_s": round(max(times.values()), 3)})
@@ -93,4 +134,29 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
             break
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
+    # then every movable joint, either way, best improvement first, until none improves
+    while True:
+        best = None
+        for src in tasks:
+            dst = [t for t in tasks if t != src][0]
+            for jid in out[src]:
+                if cell.joint(jid).pose != 0 or dst not in reach[jid] or len(out[src]) <= 1:
+                    continue
+                t_src = robot_time(src, [k for k in out[src] if k != jid])
+                t_dst = robot_time(dst, out[dst] + [jid])
+                span = max(t_src, t_dst)
+                if span < max(times.values()) - 1e-6 and (best is None or span < best[0]):
+                    best = (span, jid, src, dst, t_src, t_dst)
+        if best is None:
+            break
+        span, jid, src, dst, t_src, t_dst = best
+        out[src] = [k for k in out[src] if k != jid]
+        out[dst] = out[dst] + [jid]
+        times[src], times[dst] = t_src, t_dst
+        trace.append({"step": len(trace), "joint": jid, "from": src, "to": dst,
+                      "rule": "balance: the move that shortens the makespan most",
+                      "times_s": {t: round(v, 3) for t, v in times.items()}, "makespan_s": round(span, 3),
+                      "kept": True})
+    trace.append({"step": len(trace), "rule": "balance: done", "times_s": {t: round(v, 3) for t, v in times.items()},
+                  "makespan_s": round(max(times.values()), 3)})
     return out, trace

@@ -53,3 +53,48 @@ def held_karp(problem: Problem) -> tuple[list[int], float]:
         j = pj
     order.reverse()
     return order, best
+
+
+def subset_path_costs(problem: Problem) -> np.ndarray:
+    """For every subset (bit mask) of the nodes, the cost of the best open path from the
+    fixed start through exactly those nodes to the fixed end (Held-Karp over all masks
+    at once); entry 0 is the empty path start -> end (taken as 0)."""
+    n = problem.n
+    if n > MAX_NODES + 1:
+        raise ValueError(f"subset_path_costs is for n <= {MAX_NODES + 1}, got {n}")
+    c = np.asarray(problem.cost, dtype=float)
+    dp = np.full((1 << n, n), np.inf)
+    for j in range(n):
+        dp[1 << j, j] = problem.start_cost[j]
+    for mask in sorted(range(1, 1 << n), key=lambda m: bin(m).count("1")):
+        row = dp[mask]
+        if not np.isfinite(row).any():
+            continue
+        for j in range(n):
+            if mask >> j & 1:
+                continue
+            nm = mask | (1 << j)
+            v = float(np.min(row + c[:, j]))
+            if v < dp[nm, j]:
+                dp[nm, j] = v
+    out = np.min(dp + problem.end_cost[None, :], axis=1)
+    out[0] = 0.0
+    return out
+
+
+def two_robot_minmax(p1: Problem, p2: Problem, allowed1: np.ndarray | None = None,
+                     allowed2: np.ndarray | None = None) -> tuple[float, int]:
+    """Exact two-robot min-max: the smallest max(T1(S), T2(complement of S)) over all
+    subsets S of the n joints, and that S as a bit mask. p1 and p2 order the same n joints
+    for robot 1 and robot 2; ``allowed`` masks rule out joints a robot cannot weld."""
+    n = p1.n
+    t1, t2 = subset_path_costs(p1), subset_path_costs(p2)
+    full = (1 << n) - 1
+    masks = np.arange(1 << n)
+    if allowed1 is not None:
+        t1 = np.where((masks & ~int(allowed1)) == 0, t1, np.inf)
+    if allowed2 is not None:
+        t2 = np.where((masks & ~int(allowed2)) == 0, t2, np.inf)
+    worst = np.maximum(t1, t2[full ^ masks])
+    best = int(np.argmin(worst))
+    return float(worst[best]), best
