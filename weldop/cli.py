@@ -31,16 +31,27 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0 if all(r.reachable for r in reports) else 1
 
 
-def _progress(quiet: bool):
+def _progress(quiet: bool, stages: list | None = None):
+    """Progress on stderr; with ``stages`` given, also records (time, message) per stage."""
     import time
 
     start = time.perf_counter()
 
     def report(message: str) -> None:
+        now = time.perf_counter() - start
+        if stages is not None:
+            stages.append((now, message))
         if not quiet:
-            print(f"[{time.perf_counter() - start:6.2f} s] {message}", file=sys.stderr, flush=True)
+            print(f"[{now:6.2f} s] {message}", file=sys.stderr, flush=True)
 
     return report
+
+
+def _print_profile(stages: list) -> None:
+    print("stage times (s):", file=sys.stderr)
+    for (t0, msg), (t1, _) in zip(stages[:-1], stages[1:]):
+        print(f"  {t1 - t0:7.3f}  {msg}", file=sys.stderr)
+    print(f"  {stages[-1][0]:7.3f}  total", file=sys.stderr)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -53,7 +64,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     out_dir = Path(args.out)
     check_target(out_dir, args.force)  # refuse before any work
-    progress = _progress(args.quiet)
+    stages: list = []
+    progress = _progress(args.quiet, stages)
     progress(f"load {args.cell}")
     cell, robots = _load(args.cell)
     if args.postprocessor:
@@ -76,6 +88,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 print("weldop: note: pictures skipped: matplotlib is not installed "
                       "(pip install 'weldop[plots]', or use --no-report)", file=sys.stderr)
     progress(f"done: {out_dir} (makespan {plan.makespan:.3f} s, {plan.timing_model} timing)")
+    if args.profile:
+        _print_profile(stages)
     return 0
 
 
@@ -129,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--postprocessor", default=None, help="post-processor name (default: the cell's, abb_rapid)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--no-report", action="store_true", help="skip the pictures in DIR/report/")
+    p.add_argument("--profile", action="store_true", help="print the time of each stage on stderr")
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("diff", help="what changed between two output folders of weldop plan")

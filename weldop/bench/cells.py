@@ -1,8 +1,9 @@
 """``weldop bench cells``: synthetic cells for scaling and quality.
 
 A synthetic cell is a flat 1.2 x 0.6 m panel at 700 mm with N spot welds scattered on
-its top face (random tong poses 1 / -1 / 0), two IRB 2400 facing each other across it,
-no fixtures. ``--joints`` sizes are planned end to end (wall time, makespan);
+its top face, two IRB 2400 facing each other across it, no fixtures. As in the paper's
+cell, the tong pose follows the side: pose 1 or 0 (either) on robot 1's half, -1 or 0 on
+robot 2's. ``--joints`` sizes are planned end to end (wall time, makespan);
 ``--quality`` compares, on cells with <= 14 joints, the planner's assignment + sequencing
 under the paper's time model with the exact two-robot min-max optimum (subset DP).
 """
@@ -41,7 +42,8 @@ def write_synthetic_cell(folder: Path, joints: int, seed: int) -> Path:
         "robots": [robot("T_ROB1", -1150, 90, "tGun1"), robot("T_ROB2", 1150, -90, "tGun2")],
         "workpiece": {"mesh": "plate.stl", "pose": {"xyz_mm": [0, 0, 700]}},
         "weld_joints": [{"id": i + 1, "position_mm": [round(float(x), 1), round(float(y), 1), 0.0],
-                         "normal": [0, 0, 1], "pose": int(rng.choice([1, -1, 0]))} for i, (x, y) in enumerate(pts)],
+                         "normal": [0, 0, 1], "pose": int(rng.choice([1 if y < 0 else -1, 0]))}
+                        for i, (x, y) in enumerate(pts)],
     }
     path = folder / "cell.yaml"
     path.write_text(yaml.safe_dump(doc, sort_keys=False))

@@ -1,0 +1,146 @@
+"""Ruckig timing, the one-clock interlocks, the exact two-robot oracle and the assignment rules."""
+
+import dataclasses
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from rapid_checker import check_module
+from weldop.kinematics import fk_tcp
+from weldop.plan.jerk import Segment, tcp_peak_speed, time_segment
+from weldop.plan.schedule import Timeline, coordinate
+from weldop.sequence import Problem
+from weldop.sequence.exact import subset_path_costs, two_robot_minmax
+
+
+def test_ruckig_segment_respects_limits(sample_robots):
+    robot = sample_robots[0]
+    qa = robot.spec.home
+    qb = qa + np.radians([60, 20, -15, 90, 30, 180])
+    seg = time_segment(robot, qa, qb, 10.0)
+    # no faster than the slowest axis at its velocity limit, and ends where it should
+    assert seg.duration >= np.max(np.abs(qb - qa) / robot.velocity) - 1e-9
+    np.testing.assert_allclose(seg.at(seg.duration), qb, atol=1e-9)
+    ts = np.linspace(0, seg.duration, 200)
+    vel = np.array([seg.trajectory.at_time(t)[1] for t in ts])
+    acc = np.array([seg.trajectory.at_time(t)[2] for t in ts])
+    assert np.all(np.abs(vel) <= robot.velocity * (1 + 1e-6))
+    assert np.all(np.abs(acc) <= robot.spec.accel_limits * (1 + 1e-6))
+    # a TCP speed limit stretches the move until the sampled TCP speed keeps it
+    slow = time_segment(robot, qa, qb, 0.3)
+    assert slow.duration > seg.duration
+    assert tcp_peak_speed(robot, slow.trajectory, slow.duration) <= 0.3 * 1.001
+
+
+def test_csv_times_are_no_faster_than_the_velocity_limits(sample_plan_dir, sample_robots):
+    import csv
+
+    for robot in sample_robots:
+        with open(sample_plan_dir / robot.task / "sequence.csv") as fh:
+            rows = list(csv.DictReader(fh))
+        for a, b in zip(rows[:-1], rows[1:]):
+            qa = np.radians([float(a[f"q{k}_deg"]) for k in range(1, 7)])
+            qb = np.radians([float(b[f"q{k}_deg"]) for k in range(1, 7)])
+            dt = float(b["t_start_s"]) - float(a["t_end_s"])
+            assert dt >= np.max(np.abs(qb - qa) / robot.velocity) - 2e-3
+
+
+class AxisOneDistance:
+    """A fake robot-robot distance: the robots collide when both axis 1 are near 0."""
+
+    def distance(self, qa, qb, cutoff):
+        return (abs(qa[0]) + abs(qb[0])) * 1.0, "link_a", "link_b"
+
+
+def test_later_robot_waits_at_an_interlock(sample_robots):
+    robot = sample_robots[0]
+    side, mid = np.radians([60, 0, 0, 0, 30, 0]), np.radians([0, 0, 0, 0, 30, 0])
+    # robot A passes axis 1 = 0 first, robot B a little later: B must wait
+    seg = lambda a, b: time_segment(robot, a, b, 10.0)  # noqa: E731
+    a = Timeline([Segment(side, side, 0.0, None), seg(side, mid), seg(mid, -side)], [0.0, 0.0, 0.0], [0.0] * 3)
+    b = Timeline([Segment(-side, -side, 0.0, None), seg(-side, mid), seg(mid, side)], [0.0, 0.5, 0.0], [0.0, 0.3, 0.0])
+    worst, names = coordinate([a, b], AxisOneDistance(), 0.2, ["T_ROB1", "T_ROB2"], "cell.yaml")
+    assert names and worst >= 0.2
+    assert sum(b.waits) > 0.3 or sum(a.waits) > 0.0
+    flat = [n for v in a.interlocks.values() for n in v] + [n for v in b.interlocks.values() for n in v]
+    assert sorted(flat) == sorted(names * 2)  # each interlock in both programs
+    # on the final clock they never come closer than the margin
+    for t in np.arange(0, max(a.end(), b.end()), 0.005):
+        assert AxisOneDistance().distance(a.state(t)[0], b.state(t)[0], 0)[0] >= 0.2 - 1e-9
+
+
+def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, tmp_path):
+    from weldop.plan.pipeline import plan_cell
+    from postprocessors import abb_rapid
+
+    import yaml
+
+    from conftest import small_doc, write_cell
+    from weldop.cell import load_cell
+    from weldop.kinematics import load_robot
+
+    cell = load_cell(write_cell(tmp_path, small_doc()))
+    plan = plan_cell(cell, [load_robot(r) for r in cell.robots])
+    r1, r2 = plan.robots
+    s1 = list(r1.steps)
+    s2 = list(r2.steps)
+    s1[3] = dataclasses.replace(s1[3], interlocks=("syncI1",))
+    s2[5] = dataclasses.replace(s2[5], interlocks=("syncI1",))
+    plan = dataclasses.replace(plan, robots=(dataclasses.replace(r1, steps=tuple(s1)),
+                                             dataclasses.replace(r2, steps=tuple(s2))), interlocks=("syncI1",))
+    for rp in plan.robots:
+        text = abb_rapid.write_module(plan, rp)
+        mod = check_module(text, {"doGunClose": "signaldo", "doGunOpen": "signaldo"})
+        assert "VAR syncident syncI1;" in text
+        assert sum(1 for c in mod.routine("main").body if c.routine == "WaitSyncTask") == 3
+
+
+def brute_minmax(p1, p2):
+    n = p1.n
+    best = math.inf
+    for mask in range(1 << n):
+        a = [k for k in range(n) if mask >> k & 1]
+        b = [k for k in range(n) if not mask >> k & 1]
+
+        def best_path(p, nodes):
+            if not nodes:
+                return 0.0
+            return min(p.length(list(o)) for o in itertools.permutations(nodes))
+
+        sub = lambda p, nodes: Problem(p.cost[np.ix_(nodes, nodes)], p.start_cost[nodes], p.end_cost[nodes])  # noqa: E731
+        ta = best_path(sub(p1, a), list(range(len(a)))) if a else 0.0
+        tb = best_path(sub(p2, b), list(range(len(b)))) if b else 0.0
+        best = min(best, max(ta, tb))
+    return best
+
+
+def test_two_robot_minmax_matches_brute_force():
+    rng = np.random.default_rng(2)
+    n = 6
+    xy = rng.random((n, 2))
+    c = np.sqrt(((xy[:, None] - xy[None]) ** 2).sum(-1))
+    h1, h2 = np.array([0.0, -1.0]), np.array([0.0, 2.0])
+    p1 = Problem(c, np.linalg.norm(xy - h1, axis=1), np.linalg.norm(xy - h1, axis=1))
+    p2 = Problem(c, np.linalg.norm(xy - h2, axis=1), np.linalg.norm(xy - h2, axis=1))
+    value, mask = two_robot_minmax(p1, p2)
+    assert value == pytest.approx(brute_minmax(p1, p2))
+    costs = subset_path_costs(p1)
+    assert costs[1 << 2] == pytest.approx(p1.start_cost[2] + p1.end_cost[2])
+
+
+def test_assignment_follows_the_paper_rules(sample_plan_dir, sample_cell):
+    import json
+
+    s = json.loads((sample_plan_dir / "plan.json").read_text())
+    owner = {j: r["task"] for r in s["robots"] for j in r["joints"]}
+    for joint in sample_cell.joints:
+        if joint.pose == -1:
+            assert owner[joint.id] == "T_ROB2"
+        if joint.pose == 1:
+            assert owner[joint.id] == "T_ROB1"
+    trace = s["assignment_trace"]
+    assigned = [t["joint"] for t in trace if "joint" in t and "from" not in t]
+    assert sorted(assigned) == sorted(j.id for j in sample_cell.joints)
+    assert any(t["rule"].startswith("balance") for t in trace)
