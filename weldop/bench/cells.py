@@ -36,7 +36,9 @@ def write_synthetic_cell(folder: Path, joints: int, seed: int) -> Path:
         "accel_limits_deg_s2": [600, 600, 600, 1500, 1500, 2000],
         "jerk_limits_deg_s3": [3000, 3000, 3000, 8000, 8000, 10000],
     }
-    pts = np.column_stack([rng.uniform(-550, 550, joints), rng.uniform(-270, 270, joints)])
+    # each half of the panel for one robot (the paper's non-overlapping workspaces): |y| >= 60 mm
+    ys = rng.uniform(60, 270, joints) * rng.choice([-1, 1], joints)
+    pts = np.column_stack([rng.uniform(-550, 550, joints), ys])
     doc = {
         "name": f"synthetic_{joints}_{seed}", "seed": seed,
         "robots": [robot("T_ROB1", -1150, 90, "tGun1"), robot("T_ROB2", 1150, -90, "tGun2")],

@@ -22,7 +22,7 @@ from weldop.errors import InputError
 from weldop.plan.jerk import Segment, time_segment
 
 DT = 0.01  # s, sampling of the common clock
-MAX_INTERLOCKS = 40
+MAX_INTERLOCKS = 400
 
 
 @dataclass
@@ -126,11 +126,12 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
         return math.inf, []
     names: list[str] = []
     a, b = timelines
+    worst = math.inf
+    resume = 0.0  # nothing before the last wait point changes: sample on from there
     while True:
         horizon = max(a.end(), b.end())
-        worst = math.inf
         conflict = None
-        for t in np.arange(0.0, horizon + DT, DT):
+        for t in np.arange(resume, horizon + DT, DT):
             qa, ka, moving_a = a.state(t)
             qb, kb, moving_b = b.state(t)
             d, part_a, part_b = pair.distance(qa, qb, margin)
@@ -139,6 +140,9 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
                 conflict = (t, ka, moving_a, kb, moving_b, d, part_a, part_b)
                 break
         if conflict is None:
+            if names:  # samples before the last resume point may hold a resolved conflict's value
+                worst = min(pair.distance(a.state(t)[0], b.state(t)[0], margin)[0]
+                            for t in np.arange(0.0, horizon + DT, DT))
             return worst, names
         if len(names) >= MAX_INTERLOCKS:
             t, ka, _, kb, _, d, part_a, part_b = conflict
@@ -149,6 +153,8 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
         later_is_b = (b.move_start(kb) >= a.move_start(ka)) if (moving_a and moving_b) else moving_b
         first, second, k_first, k_second = (a, b, ka, kb) if later_is_b else (b, a, kb, ka)
         first_done = first.times()[k_first][1]
+        resume = max(0.0, second.move_start(k_second) - second.waits[k_second] - DT)
+        resume = DT * math.floor(resume / DT)
         extra = max(DT, first_done - second.move_start(k_second) + DT)
         second.waits[k_second] += extra
         name = f"syncI{len(names) + 1}"
