@@ -114,6 +114,7 @@ def _paths_png(plan: Plan, path: Path, plt) -> Path:
     fig, axes = plt.subplots(2, 1, figsize=(12, 11), gridspec_kw={"height_ratios": [1.4, 1]})
     views = [((0, 1), "top view (x-y)", "y [mm]"), ((0, 2), "side view (x-z)", "z [mm]")]
     for ax, (dims, title, ylabel) in zip(axes, views):
+        placed: list[tuple[float, float]] = []
         _part_outline(ax, plan, dims)
         for k, rp in enumerate(plan.robots):
             pts = _world_points(plan, rp) * 1000.0
@@ -128,10 +129,15 @@ def _paths_png(plan: Plan, path: Path, plt) -> Path:
                 ax.scatter(t[:, dims[0]], t[:, dims[1]], marker="D", s=40, color=KIND_COLOURS["reversal"],
                            zorder=5, label=f"{rp.task} transition point")
             if dims == (0, 1):
-                for n, (s, p) in enumerate(welds):
-                    dy = 14 if (n % 2 == 0) else -22
-                    ax.annotate(str(s.joint_id), (p[0], p[1]), xytext=(0, dy), textcoords="offset points",
-                                ha="center", fontsize=8, color=colour, zorder=6)
+                for s, p in welds:
+                    # nudge a label up or down until it keeps clear of the labels already placed
+                    x, y = p[0], p[1] + 25.0
+                    while any(abs(x - px) < 40.0 and abs(y - py) < 28.0 for px, py in placed):
+                        y += 28.0 if p[1] >= 0 else -28.0
+                    placed.append((x, y))
+                    ax.annotate(str(s.joint_id), (p[0], p[1]), xytext=(x, y), textcoords="data", ha="center",
+                                va="center", fontsize=8, color=colour, zorder=6,
+                                arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.4})
         ax.set_title(title)
         ax.set_xlabel("x [mm] (world)")
         ax.set_ylabel(ylabel)

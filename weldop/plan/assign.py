@@ -25,6 +25,7 @@ from weldop.plan.configs import Candidate
 
 QUICK_POPULATION = 30
 QUICK_ITERATIONS = 60
+BEST_MOVE_CANDIDATES = 8  # per robot: the movable joints nearest the other robot are tried
 
 
 def _distance(cell: Cell, robot_spec, joint) -> float:
@@ -134,13 +135,16 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time):
             break
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
-    # then every movable joint, either way, best improvement first, until none improves
-    while True:
+    # then the movable joints nearest the other robot, either way, best improvement first,
+    # until none improves (at most one move per joint)
+    for _ in range(len(cell.joints)):
         best = None
         for src in tasks:
             dst = [t for t in tasks if t != src][0]
-            for jid in out[src]:
-                if cell.joint(jid).pose != 0 or dst not in reach[jid] or len(out[src]) <= 1:
+            movable = [jid for jid in out[src] if cell.joint(jid).pose == 0 and dst in reach[jid]]
+            movable.sort(key=lambda k: _distance(cell, specs[dst], cell.joint(k)))
+            for jid in movable[:BEST_MOVE_CANDIDATES]:
+                if len(out[src]) <= 1:
                     continue
                 t_src = robot_time(src, [k for k in out[src] if k != jid])
                 t_dst = robot_time(dst, out[dst] + [jid])

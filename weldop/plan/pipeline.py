@@ -133,12 +133,20 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     ctx = make_context(cell)
     progress("assign: the paper's principles, then balance the two robots' times")
     by_task = {r.task: (i, r) for i, r in enumerate(robots)}
+    full: dict[str, tuple[list[int], Problem]] = {}
 
     def robot_time(task: str, joint_ids: list[int]) -> float:
+        """Quick paper-model time of a robot for a set of joints (one cost matrix per robot,
+        over every joint it reaches, sub-indexed per call)."""
         index, robot = by_task[task]
         if not joint_ids:
             return 0.0
-        problem = cost_problem(cell, robot, ctx, joint_ids, {}, seed)
+        if task not in full:
+            ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
+            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}, seed))
+        ids, p = full[task]
+        k = [ids.index(j) for j in joint_ids]
+        problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
         res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
         d = cell.process.approach_distance
         return res.cost + sum(cell.joint(j).weld_time_s + 2 * d / cell.process.approach_speed for j in joint_ids)

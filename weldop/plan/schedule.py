@@ -34,36 +34,45 @@ class Timeline:
     waits: list[float] = field(default_factory=list)  # s, before segment k
     interlocks: dict = field(default_factory=dict)  # step index -> sync name (wait before moving into it)
 
+    def _table(self):
+        """(move start, arrival, leave) per step; cached until the waits change."""
+        key = tuple(self.waits)
+        if getattr(self, "_key", None) != key:
+            starts, arrivals, leaves = [], [], []
+            t = 0.0
+            for seg, dwell, wait in zip(self.segments, self.dwell, self.waits):
+                t += wait
+                starts.append(t)
+                t += seg.duration
+                arrivals.append(t)
+                t += dwell
+                leaves.append(t)
+            self._cache = (np.array(starts), np.array(arrivals), np.array(leaves))
+            self._key = key
+        return self._cache
+
     def times(self) -> list[tuple[float, float]]:
-        out, t = [], 0.0
-        for k, (seg, dwell) in enumerate(zip(self.segments, self.dwell)):
-            t += self.waits[k] + seg.duration
-            out.append((t, t + dwell))
-            t += dwell
-        return out
+        _, arrivals, leaves = self._table()
+        return list(zip(arrivals.tolist(), leaves.tolist()))
 
     def end(self) -> float:
-        return self.times()[-1][1]
+        return float(self._table()[2][-1])
 
     def state(self, t: float) -> tuple[np.ndarray, int, bool]:
         """(joints, index of the step being moved into or dwelt at, moving?) at time t."""
-        start = 0.0
-        for k, (seg, dwell) in enumerate(zip(self.segments, self.dwell)):
-            move_start = start + self.waits[k]
-            if t < move_start:
-                return seg.qa, k, False
-            if t < move_start + seg.duration:
-                return seg.at(t - move_start), k, True
-            start = move_start + seg.duration + dwell
-            if t < start:
-                return seg.qb, k, False
-        return self.segments[-1].qb, len(self.segments) - 1, False
+        starts, arrivals, leaves = self._table()
+        k = int(np.searchsorted(leaves, t, side="right"))
+        if k >= len(self.segments):
+            return self.segments[-1].qb, len(self.segments) - 1, False
+        seg = self.segments[k]
+        if t < starts[k]:
+            return seg.qa, k, False
+        if t < arrivals[k]:
+            return seg.at(t - starts[k]), k, True
+        return seg.qb, k, False
 
     def move_start(self, k: int) -> float:
-        t = 0.0
-        for i in range(k):
-            t += self.waits[i] + self.segments[i].duration + self.dwell[i]
-        return t + self.waits[k]
+        return float(self._table()[0][k])
 
 
 def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[float]) -> Timeline:

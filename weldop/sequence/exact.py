@@ -10,15 +10,11 @@ from weldop.sequence.problem import Problem
 MAX_NODES = 13
 
 
-def held_karp(problem: Problem) -> tuple[list[int], float]:
-    """Optimal order and its cost. Closed tours start at node 0 (any rotation is equal)."""
+def _table(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """Held-Karp table: dp[mask, j] = cheapest path from the start (node 0 for a closed tour,
+    the fixed start otherwise) through exactly ``mask``, ending at j; and each entry's parent."""
     n = problem.n
-    if n > MAX_NODES:
-        raise ValueError(f"held_karp is for n <= {MAX_NODES}, got {n}")
-    if n == 0:
-        return [], 0.0
     c = np.asarray(problem.cost, dtype=float)
-    full = (1 << n) - 1
     dp = np.full((1 << n, n), np.inf)
     parent = np.full((1 << n, n), -1, dtype=np.int64)
     if problem.closed:
@@ -26,8 +22,7 @@ def held_karp(problem: Problem) -> tuple[list[int], float]:
     else:
         for j in range(n):
             dp[1 << j, j] = problem.start_cost[j]
-    masks = sorted(range(1, 1 << n), key=lambda m: bin(m).count("1"))
-    for mask in masks:
+    for mask in sorted(range(1, 1 << n), key=lambda m: bin(m).count("1")):
         row = dp[mask]
         if not np.isfinite(row).any():
             continue
@@ -40,7 +35,19 @@ def held_karp(problem: Problem) -> tuple[list[int], float]:
             if cand[i] < dp[nm, j]:
                 dp[nm, j] = cand[i]
                 parent[nm, j] = i
-    closing = c[:, 0] if problem.closed else problem.end_cost
+    return dp, parent
+
+
+def held_karp(problem: Problem) -> tuple[list[int], float]:
+    """Optimal order and its cost. Closed tours start at node 0 (any rotation is equal)."""
+    n = problem.n
+    if n > MAX_NODES:
+        raise ValueError(f"held_karp is for n <= {MAX_NODES}, got {n}")
+    if n == 0:
+        return [], 0.0
+    dp, parent = _table(problem)
+    full = (1 << n) - 1
+    closing = np.asarray(problem.cost, dtype=float)[:, 0] if problem.closed else problem.end_cost
     total = dp[full] + closing
     last = int(np.argmin(total))
     best = float(total[last])
@@ -57,26 +64,12 @@ def held_karp(problem: Problem) -> tuple[list[int], float]:
 
 def subset_path_costs(problem: Problem) -> np.ndarray:
     """For every subset (bit mask) of the nodes, the cost of the best open path from the
-    fixed start through exactly those nodes to the fixed end (Held-Karp over all masks
-    at once); entry 0 is the empty path start -> end (taken as 0)."""
+    fixed start through exactly those nodes to the fixed end (one Held-Karp table serves
+    all masks); entry 0 is the empty path start -> end (taken as 0)."""
     n = problem.n
     if n > MAX_NODES + 1:
         raise ValueError(f"subset_path_costs is for n <= {MAX_NODES + 1}, got {n}")
-    c = np.asarray(problem.cost, dtype=float)
-    dp = np.full((1 << n, n), np.inf)
-    for j in range(n):
-        dp[1 << j, j] = problem.start_cost[j]
-    for mask in sorted(range(1, 1 << n), key=lambda m: bin(m).count("1")):
-        row = dp[mask]
-        if not np.isfinite(row).any():
-            continue
-        for j in range(n):
-            if mask >> j & 1:
-                continue
-            nm = mask | (1 << j)
-            v = float(np.min(row + c[:, j]))
-            if v < dp[nm, j]:
-                dp[nm, j] = v
+    dp, _ = _table(problem)
     out = np.min(dp + problem.end_cost[None, :], axis=1)
     out[0] = 0.0
     return out

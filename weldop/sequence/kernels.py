@@ -245,12 +245,18 @@ def move_particles(xs, vi, vj, vlen, attract, coeff, keep_w, u, mark, ti, tj, cu
                 continue
             t = minus_into(snap[a], snap[p], ti, tj, cur, pos)
             m = union_scaled(nvi, nvj, m, ti, tj, t, coeff[p, k], u[p, 1 + k], mark, n)
-        clear_marks(mark, nvi, nvj, m)
-        for k in range(m):
-            vi[p, k] = nvi[k]
-            vj[p, k] = nvj[k]
-        vlen[p] = m
-        apply_swaps(xs[p], vi[p], vj[p], m)
+        _commit(xs, p, vi, vj, vlen, nvi, nvj, m, mark)
+
+
+@njit(cache=True)
+def _commit(xs, p, vi, vj, vlen, nvi, nvj, m, mark):
+    """Store the new velocity of particle p and move it: x <- x (+) v."""
+    clear_marks(mark, nvi, nvj, m)
+    for k in range(m):
+        vi[p, k] = nvi[k]
+        vj[p, k] = nvj[k]
+    vlen[p] = m
+    apply_swaps(xs[p], vi[p], vj[p], m)
 
 
 @njit(cache=True)
@@ -262,12 +268,7 @@ def move_toward(xs, p, target, vi, vj, vlen, keep_w, c1, c2, t1, t2, u, mark, ti
     m = union_scaled(nvi, nvj, m, ti, tj, t, c1, u[1], mark, n)
     t = minus_into(t2, xs[p], ti, tj, cur, pos)
     m = union_scaled(nvi, nvj, m, ti, tj, t, c2, u[2], mark, n)
-    clear_marks(mark, nvi, nvj, m)
-    for k in range(m):
-        vi[p, k] = nvi[k]
-        vj[p, k] = nvj[k]
-    vlen[p] = m
-    apply_swaps(xs[p], vi[p], vj[p], m)
+    _commit(xs, p, vi, vj, vlen, nvi, nvj, m, mark)
 
 
 @njit(cache=True)
