@@ -7,7 +7,6 @@ import sys
 
 import numpy as np
 import pytest
-import yaml
 
 from conftest import BASE, IRB2400_URDF, write_cell
 from weldop.cell import load_cell

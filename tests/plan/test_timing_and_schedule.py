@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from rapid_checker import check_module
-from weldop.kinematics import fk_tcp
 from weldop.plan.jerk import Segment, tcp_peak_speed, time_segment
 from weldop.plan.schedule import Timeline, coordinate
 from weldop.sequence import Problem
@@ -75,7 +74,6 @@ def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, t
     from weldop.plan.pipeline import plan_cell
     from postprocessors import abb_rapid
 
-    import yaml
 
     from conftest import small_doc, write_cell
     from weldop.cell import load_cell

@@ -53,7 +53,6 @@ def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0
     all_moves = np.empty((ants, max_steps), dtype=np.int64)
     all_len = np.zeros(ants)
     all_n = np.zeros(ants, dtype=np.int64)
-    all_start = np.empty((ants, 3), dtype=np.int64)
     best = np.empty((max_steps + 1, 3), dtype=np.int64)
     best_n = -1
     best_len = 1e300

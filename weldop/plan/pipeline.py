@@ -14,7 +14,6 @@ from typing import Callable
 
 import numpy as np
 
-from weldop import __version__
 from weldop.avoid.route import AvoidContext, air_path, make_context
 from weldop.cell.model import Cell
 from weldop.collision.arm import build_arm_collision

@@ -3,7 +3,6 @@ distances rounded as TSPLIB defines them (EUC_2D: nint of the Euclidean distance
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
