@@ -21,8 +21,9 @@ from weldop.collision.arm import ArmCollision
 from weldop.errors import InputError
 from weldop.plan.jerk import Segment, time_segment
 
-DT = 0.01  # s, sampling of the common clock
+DT = 0.01  # s, finest sampling of the common clock
 MAX_INTERLOCKS = 400
+RELATIVE_SPEED = 12.0  # m/s, bound on how fast any point of one robot closes on the other (2 x 6 m/s)
 
 
 @dataclass
@@ -102,29 +103,36 @@ class PairDistance:
         ac = self.arms[i]
         pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
         base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
-        return [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
+        tfs = [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
+        centres = np.array([tf.act(c) for tf, (_, _, _, c) in zip(tfs, self.parts[i])])
+        return tfs, centres
 
     def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
         """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
         ``cutoff`` apart are skipped, and if all are, the spheres' gap (a lower bound) is returned."""
-        pa, pb = self._placements(0, qa), self._placements(1, qb)
+        (pa, ca_all), (pb, cb_all) = self._placements(0, qa), self._placements(1, qb)
+        ra = np.array([r for _, _, r, _ in self.parts[0]])
+        rb = np.array([r for _, _, r, _ in self.parts[1]])
+        gaps = np.linalg.norm(ca_all[:, None, :] - cb_all[None, :, :], axis=2) - ra[:, None] - rb[None, :]
         best = (math.inf, "", "")
-        bound = math.inf  # lower bound from the bounding spheres of the culled pairs
-        for (ka, ga, ra, ca), ta in zip(self.parts[0], pa):
-            centre_a = ta.act(ca)
-            for (kb, gb, rb, cb), tb in zip(self.parts[1], pb):
-                gap = float(np.linalg.norm(centre_a - tb.act(cb))) - ra - rb
-                if gap > cutoff or gap > best[0]:
-                    bound = min(bound, gap)
-                    continue
-                res = coal.DistanceResult()
-                d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
-                                  coal.Transform3s(tb.rotation, tb.translation), self.req, res)
-                if d < best[0]:
-                    best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
+        bound = float(gaps.min())  # the spheres' gap never exceeds the true distance
+        self.last_bound = bound
+        for ia, ib in zip(*np.nonzero(gaps <= cutoff)):
+            (ka, ga, _, _), ta = self.parts[0][ia], pa[ia]
+            (kb, gb, _, _), tb = self.parts[1][ib], pb[ib]
+            res = coal.DistanceResult()
+            d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
+                              coal.Transform3s(tb.rotation, tb.translation), self.req, res)
+            if d < best[0]:
+                best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
         if best[0] == math.inf:
             return bound, "", ""
         return best
+
+
+def _advance(lower_bound: float, margin: float) -> float:
+    """Time step (s) that cannot skip a conflict: the gap above the margin over RELATIVE_SPEED."""
+    return max(DT, DT * math.floor((lower_bound - margin) / RELATIVE_SPEED / DT))
 
 
 def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: float, tasks: list[str],
@@ -140,7 +148,8 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
     while True:
         horizon = max(a.end(), b.end())
         conflict = None
-        for t in np.arange(resume, horizon + DT, DT):
+        t = resume
+        while t <= horizon + DT:
             qa, ka, moving_a = a.state(t)
             qb, kb, moving_b = b.state(t)
             d, part_a, part_b = pair.distance(qa, qb, margin)
@@ -148,10 +157,15 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
             if d < margin:
                 conflict = (t, ka, moving_a, kb, moving_b, d, part_a, part_b)
                 break
+            # conservative advancement: nothing closes the gap faster than RELATIVE_SPEED
+            t += _advance(min(d, getattr(pair, "last_bound", d)), margin)
         if conflict is None:
             if names:  # samples before the last resume point may hold a resolved conflict's value
-                worst = min(pair.distance(a.state(t)[0], b.state(t)[0], margin)[0]
-                            for t in np.arange(0.0, horizon + DT, DT))
+                worst, t = math.inf, 0.0
+                while t <= horizon + DT:
+                    d = pair.distance(a.state(t)[0], b.state(t)[0], margin)[0]
+                    worst = min(worst, d)
+                    t += _advance(min(d, getattr(pair, "last_bound", d)), margin)
             return worst, names
         if len(names) >= MAX_INTERLOCKS:
             t, ka, _, kb, _, d, part_a, part_b = conflict
