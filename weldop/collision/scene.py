@@ -52,10 +52,6 @@ def fixture_obstacles(cell: Cell) -> list[Obstacle]:
     return [Obstacle(f.name, fixture_object(f)) for f in cell.fixtures]
 
 
-def workpiece_obstacle(cell: Cell) -> Obstacle:
-    return Obstacle("workpiece", mesh_object(cell.workpiece.mesh, cell.workpiece.pose))
-
-
 def point_distance(obstacles: list[Obstacle], point: np.ndarray) -> tuple[float, str]:
     """Smallest distance (m) from a world point to the obstacles, and the nearest one's name.
 

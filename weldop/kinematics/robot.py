@@ -158,7 +158,3 @@ def wrist_centre_in_arm_plane(arm: ArmParameters, q2: float, q3: float) -> tuple
     r forward along the arm, s up."""
     t = q2 + q3 - arm.phi
     return arm.c2 * math.sin(q2) + arm.l3 * math.cos(t), arm.c2 * math.cos(q2) - arm.l3 * math.sin(t)
-
-
-def within_limits(robot: Robot, q: np.ndarray, tol: float = 1e-9) -> bool:
-    return bool(np.all(q >= robot.lower - tol) and np.all(q <= robot.upper + tol))
