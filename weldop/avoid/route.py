@@ -138,12 +138,6 @@ def _to_world(ctx: AvoidContext, pts: np.ndarray) -> np.ndarray:
     return np.atleast_2d(pts) @ ctx.wobj[:3, :3].T + ctx.wobj[:3, 3]
 
 
-def fixture_clearance(ctx: AvoidContext, a: np.ndarray, b: np.ndarray) -> float:
-    """Smallest distance (m) of the segment a-b (workpiece frame) to the fixtures."""
-    pts = sample_segment(a, b, ctx.grid.pitch / 2.0)
-    return float(np.min(min_fixture_distance(ctx.cell.fixtures, _to_world(ctx, pts))))
-
-
 def points_clear(ctx: AvoidContext, pts: np.ndarray) -> np.ndarray:
     """Per point: outside the part's obstacle cubes, at least the safety distance from the
     fixtures (mask lookup inside the region, exact test outside it) and above the floor."""

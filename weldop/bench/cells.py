@@ -75,8 +75,8 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     from weldop.cell import load_cell
     from weldop.kinematics import load_robot
     from weldop.plan.assign import assign_joints
-    from weldop.plan.pipeline import cost_problem, reach
-    from weldop.sequence import Problem, solve
+    from weldop.plan.pipeline import cost_problem, make_robot_time, reach
+    from weldop.sequence import Problem
     from weldop.sequence.exact import two_robot_minmax
 
     cell = load_cell(path)
@@ -87,20 +87,12 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     d, v = cell.process.approach_distance, cell.process.approach_speed
     const = np.array([cell.joint(j).weld_time_s + 2 * d / v for j in ids])
 
-    def full_problem(robot):
-        p = cost_problem(cell, robot, ctx, ids, {}, seed)
+    def full_problem(robot):  # the same objective with each joint's own time on its incoming edges
+        p = cost_problem(cell, robot, ctx, ids, {})
         return Problem(p.cost + const[None, :], p.start_cost + const, p.end_cost)
 
     probs = {r.task: full_problem(r) for r in robots}
-
-    def robot_time(task, joint_ids):
-        if not joint_ids:
-            return 0.0
-        idx = [ids.index(j) for j in joint_ids]
-        p = probs[task]
-        sub = Problem(p.cost[np.ix_(idx, idx)], p.start_cost[idx], p.end_cost[idx])
-        return solve(sub, "gcpso-ls", 40, 100, seed).cost
-
+    robot_time = make_robot_time(cell, robots, cands, ctx, seed)  # exactly what the planner uses
     assignment, _ = assign_joints(cell, [r.task for r in robots], cands, robot_time)
     ours = max(robot_time(t, js) for t, js in assignment.items())
     allowed = [sum(1 << k for k, j in enumerate(ids) if cands[(r.task, j)]) for r in robots]

@@ -53,8 +53,7 @@ def approach_point(cell: Cell, joint_id: int) -> np.ndarray:
     return j.position + cell.process.approach_distance * j.normal
 
 
-def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict,
-                 seed: int) -> Problem:
+def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict) -> Problem:
     """The paper's objective in seconds between consecutive joints: air-path length / TCP
     speed, plus the reversal time where the move needs a transition point and the two
     joints' tong poses differ. Air paths: the ant colony's (``exact``, once known for a
@@ -96,7 +95,7 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     order, curve = None, np.zeros(0)
     home = home_pose(cell, robot)[:3, 3]
     for rnd in range(REFINE_ROUNDS):
-        problem = cost_problem(cell, robot, ctx, joint_ids, exact, seed)
+        problem = cost_problem(cell, robot, ctx, joint_ids, exact)
         res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
                     np.random.default_rng([seed, index, rnd]))
         new = [joint_ids[i] for i in res.order]
@@ -112,6 +111,31 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
             label = f"from {'home' if a is None else f'joint {a}'} to {'home' if b is None else f'joint {b}'}"
             exact[(a, b)] = air_path(ctx, pa, pb, seed_for(seed, a, b), label)
     return order, curve
+
+
+def make_robot_time(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext,
+                    seed: int) -> Callable[[str, list[int]], float]:
+    """The assignment's quick estimate of a robot's time for a set of joints (s, paper's
+    model): gcpso-ls on one cost matrix per robot over every joint it reaches, sub-indexed
+    per call, plus the weld, approach and retract time of each joint."""
+    by_task = {r.task: (i, r) for i, r in enumerate(robots)}
+    full: dict[str, tuple[list[int], Problem]] = {}
+
+    def robot_time(task: str, joint_ids: list[int]) -> float:
+        index, robot = by_task[task]
+        if not joint_ids:
+            return 0.0
+        if task not in full:
+            ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
+            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}))
+        ids, p = full[task]
+        k = [ids.index(j) for j in joint_ids]
+        problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
+        res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
+        d = cell.process.approach_distance
+        return res.cost + sum(cell.joint(j).weld_time_s + 2 * d / cell.process.approach_speed for j in joint_ids)
+
+    return robot_time
 
 
 def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
@@ -131,25 +155,7 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     progress("avoid: 3-D grid of the part and free space around the fixtures")
     ctx = make_context(cell)
     progress("assign: the paper's principles, then balance the two robots' times")
-    by_task = {r.task: (i, r) for i, r in enumerate(robots)}
-    full: dict[str, tuple[list[int], Problem]] = {}
-
-    def robot_time(task: str, joint_ids: list[int]) -> float:
-        """Quick paper-model time of a robot for a set of joints (one cost matrix per robot,
-        over every joint it reaches, sub-indexed per call)."""
-        index, robot = by_task[task]
-        if not joint_ids:
-            return 0.0
-        if task not in full:
-            ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
-            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}, seed))
-        ids, p = full[task]
-        k = [ids.index(j) for j in joint_ids]
-        problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
-        res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
-        d = cell.process.approach_distance
-        return res.cost + sum(cell.joint(j).weld_time_s + 2 * d / cell.process.approach_speed for j in joint_ids)
-
+    robot_time = make_robot_time(cell, robots, candidates, ctx, seed)
     assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time)
     programs = []
     for index, robot in enumerate(robots):

@@ -94,9 +94,6 @@ class Module:
     routines: list[Routine] = field(default_factory=list)
     comments: list[str] = field(default_factory=list)
 
-    def datum(self, name: str) -> DataDecl | None:
-        return next((d for d in self.data if d.name.lower() == name.lower()), None)
-
     def routine(self, name: str) -> Routine | None:
         return next((r for r in self.routines if r.name.lower() == name.lower()), None)
 
