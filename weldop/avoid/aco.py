@@ -7,6 +7,10 @@ leaves the probabilities unchanged and keeps eta^11 finite). After each iteratio
 pheromone persists by rho and every ant that reached the goal adds Q / L on its
 edges: tau <- rho * tau + sum Q / L (rho = 0.9 read as persistence). alpha = 1,
 beta = 11, Q = 5, 50 ants, 50 iterations, tau0 = 0.5. Lengths in grid steps.
+Evaporation is kept as one scale factor for the whole array (tau = scale * stored):
+an ant's choice at a cube depends only on the ratios of its neighbours' weights, in
+which the common factor cancels, so the colony is the same without touching every
+edge of the box each iteration.
 """
 
 from __future__ import annotations
@@ -32,17 +36,11 @@ class ACOOptions:
     max_steps_factor: float = 6.0  # an ant gives up after this many times the straight distance in steps
 
 
-@njit(cache=True, inline="always")
-def _pow11(e):
-    e2 = e * e
-    e4 = e2 * e2
-    return e4 * e4 * e2 * e
-
-
 @njit(cache=True)
-def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0, max_steps, seed):
+def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed):
+    """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide."""
     np.random.seed(seed)
-    nx, ny, nz = free.shape
+    nx, ny, nz = attract.shape
     tau = np.full((nx, ny, nz, 26), np.float32(tau0))
     stamp = np.zeros((nx, ny, nz), dtype=np.int64)
     step_len = np.empty(26)
@@ -59,6 +57,7 @@ def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0
     weights = np.empty(26)
     curve = np.empty(iterations)
     tick = 0
+    scale = 1.0  # tau = scale * stored tau (evaporation applied lazily)
     for it in range(iterations):
         for a in range(ants):
             tick += 1
@@ -74,19 +73,16 @@ def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0
                 if x == goal[0] and y == goal[1] and z == goal[2]:
                     reached = True
                     break
-                d0 = np.sqrt((x - goal[0]) ** 2 + (y - goal[1]) ** 2 + (z - goal[2]) ** 2)
                 total = 0.0
                 for k in range(26):
                     xx = x + offsets[k, 0]
                     yy = y + offsets[k, 1]
                     zz = z + offsets[k, 2]
                     w = 0.0
-                    if 0 <= xx < nx and 0 <= yy < ny and 0 <= zz < nz:
-                        if free[xx, yy, zz] and stamp[xx, yy, zz] != tick:
-                            d = np.sqrt((xx - goal[0]) ** 2 + (yy - goal[1]) ** 2 + (zz - goal[2]) ** 2)
-                            eta = (d0 + 1e-9) / (d + 1e-9) if d > 0 else 1e6
-                            t = tau[x, y, z, k]
-                            w = (t if alpha == 1.0 else t ** alpha) * (_pow11(eta) if beta == 11.0 else eta ** beta)
+                    e = attract[xx, yy, zz]
+                    if e > 0.0 and stamp[xx, yy, zz] != tick:
+                        t = tau[x, y, z, k]
+                        w = (t if alpha == 1.0 else t ** alpha) * e
                     weights[k] = w
                     total += w
                 if total <= 0.0:
@@ -121,12 +117,12 @@ def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0
                     best[: n + 1] = path[: n + 1]
             else:
                 all_n[a] = -1
-        tau *= np.float32(rho)
+        scale *= rho
         for a in range(ants):
             if all_n[a] < 0:
                 continue
             x, y, z = start[0], start[1], start[2]
-            dep = q / all_len[a]
+            dep = q / all_len[a] / scale
             for s in range(all_n[a]):
                 k = all_moves[a, s]
                 tau[x, y, z, k] += np.float32(dep)
@@ -140,13 +136,18 @@ def _aco(free, start, goal, offsets, alpha, beta, rho, q, iterations, ants, tau0
 def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
              options: ACOOptions = ACOOptions()) -> np.ndarray:
     """Best ant path (k, 3) of cube indices from start to goal on ``free``; empty if no ant arrived."""
-    dist = float(np.max(np.abs(np.asarray(goal) - np.asarray(start))))
+    start, goal = np.asarray(start, dtype=np.int64), np.asarray(goal, dtype=np.int64)
+    dist = float(np.max(np.abs(goal - start)))
     max_steps = int(max(50, options.max_steps_factor * dist))
-    path, _ = _aco(np.ascontiguousarray(free), np.asarray(start, dtype=np.int64), np.asarray(goal, dtype=np.int64),
-                   OFFSETS, options.alpha, options.beta, options.rho, options.q, options.iterations, options.ants,
-                   options.tau0, max_steps, int(seed))
-    return path
-
+    # eta^beta per cube, once: eta = 1 / distance to the goal (the per-step normalisation by
+    # the current distance is a common factor of the neighbours' weights and cancels)
+    idx = np.indices(free.shape, dtype=float)
+    d = np.sqrt(sum((idx[i] - goal[i]) ** 2 for i in range(3)))
+    attract = np.where(free, np.maximum(d, 1e-3) ** -options.beta, 0.0)
+    attract = np.pad(attract, 1)  # a blocked border: no bounds checks in the walk
+    path, _ = _aco(attract, start + 1, goal + 1, OFFSETS, options.alpha, options.rho, options.q,
+                   options.iterations, options.ants, options.tau0, max_steps, int(seed))
+    return path - 1 if len(path) else path
 
 
 @njit(cache=True)

@@ -75,7 +75,8 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     from weldop.cell import load_cell
     from weldop.kinematics import load_robot
     from weldop.plan.assign import assign_joints
-    from weldop.plan.pipeline import cost_problem, make_robot_time, reach
+    from weldop.plan.costs import cost_problem, joint_times
+    from weldop.plan.pipeline import make_robot_time, reach
     from weldop.sequence import Problem
     from weldop.sequence.exact import two_robot_minmax
 
@@ -84,15 +85,14 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     cands = reach(cell, robots)
     ctx = make_context(cell)
     ids = [j.id for j in cell.joints]
-    d, v = cell.process.approach_distance, cell.process.approach_speed
-    const = np.array([cell.joint(j).weld_time_s + 2 * d / v for j in ids])
 
     def full_problem(robot):  # the same objective with each joint's own time on its incoming edges
-        p = cost_problem(cell, robot, ctx, ids, {})
+        const = joint_times(cell, robot, ids, cands, "paper")
+        p = cost_problem(cell, robot, ctx, ids, {}, cands, "paper")
         return Problem(p.cost + const[None, :], p.start_cost + const, p.end_cost)
 
     probs = {r.task: full_problem(r) for r in robots}
-    robot_time = make_robot_time(cell, robots, cands, ctx, seed)  # exactly what the planner uses
+    robot_time = make_robot_time(cell, robots, cands, ctx, seed, "paper")  # what the planner uses
     assignment, _ = assign_joints(cell, [r.task for r in robots], cands, robot_time)
     ours = max(robot_time(t, js) for t, js in assignment.items())
     allowed = [sum(1 << k for k, j in enumerate(ids) if cands[(r.task, j)]) for r in robots]

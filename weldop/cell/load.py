@@ -22,6 +22,7 @@ from weldop.rapid.names import identifier_problem
 MM = 1e-3
 DEG = math.pi / 180.0
 WELD_ROUTINES = ("generic", "spotware")
+TIME_MODELS = ("ruckig", "paper")  # what the sequencer and the assignment minimise
 IO_KEYS = ("close_output", "open_output", "spotdata", "gundata")
 
 
@@ -213,6 +214,7 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         "floor_z_mm",
         "weld_routine",
         "sequencer",
+        "time_model",
         "sequencer_population",
         "sequencer_iterations",
         "postprocessor",
@@ -234,6 +236,9 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
     sequencer = m.get("sequencer", d.sequencer)
     if sequencer not in ALGORITHMS:
         raise r.fail("process.sequencer", f"expected one of {', '.join(ALGORITHMS)}, got {_kind(sequencer)}")
+    time_model = m.get("time_model", d.time_model)
+    if time_model not in TIME_MODELS:
+        raise r.fail("process.time_model", f"expected one of {', '.join(TIME_MODELS)}, got {_kind(time_model)}")
     counts = {}
     for k, default in (("sequencer_population", d.sequencer_population), ("sequencer_iterations", d.sequencer_iterations)):
         counts[k] = r.integer(m.get(k, default), f"process.{k}")
@@ -261,6 +266,7 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         obstacle_threshold=num("obstacle_threshold_mm", d.obstacle_threshold, MM),
         weld_routine=routine,
         sequencer=sequencer,
+        time_model=time_model,
         sequencer_population=counts["sequencer_population"],
         sequencer_iterations=counts["sequencer_iterations"],
         postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),

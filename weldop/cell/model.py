@@ -115,6 +115,7 @@ class ProcessSettings:
     grid_pitch: float = 0.005  # m
     obstacle_threshold: float = 0.006  # m
     sequencer: str = "gcpso-ls"  # weldop.sequence.ALGORITHMS
+    time_model: str = "ruckig"  # the sequencer's and the assignment's costs: "ruckig" | "paper"
     sequencer_population: int = 100
     sequencer_iterations: int = 500
     weld_routine: str = "generic"  # "generic" | "spotware"

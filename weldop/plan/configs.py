@@ -4,7 +4,8 @@ Per weld joint, the candidates are every (tong pose, weld solution) whose approa
 point is reachable in the same configuration and whose linear approach move stays in
 that configuration without a jump (checked by IK at <= 5 mm steps). Along a fixed
 order, the cheapest chain of candidates is then a shortest path over the layered
-graph of candidates (Viterbi), with the synchronous joint-move time as the cost.
+graph of candidates (Viterbi), with the jerk-limited rest-to-rest joint-move time as
+the cost (what Ruckig will time).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import numpy as np
 from weldop.cell.model import Cell, WeldJoint
 from weldop.check import allowed_poses, limit_margin
 from weldop.kinematics import IKSolution, Robot, ik_all, weld_tcp_pose
+from weldop.plan.jerk import rest_to_rest_time
 
 LINEAR_STEP = 0.005  # m, IK check spacing along linear moves
 MAX_JOINT_STEP = math.radians(5.0)  # rad, a larger jump between checks is a configuration flip
@@ -75,16 +77,23 @@ def choose_configurations(robot: Robot, home: np.ndarray, layers: list[list[Cand
     """
     if not layers:
         return []
-    inner = [np.array([2.0 * ptp_time(robot, c.approach_q, c.weld.q) for c in layer]) for layer in layers]
-    cost = np.array([ptp_time(robot, home, c.approach_q) for c in layers[0]]) + inner[0]
+
+    def move(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:  # (k x 6), (m x 6) -> k x m seconds
+        return rest_to_rest_time(qb[None, :, :] - qa[:, None, :], robot.velocity, robot.spec.accel_limits,
+                                 robot.spec.jerk_limits)
+
+    app = [np.array([c.approach_q for c in layer]) for layer in layers]
+    inner = [2.0 * np.diag(move(q, np.array([c.weld.q for c in layer]))) for q, layer in zip(app, layers)]
+    home_q = np.asarray(home, dtype=float)[None, :]
+    cost = move(home_q, app[0])[0] + inner[0]
     back: list[np.ndarray] = []
-    for prev, layer, extra in zip(layers, layers[1:], inner[1:]):
-        trans = np.array([[ptp_time(robot, a.approach_q, b.approach_q) for b in layer] for a in prev])
+    for qa, qb, extra in zip(app, app[1:], inner[1:]):
+        trans = move(qa, qb)
         total = cost[:, None] + trans
         arg = np.argmin(total, axis=0)
         back.append(arg)
-        cost = total[arg, np.arange(len(layer))] + extra
-    cost = cost + np.array([ptp_time(robot, c.approach_q, home) for c in layers[-1]])
+        cost = total[arg, np.arange(len(qb))] + extra
+    cost = cost + move(app[-1], home_q)[:, 0]
     idx = int(np.argmin(cost))
     chosen = [idx]
     for arg in reversed(back):

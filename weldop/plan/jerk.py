@@ -5,9 +5,11 @@ exceeds its limit (the speeddata of the move: air or approach) is stretched with
 Ruckig's ``minimum_duration`` until it does not.
 
 Only state-to-state segments: Ruckig's intermediate waypoints (``intermediate_positions``)
-are computed by a remote server in the community build and are never used here.
-Fly-by zones are not modelled (every target is reached at rest), so the times are an
-upper bound of the controller's.
+are computed by a remote server in the community build and are never used here. Via
+and transition points are passed without stopping: each piece of an air route is its
+own state-to-state segment into a velocity chosen at the point (``via_velocities``).
+Welds, approach and retract points and home are reached at rest. The controller's
+zone blending is not modelled (it cuts corners within the zone and is faster).
 """
 
 from __future__ import annotations
@@ -39,14 +41,17 @@ class Segment:
         return np.asarray(pos)
 
 
-def _calculate(robot: Robot, qa, qb, minimum: float | None):
+ZERO = np.zeros(6)
+
+
+def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO):
     otg = Ruckig(6)
     inp = InputParameter(6)
     inp.current_position = list(map(float, qa))
-    inp.current_velocity = [0.0] * 6
+    inp.current_velocity = list(map(float, va))
     inp.current_acceleration = [0.0] * 6
     inp.target_position = list(map(float, qb))
-    inp.target_velocity = [0.0] * 6
+    inp.target_velocity = list(map(float, vb))
     inp.target_acceleration = [0.0] * 6
     inp.max_velocity = list(map(float, robot.velocity))
     inp.max_acceleration = list(map(float, robot.spec.accel_limits))
@@ -56,6 +61,8 @@ def _calculate(robot: Robot, qa, qb, minimum: float | None):
     traj = Trajectory(6)
     res = otg.calculate(inp, traj)
     if res not in (Result.Working, Result.Finished):
+        if np.any(va) or np.any(vb):
+            return None  # a fly-by state Ruckig cannot join: the caller stops there instead
         raise RuntimeError(f"Ruckig could not time a segment: {res}")
     return traj
 
@@ -66,27 +73,82 @@ def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
     return float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / (duration / SAMPLES))
 
 
-def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float) -> Segment:
-    """Rest-to-rest jerk-limited move qa -> qb (rad), stretched to keep the TCP under ``tcp_limit`` (m/s)."""
-    if np.max(np.abs(qb - qa)) < 1e-12:
+def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float, va: np.ndarray = ZERO,
+                 vb: np.ndarray = ZERO) -> Segment | None:
+    """Jerk-limited move qa -> qb (rad) from joint velocity ``va`` to ``vb`` (rad/s; zero:
+    rest to rest), stretched to keep the TCP under ``tcp_limit`` (m/s). None only for a
+    fly-by move (non-zero va or vb) that cannot be joined or kept under the TCP limit."""
+    flyby = bool(np.any(va) or np.any(vb))
+    if not flyby and np.max(np.abs(qb - qa)) < 1e-12:
         return Segment(qa, qb, 0.0, None)
-    traj = _calculate(robot, qa, qb, None)
+    traj = _calculate(robot, qa, qb, None, va, vb)
+    if traj is None:
+        return None
     if tcp_peak_speed(robot, traj, traj.duration) <= tcp_limit * 1.001:
         return Segment(qa, qb, traj.duration, traj)
     # stretch: find a long-enough duration, then bisect down to the shortest that keeps the limit
     lo, hi = traj.duration, traj.duration * 2.0
     best = None
     for _ in range(12):
-        cand = _calculate(robot, qa, qb, hi)
-        if tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
+        cand = _calculate(robot, qa, qb, hi, va, vb)
+        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
             best = cand
             break
         lo, hi = hi, hi * 2.0
+    if best is None:
+        if flyby:
+            return None
+        raise RuntimeError("Ruckig could not keep a rest-to-rest segment under the TCP speed limit")
     for _ in range(STRETCH_ROUNDS):
         mid = 0.5 * (lo + hi)
-        cand = _calculate(robot, qa, qb, mid)
-        if tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
+        cand = _calculate(robot, qa, qb, mid, va, vb)
+        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
             best, hi = cand, mid
         else:
             lo = mid
     return Segment(qa, qb, best.duration, best)
+
+
+def via_velocities(robot: Robot, qs: list[np.ndarray], durations: list[float], tcp_limit: float) -> list[np.ndarray]:
+    """Joint velocities (rad/s) to pass the inner points of the chain ``qs`` without
+    stopping (the ends are at rest): per axis the smaller of the two neighbouring pieces'
+    mean velocities where both move that axis the same way, else zero (no overshoot at
+    the point), and scaled so the TCP passes at most at 0.9 x ``tcp_limit``."""
+    out = [ZERO]
+    for k in range(1, len(qs) - 1):
+        s1 = (qs[k] - qs[k - 1]) / max(durations[k - 1], 1e-9)
+        s2 = (qs[k + 1] - qs[k]) / max(durations[k], 1e-9)
+        v = np.where(s1 * s2 > 0, np.sign(s1) * np.minimum(np.abs(s1), np.abs(s2)), 0.0)
+        v = np.clip(v, -robot.velocity, robot.velocity)
+        h = 1e-4  # s, finite difference of the TCP position
+        tcp = np.linalg.norm(fk_tcp(robot, qs[k] + h * v)[:3, 3] - fk_tcp(robot, qs[k])[:3, 3]) / h
+        if tcp > 0.9 * tcp_limit:
+            v = v * (0.9 * tcp_limit / tcp)
+        out.append(v)
+    out.append(ZERO)
+    return out
+
+
+def sample_positions(seg: Segment, step: float = 0.01) -> list[np.ndarray]:
+    """Joint positions along a segment every ``step`` seconds, ends included."""
+    n = max(1, int(np.ceil(seg.duration / step)))
+    return [seg.at(seg.duration * i / n) for i in range(n + 1)]
+
+
+def rest_to_rest_time(dq: np.ndarray, v: np.ndarray, a: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """Shortest jerk-limited rest-to-rest time (s) of a move ``|dq|`` per axis (last axis),
+    closed form, for cost matrices where calling Ruckig per pair is too slow: with the
+    velocity limit v reached, t = d/v + v/a' + a'/j (a' = min(a, sqrt(v j))); otherwise
+    the peak velocity solves d = vp (vp/a + a/j) if the acceleration limit is reached, or
+    d = 2 j Tj^3 (t = 4 Tj) if not. Ruckig synchronises the axes of a rest-to-rest move
+    to the slowest, so a move takes the maximum over its axes."""
+    d = np.abs(np.asarray(dq, dtype=float))
+    v, a, j = (np.broadcast_to(np.asarray(x, dtype=float), d.shape) for x in (v, a, j))
+    a_v = np.minimum(a, np.sqrt(v * j))  # acceleration reached on the way to v
+    ramp = v / a_v + a_v / j  # s, 0 -> v
+    cruise = d / v + ramp
+    vp_acc = 0.5 * (-(a * a / j) + np.sqrt((a * a / j) ** 2 + 4.0 * a * d))
+    t_acc = 2.0 * (vp_acc / a + a / j)
+    t_jerk = 4.0 * np.cbrt(d / (2.0 * j))
+    t = np.where(d >= v * ramp, cruise, np.where(vp_acc >= a * a / j, t_acc, t_jerk))
+    return np.max(t, axis=-1)

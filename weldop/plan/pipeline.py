@@ -17,10 +17,12 @@ import numpy as np
 from weldop.avoid.route import AvoidContext, air_path, make_context
 from weldop.cell.model import Cell
 from weldop.collision.arm import build_arm_collision
+from weldop.collision.motion import check_motion
 from weldop.errors import InputError
 from weldop.kinematics import Robot
 from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
 from weldop.plan.configs import Candidate, choose_configurations, joint_candidates
+from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan
 from weldop.plan.program import build_program, home_pose, seed_for, to_steps
 from weldop.plan.schedule import PairDistance, coordinate, time_program
@@ -48,43 +50,8 @@ def reach(cell: Cell, robots: list[Robot]) -> dict[tuple[str, int], list[Candida
     return {(r.task, j.id): joint_candidates(cell, r, j) for r in robots for j in cell.joints}
 
 
-def approach_point(cell: Cell, joint_id: int) -> np.ndarray:
-    j = cell.joint(joint_id)
-    return j.position + cell.process.approach_distance * j.normal
-
-
-def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict) -> Problem:
-    """The paper's objective in seconds between consecutive joints: air-path length / TCP
-    speed, plus the reversal time where the move needs a transition point and the two
-    joints' tong poses differ. Air paths: the ant colony's (``exact``, once known for a
-    pair) or the quick grid estimate."""
-    v, rev = cell.process.tcp_speed, cell.process.reversal_time_s
-    pts = [approach_point(cell, j) for j in joint_ids]
-    home = home_pose(cell, robot)[:3, 3]
-    n = len(joint_ids)
-    cost = np.zeros((n, n))
-
-    def leg(a, b, pa, pb):
-        key = (a, b)
-        air = exact.get(key) or exact.get((b, a)) or air_path(ctx, pa, pb, None)
-        t = air.length / v
-        if air.method == "transition" and a is not None and b is not None:
-            pa_, pb_ = cell.joint(a).pose, cell.joint(b).pose
-            if pa_ != 0 and pb_ != 0 and pa_ != pb_:
-                t += rev
-        return t
-
-    for i, a in enumerate(joint_ids):
-        for k, b in enumerate(joint_ids):
-            if i != k:
-                cost[i, k] = leg(a, b, pts[i], pts[k])
-    start = np.array([leg(None, b, home, pts[k]) for k, b in enumerate(joint_ids)])
-    end = np.array([leg(a, None, pts[i], home) for i, a in enumerate(joint_ids)])
-    return Problem(cost, start, end)
-
-
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
-                 index: int) -> tuple[list[int], np.ndarray]:
+                 index: int, candidates: dict, memo: dict | None = None) -> tuple[list[int], np.ndarray]:
     """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``; then the pairs
     the order uses get their ant-colony routes and the order is solved again, until it
     uses only pairs whose programmed route is known (at most REFINE_ROUNDS rounds)."""
@@ -95,7 +62,7 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     order, curve = None, np.zeros(0)
     home = home_pose(cell, robot)[:3, 3]
     for rnd in range(REFINE_ROUNDS):
-        problem = cost_problem(cell, robot, ctx, joint_ids, exact)
+        problem = cost_problem(cell, robot, ctx, joint_ids, exact, candidates, memo=memo)
         res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
                     np.random.default_rng([seed, index, rnd]))
         new = [joint_ids[i] for i in res.order]
@@ -114,12 +81,14 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
 
 
 def make_robot_time(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext,
-                    seed: int) -> Callable[[str, list[int]], float]:
-    """The assignment's quick estimate of a robot's time for a set of joints (s, paper's
-    model): gcpso-ls on one cost matrix per robot over every joint it reaches, sub-indexed
-    per call, plus the weld, approach and retract time of each joint."""
+                    seed: int, model: str | None = None, memos: dict | None = None) -> Callable[[str, list[int]], float]:
+    """The assignment's quick estimate of a robot's time for a set of joints (s, in
+    ``model``, default the cell's time model): gcpso-ls on one cost matrix per robot over
+    every joint it reaches, sub-indexed per call, plus each joint's own time. ``memos``
+    (per task) keep the leg times for the sequencing stage."""
+    memos = {} if memos is None else memos
     by_task = {r.task: (i, r) for i, r in enumerate(robots)}
-    full: dict[str, tuple[list[int], Problem]] = {}
+    full: dict[str, tuple[list[int], Problem, np.ndarray]] = {}
 
     def robot_time(task: str, joint_ids: list[int]) -> float:
         index, robot = by_task[task]
@@ -127,13 +96,14 @@ def make_robot_time(cell: Cell, robots: list[Robot], candidates: dict, ctx: Avoi
             return 0.0
         if task not in full:
             ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
-            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}))
-        ids, p = full[task]
+            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}, candidates, model,
+                                                 memos.setdefault(task, {})),
+                          joint_times(cell, robot, ids, candidates, model or cell.process.time_model))
+        ids, p, own = full[task]
         k = [ids.index(j) for j in joint_ids]
         problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
         res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
-        d = cell.process.approach_distance
-        return res.cost + sum(cell.joint(j).weld_time_s + 2 * d / cell.process.approach_speed for j in joint_ids)
+        return res.cost + float(own[k].sum())
 
     return robot_time
 
@@ -155,12 +125,14 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     progress("avoid: 3-D grid of the part and free space around the fixtures")
     ctx = make_context(cell)
     progress("assign: the paper's principles, then balance the two robots' times")
-    robot_time = make_robot_time(cell, robots, candidates, ctx, seed)
+    memos: dict[str, dict] = {}
+    robot_time = make_robot_time(cell, robots, candidates, ctx, seed, memos=memos)
     assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time)
     programs = []
     for index, robot in enumerate(robots):
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
-        order, curve = order_joints(cell, robot, ctx, assignment[robot.task], seed, index)
+        order, curve = order_joints(cell, robot, ctx, assignment[robot.task], seed, index, candidates,
+                                    memos.setdefault(robot.task, {}))
         chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
         progress(f"program {robot.task}: routes and whole-arm collision checks")
         ac = build_arm_collision(cell, robot)
@@ -169,9 +141,18 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     progress("time: Ruckig jerk-limited segments, both robots on one clock")
     proc = cell.process
     timelines = []
-    for robot, _, _, _, raws in programs:
+    for robot, _, _, ac, raws in programs:
         limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
-        timelines.append(time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws]))
+        flyby = [r.kind in ("via", "transition") for r in raws]
+
+        def check(qs, ac=ac):
+            res = check_motion(ac, qs, proc.clearance_margin)
+            return res.worst.distance if res.ok else None
+
+        timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
+        for k, d in timeline.clearance.items():
+            raws[k].clearance = d
+        timelines.append(timeline)
     pair = PairDistance(programs[0][3], programs[1][3]) if len(programs) == 2 else None
     robot_clear, interlocks = coordinate(timelines, pair, proc.clearance_margin, [p[0].task for p in programs],
                                          str(cell.path))

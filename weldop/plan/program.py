@@ -3,8 +3,9 @@ air moves between them routed around the part and the fixtures (via and transiti
 points), every target given an IK solution, and every motion checked whole-arm.
 
 Air moves are MoveJ between the route's points; a MoveJ whose swept arm comes closer
-than the margin is split along the straight TCP route (points every 50 mm) and checked
-again; if it still collides the plan fails naming the joints and the links.
+than the margin is split halfway along the straight TCP line and both halves checked
+again (down to 50 mm), then the route is tried with the gun body's clearance; if it
+still collides the plan fails naming the joints and the links.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, weld_tcp_pose
 from weldop.plan.configs import Candidate, ptp_time
 from weldop.plan.model import Step
 
-SPLIT_STEP = 0.05  # m, spacing of extra via points when a MoveJ must follow the straight route
+SPLIT_STEP = 0.05  # m, shortest MoveJ split in two when its swept arm comes too close
 
 
 @dataclass
@@ -96,30 +97,16 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             qn = nearest_solution(robot, wobj @ pose, q)
             if qn is None:
                 return None
-            name = f"p{'T' if kind == 'transition' else 'V'}{_tag(a.joint_id)}_{_tag(b.joint_id)}_{k + 1}"
-            out.append(Raw(kind, name, None, pose, qn, "joint", "air", "air", reversal=kind == "transition" and tong_change))
+            out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air", reversal=kind == "transition" and tong_change))
             q = qn
         return out
 
     points, kinds = list(air.points), list(air.kinds)
     vias = build(points, kinds)
-    if vias is not None and _check_chain(ac, a, vias, b, margin):
-        return vias
-    # follow the straight TCP route more closely: extra via points every SPLIT_STEP
-    route = [a.pose[:3, 3]] + points + [b.pose[:3, 3]]
-    kinds_at = ["start"] + kinds + ["end"]
-    dense, dense_kinds = [], []
-    for (p0, k0), p1 in zip(zip(route[:-1], kinds_at[:-1]), route[1:]):
-        if k0 not in ("start", "end"):
-            dense.append(p0)
-            dense_kinds.append(k0)
-        n = max(1, math.ceil(np.linalg.norm(p1 - p0) / SPLIT_STEP))
-        for i in range(1, n):
-            dense.append(p0 + (p1 - p0) * i / n)
-            dense_kinds.append("via")
-    vias = build(dense, dense_kinds)
-    if vias is not None and _check_chain(ac, a, vias, b, margin):
-        return vias
+    if vias is not None:
+        vias = _split_failing(cell, robot, ac, a, vias, b, margin)
+        if vias is not None:
+            return _named(vias, a, b)
     # keep the fixtures at the gun body's clearance, not only the electrode's
     try:
         air = route_points(wide_context(ctx), a, b, seed)
@@ -127,28 +114,62 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         air = None
     if air is not None:
         vias = build(list(air.points), list(air.kinds))
-        if vias is not None and _check_chain(ac, a, vias, b, margin):
-            return vias
+        if vias is not None:
+            vias = _split_failing(cell, robot, ac, a, vias, b, margin)
+            if vias is not None:
+                return _named(vias, a, b)
     worst = _worst(ac, a, vias or [], b)
     raise InputError(str(cell.path), f"{robot.spec.key}",
                      f"{robot.task}: the air move {route_label(a, b)} collides: {worst.robot_part} comes "
                      f"{worst.distance * 1000:.1f} mm from {worst.obstacle} (margin {margin * 1000:.0f} mm)")
 
 
+def _named(vias: list[Raw], a: Raw, b: Raw) -> list[Raw]:
+    for k, r in enumerate(vias):
+        r.target = f"p{'T' if r.kind == 'transition' else 'V'}{_tag(a.joint_id)}_{_tag(b.joint_id)}_{k + 1}"
+    return vias
+
+
+def _split_failing(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw,
+                   margin: float) -> list[Raw] | None:
+    """Check every MoveJ of the chain a -> vias -> b; a move whose swept arm comes closer
+    than the margin gets a via point halfway along the straight TCP line (orientation
+    interpolated), and both halves are checked again, down to SPLIT_STEP. Only the
+    failing moves are split, so the program keeps few via points. None if a piece of
+    SPLIT_STEP still collides or has no IK solution near its neighbours."""
+    wobj = cell.workpiece.pose
+
+    def pieces(r0: Raw, r1: Raw, depth: int) -> list[Raw] | None:
+        res = check_motion(ac, [r0.q, r1.q], margin)
+        if res.ok:
+            r1.clearance = min(r1.clearance, res.worst.distance)
+            return [r1]
+        if np.linalg.norm(r1.pose[:3, 3] - r0.pose[:3, 3]) < SPLIT_STEP or depth > 8:
+            return None
+        pose = np.eye(4)
+        pose[:3, :3] = slerp(r0.pose[:3, :3], r1.pose[:3, :3], 0.5)
+        pose[:3, 3] = 0.5 * (r0.pose[:3, 3] + r1.pose[:3, 3])
+        qm = nearest_solution(robot, wobj @ pose, r0.q)
+        if qm is None:
+            return None
+        mid = Raw("via", "", None, pose, qm, "joint", "air", "air")
+        first = pieces(r0, mid, depth + 1)
+        second = pieces(mid, r1, depth + 1) if first is not None else None
+        return None if second is None else first + second
+
+    out: list[Raw] = []
+    for r0, r1 in zip([a] + vias, vias + [b]):
+        part = pieces(r0, r1, 0)
+        if part is None:
+            return None
+        out += part
+    return out[:-1]
+
+
 def route_label(a: Raw, b: Raw) -> str:
     def name(r):
         return "home" if r.joint_id is None else f"joint {r.joint_id}"
     return f"from {name(a)} to {name(b)}"
-
-
-def _check_chain(ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw, margin: float) -> bool:
-    chain = [a] + vias + [b]
-    for r0, r1 in zip(chain[:-1], chain[1:]):
-        res = check_motion(ac, [r0.q, r1.q], margin)
-        if not res.ok:
-            return False
-        r1.clearance = min(r1.clearance, res.worst.distance)
-    return True
 
 
 def _worst(ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw):

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Callable
 
 import coal
 import numpy as np
@@ -19,7 +20,7 @@ import pinocchio as pin
 
 from weldop.collision.arm import ArmCollision
 from weldop.errors import InputError
-from weldop.plan.jerk import Segment, time_segment
+from weldop.plan.jerk import Segment, sample_positions, time_segment, via_velocities
 
 DT = 0.01  # s, finest sampling of the common clock
 MAX_INTERLOCKS = 400
@@ -34,6 +35,7 @@ class Timeline:
     dwell: list[float]
     waits: list[float] = field(default_factory=list)  # s, before segment k
     interlocks: dict = field(default_factory=dict)  # step index -> sync name (wait before moving into it)
+    clearance: dict = field(default_factory=dict)  # step index -> m, whole-arm clearance of a fly-by motion
 
     def _table(self):
         """(move start, arrival, leave) per step; cached until the waits change."""
@@ -76,12 +78,57 @@ class Timeline:
         return float(self._table()[0][k])
 
 
-def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[float]) -> Timeline:
-    """Ruckig segments into every step (the first step is the start: an empty segment)."""
+FLYBY_PASSES = 2  # via velocities from the rest-to-rest pieces, then from the fly-by pieces
+
+
+def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[float],
+                 flyby: list[bool] | None = None,
+                 check: Callable[[list[np.ndarray]], float | None] | None = None) -> Timeline:
+    """Ruckig segments into every step (the first step is the start: an empty segment).
+
+    Steps marked ``flyby`` (via and transition points) are passed without stopping when
+    that is faster and the timed motion passes ``check`` (whole-arm, on the sampled
+    trajectory, which leaves the straight joint line checked when the program was built:
+    returns the clearance in m, or None if it comes too close); otherwise the robot stops
+    there. The clearance of every fly-by motion is kept in ``Timeline.clearance``."""
+    flyby = flyby or [False] * len(qs)
     segs = [Segment(qs[0], qs[0], 0.0, None)]
-    for k in range(1, len(qs)):
-        segs.append(time_segment(robot, qs[k - 1], qs[k], limits[k]))
-    return Timeline(segs, list(dwell), [0.0] * len(qs))
+    clear: dict[int, float] = {}
+    k = 1
+    while k < len(qs):
+        end = k
+        while end < len(qs) - 1 and flyby[end]:
+            end += 1
+        chain = qs[k - 1:end + 1]
+        lims = limits[k:end + 1]
+        rest = [time_segment(robot, qa, qb, lim) for qa, qb, lim in zip(chain[:-1], chain[1:], lims)]
+        best, best_clear = rest, {}
+        if end > k:
+            durations = [sg.duration for sg in rest]
+            for _ in range(FLYBY_PASSES):
+                vel = via_velocities(robot, chain, durations, min(lims))
+                trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1])
+                         for i in range(len(lims))]
+                if any(sg is None for sg in trial):
+                    break
+                if sum(sg.duration for sg in trial) >= sum(sg.duration for sg in best) - 1e-6:
+                    break
+                trial_clear = {}
+                if check is not None:
+                    for i, sg in enumerate(trial):
+                        d = check(sample_positions(sg))
+                        if d is None:
+                            trial_clear = None
+                            break
+                        trial_clear[k + i] = d
+                if trial_clear is None:
+                    break
+                best, best_clear = trial, trial_clear
+                durations = [sg.duration for sg in trial]
+        segs += best
+        clear.update(best_clear)
+        k = end + 1
+    return Timeline(segs, list(dwell), [0.0] * len(qs), clearance=clear)
 
 
 class PairDistance:

@@ -1,0 +1,107 @@
+"""The time model behind the sequencer (closed-form jerk-limited times against Ruckig),
+fly-by chains through via points, and the time-model setting."""
+
+import numpy as np
+import pytest
+from ruckig import InputParameter, Ruckig, Trajectory
+
+from weldop.avoid.route import AirPath
+from weldop.kinematics import fk_tcp
+from weldop.plan.costs import piece_lengths, ruckig_leg
+from weldop.plan.jerk import rest_to_rest_time, tcp_peak_speed, time_segment
+from weldop.plan.schedule import time_program
+
+
+def _ruckig_duration(d, v, a, j):
+    n = len(d)
+    inp = InputParameter(n)
+    inp.current_position = [0.0] * n
+    inp.target_position = list(map(float, d))
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(v), list(a), list(j)
+    traj = Trajectory(n)
+    Ruckig(n).calculate(inp, traj)
+    return traj.duration
+
+
+def test_closed_form_rest_to_rest_time_equals_ruckig():
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        v, a, j = rng.uniform(0.5, 3, 6), rng.uniform(1, 20, 6), rng.uniform(5, 200, 6)
+        # every profile shape: jerk-only, acceleration-limited, cruising at v
+        d = rng.uniform(-1, 1, 6) * rng.choice([0.003, 0.3, 4.0])
+        assert rest_to_rest_time(d, v, a, j) == pytest.approx(_ruckig_duration(d, v, a, j), rel=1e-9, abs=1e-12)
+
+
+def test_straight_leg_estimate_is_the_timed_segment(sample_robots):
+    robot = sample_robots[0]
+    qa = robot.spec.home
+    qb = qa + np.radians([40, 15, -10, 60, 25, 90])
+    seg = time_segment(robot, qa, qb, 50.0)  # no TCP stretch at this limit
+    length = np.linalg.norm(fk_tcp(robot, qb)[:3, 3] - fk_tcp(robot, qa)[:3, 3])
+    est = ruckig_leg(robot, qa[None], qb[None], np.array([length]), 50.0)
+    assert est == pytest.approx(seg.duration, rel=1e-6)
+    # the cheapest pair of candidates counts
+    far = qa + np.radians([170, 0, 0, 0, 0, 0])
+    assert ruckig_leg(robot, np.array([qa, far]), qb[None], np.array([length]), 50.0) == pytest.approx(est)
+
+
+def test_piece_lengths_follow_the_route():
+    s, e = np.zeros(3), np.array([1.0, 0, 0])
+    air = AirPath((np.array([0.5, 0.5, 0]),), ("via",), 2 * np.sqrt(0.5), "aco")
+    np.testing.assert_allclose(piece_lengths(air, s, e), [np.sqrt(0.5)] * 2)
+
+
+def _chain(robot, n=6):
+    qa = robot.spec.home
+    qb = qa + np.radians([80, 10, -10, 0, 20, 0])
+    return [qa + (qb - qa) * k / n for k in range(n + 1)]
+
+
+def test_flyby_chain_is_faster_continuous_and_keeps_limits(sample_robots):
+    robot = sample_robots[0]
+    qs = _chain(robot)
+    limits, dwell = [2.0] * len(qs), [0.0] * len(qs)
+    rest = time_program(robot, qs, limits, dwell)
+    fly = time_program(robot, qs, limits, dwell, [False] + [True] * (len(qs) - 2) + [False], lambda q: 1.0)
+    assert fly.end() < 0.8 * rest.end()
+    segs = fly.segments[1:]
+    for s0, s1 in zip(segs[:-1], segs[1:]):  # velocity continuous at every via point
+        v_out = np.asarray(s0.trajectory.at_time(s0.duration)[1])
+        v_in = np.asarray(s1.trajectory.at_time(0.0)[1])
+        np.testing.assert_allclose(v_out, v_in, atol=1e-6)
+        assert np.linalg.norm(v_in) > 0.1
+        np.testing.assert_allclose(s0.at(s0.duration), s1.qa, atol=1e-9)
+    for s in segs:
+        assert tcp_peak_speed(robot, s.trajectory, s.duration) <= 2.0 * 1.001
+        ts = np.linspace(0, s.duration, 50)
+        assert np.all(np.abs([s.trajectory.at_time(t)[1] for t in ts]) <= robot.velocity * (1 + 1e-6))
+    assert set(fly.clearance) == set(range(1, len(qs)))
+    # ends at rest
+    np.testing.assert_allclose(segs[-1].trajectory.at_time(segs[-1].duration)[1], 0.0, atol=1e-9)
+
+
+def test_flyby_falls_back_to_stops_when_the_timed_motion_fails_the_check(sample_robots):
+    robot = sample_robots[0]
+    qs = _chain(robot)
+    limits, dwell = [2.0] * len(qs), [0.0] * len(qs)
+    rest = time_program(robot, qs, limits, dwell)
+    refused = time_program(robot, qs, limits, dwell, [False] + [True] * (len(qs) - 2) + [False], lambda q: None)
+    assert refused.end() == pytest.approx(rest.end())
+    assert refused.clearance == {}
+
+
+@pytest.mark.parametrize("value,ok", [(None, "ruckig"), ("paper", "paper"), ("ruckig", "ruckig"), ("fast", None)])
+def test_time_model_setting(tmp_path, value, ok):
+    from conftest import small_doc, write_cell
+    from weldop.cell import load_cell
+    from weldop.errors import InputError
+
+    doc = small_doc()
+    if value is not None:
+        doc.setdefault("process", {})["time_model"] = value
+    path = write_cell(tmp_path, doc)
+    if ok is None:
+        with pytest.raises(InputError, match="process.time_model"):
+            load_cell(path)
+    else:
+        assert load_cell(path).process.time_model == ok

@@ -1,0 +1,131 @@
+"""The cost of visiting one weld joint after another (s): what the sequencer orders by
+and the assignment balances.
+
+Two models (``process.time_model``):
+
+- ``paper``: the paper's objective, air-path length / TCP speed, plus the reversal time
+  where the move needs a transition point and the two joints' tong poses differ; a
+  joint's own time is its weld time plus approach and retract at the approach speed.
+- ``ruckig`` (default): the time the programmed motion takes, as the final timing will
+  measure it. Every route point is a rest-to-rest joint move (fly-by not modelled), so a
+  leg costs the sum over its route's pieces of the jerk-limited rest-to-rest time of the
+  joint move (closed form, exact against Ruckig) or, if longer, the time the TCP needs at
+  its speed limit (peak about TCP_PEAK_RATIO x the mean on an S-curve profile). The joint
+  move of each piece is the leg's joint move split in proportion to the pieces' lengths,
+  and between two joints the cheapest pair of their IK candidates counts (the layered
+  graph chooses the configurations along the final order).
+
+Air paths are the ant colony's (``exact``, once known for a pair) or the quick grid
+estimate.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from weldop.avoid.route import AirPath, AvoidContext, air_path
+from weldop.cell.model import Cell
+from weldop.kinematics import Robot
+from weldop.plan.configs import Candidate
+from weldop.plan.jerk import rest_to_rest_time
+from weldop.plan.program import home_pose
+from weldop.sequence import Problem
+
+TCP_PEAK_RATIO = 1.5
+
+
+def approach_point(cell: Cell, joint_id: int) -> np.ndarray:
+    """Approach point of a joint (workpiece frame, m), as the routes see it."""
+    j = cell.joint(joint_id)
+    return j.position + cell.process.approach_distance * j.normal
+
+
+def piece_lengths(air: AirPath, start: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Lengths (m) of the route's straight pieces start -> points -> end."""
+    pts = np.array([start, *air.points, end])
+    if air.method == "none":  # no path known: the estimate's prohibitive length, one piece
+        return np.array([air.length])
+    return np.linalg.norm(np.diff(pts, axis=0), axis=1)
+
+
+def ruckig_leg(robot: Robot, qa: np.ndarray, qb: np.ndarray, pieces: np.ndarray, tcp_speed: float) -> float:
+    """Estimated time (s) of an air move routed through ``pieces`` (m) from any of the
+    configurations ``qa`` (k x 6, rad) to any of ``qb`` (m x 6): the cheapest pair."""
+    dq = qb[None, :, :] - qa[:, None, :]
+    total = float(pieces.sum())
+    fractions = pieces / total if total > 0 else np.full(len(pieces), 1.0 / len(pieces))
+    v, a, j = robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits
+    t = np.zeros(dq.shape[:2])
+    for f, length in zip(fractions, pieces):
+        t += np.maximum(rest_to_rest_time(dq * f, v, a, j), TCP_PEAK_RATIO * length / tcp_speed)
+    return float(t.min())
+
+
+def joint_times(cell: Cell, robot: Robot, joint_ids: list[int], candidates: dict | None, model: str) -> np.ndarray:
+    """Each joint's own time (s): weld time plus the approach and the retract move."""
+    proc = cell.process
+    d = proc.approach_distance
+    out = []
+    for jid in joint_ids:
+        t = cell.joint(jid).weld_time_s
+        if model == "paper":
+            t += 2 * d / proc.approach_speed
+        else:
+            cands = candidates[(robot.task, jid)]
+            move = min(max(float(rest_to_rest_time(c.weld.q - c.approach_q, robot.velocity, robot.spec.accel_limits,
+                                                   robot.spec.jerk_limits)), TCP_PEAK_RATIO * d / proc.approach_speed)
+                       for c in cands)
+            t += 2 * move
+        out.append(t)
+    return np.array(out)
+
+
+def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict,
+                 candidates: dict[tuple[str, int], list[Candidate]] | None = None,
+                 model: str | None = None, memo: dict | None = None) -> Problem:
+    """Travel cost (s) between the joints, from home to each and from each back home, in
+    ``model`` (default: the cell's ``process.time_model``; ``ruckig`` needs the candidates).
+    ``memo`` keeps leg times between calls for the same robot (keyed by the two joints
+    and the route's length, so an ant-colony route replaces the quick estimate's)."""
+    model = model or cell.process.time_model
+    proc = cell.process
+    v, rev = proc.tcp_speed, proc.reversal_time_s
+    pts = [approach_point(cell, j) for j in joint_ids]
+    home_p = home_pose(cell, robot)[:3, 3]
+    home_q = np.asarray(robot.spec.home, dtype=float)[None, :]
+    qs = {}
+    if model == "ruckig":
+        qs = {j: np.array([c.approach_q for c in candidates[(robot.task, j)]]) for j in joint_ids}
+    n = len(joint_ids)
+    cost = np.zeros((n, n))
+
+    memo = {} if memo is None else memo
+
+    def leg(a, b, pa, pb):
+        air = exact.get((a, b)) or exact.get((b, a)) or air_path(ctx, pa, pb, None)
+        key = (model, a, b, air.method, round(air.length, 9))
+        if key not in memo:
+            memo[key] = leg_time(a, b, pa, pb, air)
+        return memo[key]
+
+    def leg_time(a, b, pa, pb, air):
+        if model == "paper":
+            t = air.length / v
+            if air.method == "transition" and a is not None and b is not None:
+                pose_a, pose_b = cell.joint(a).pose, cell.joint(b).pose
+                if pose_a != 0 and pose_b != 0 and pose_a != pose_b:
+                    t += rev
+            return t
+        if exact.get((a, b)) is None and exact.get((b, a)) is not None:
+            air = AirPath(air.points[::-1], air.kinds[::-1], air.length, air.method)
+        qa = home_q if a is None else qs[a]
+        qb = home_q if b is None else qs[b]
+        return ruckig_leg(robot, qa, qb, piece_lengths(air, pa, pb), v)
+
+    for i, a in enumerate(joint_ids):
+        for k, b in enumerate(joint_ids):
+            if i != k:
+                cost[i, k] = leg(a, b, pts[i], pts[k])
+    start = np.array([leg(None, b, home_p, pts[k]) for k, b in enumerate(joint_ids)])
+    end = np.array([leg(a, None, pts[i], home_p) for i, a in enumerate(joint_ids)])
+    return Problem(cost, start, end)
