@@ -107,16 +107,21 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
 
 
 def run_quality(sizes: list[int], samples: int, seed: int) -> str:
+    """Median and max gap (%) of the planner's makespan to the exact optimum among the
+    assignments the paper's rules allow (one robot per tong pose, reach), and the median
+    gap to the unconstrained exact optimum (what the pose rule itself costs)."""
     lines = ["assignment + sequencing vs the exact two-robot min-max (paper's time model)",
-             f"{'joints':>6} {'cells':>5} {'median gap %':>12} {'max gap %':>9} {'median gap to pose-rule optimum %':>34}"]
+             f"{'joints':>6} {'cells':>5} {'median gap %':>12} {'max gap %':>9} {'median gap, no pose rule %':>27}",
+             "(gap to the optimum under the paper's rule that one robot welds each tong pose; last column: to the "
+             "optimum without that rule)"]
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
-            gaps, pose_gaps = [], []
+            gaps, free_gaps = [], []
             for k in range(samples):
                 path = write_synthetic_cell(Path(tmp) / f"q{n}_{k}", n, seed + k)
                 ours, exact, pose_exact = quality_case(path, seed + k)
-                gaps.append(100.0 * (ours - exact) / exact)
-                pose_gaps.append(100.0 * (ours - pose_exact) / pose_exact)
-            lines.append(f"{n:>6} {samples:>5} {statistics.median(gaps):>12.2f} {max(gaps):>9.2f} "
-                         f"{statistics.median(pose_gaps):>34.2f}")
+                gaps.append(100.0 * (ours - pose_exact) / pose_exact)
+                free_gaps.append(100.0 * (ours - exact) / exact)
+            lines.insert(-1, f"{n:>6} {samples:>5} {statistics.median(gaps):>12.2f} {max(gaps):>9.2f} "
+                             f"{statistics.median(free_gaps):>27.2f}")
     return "\n".join(lines)

@@ -7,8 +7,10 @@
 4. Balance: while the robots' times differ, move the movable joint (pose 0, reachable by
    both) of the slower robot that lies farthest from it to the other robot, re-sequence
    both, and keep the move only if the makespan improves; stop when it no longer does.
-   Then (beyond the paper) try every movable joint either way and keep the best move
-   while one shortens the makespan, and try the pose groups swapped between the robots.
+   Then (beyond the paper) a local search: the best move of one movable joint either
+   way or swap of two between the robots, while one shortens the makespan; a few seeded
+   perturbations of its result (two pairs swapped, local search again) on small cells;
+   and the pose groups tried swapped between the robots.
 Times here are the paper's model (air-path length / TCP speed + weld times + the
 approach and retract moves), from a quick run of the sequencer. Every decision is
 recorded in the trace so an engineer can see why a joint went where it went.
@@ -25,7 +27,10 @@ from weldop.plan.configs import Candidate
 
 QUICK_POPULATION = 30
 QUICK_ITERATIONS = 60
-BEST_MOVE_CANDIDATES = 8  # per robot: the movable joints nearest the other robot are tried
+BEST_MOVE_CANDIDATES = 10  # per robot: the movable joints nearest the other robot are tried
+SWAP_CANDIDATES = 6  # per robot, of those: every pair is tried as a swap
+KICKS = 6  # perturbations of the local optimum (two random pairs swapped, then local search again)
+KICK_MAX_JOINTS = 60  # ... on cells up to this size, where a local search is cheap
 
 
 def _distance(cell: Cell, robot_spec, joint) -> float:
@@ -135,32 +140,80 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time):
             break
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
-    # then the movable joints nearest the other robot, either way, best improvement first,
-    # until none improves (at most one move per joint)
-    for _ in range(len(cell.joints)):
-        best = None
-        for src in tasks:
-            dst = [t for t in tasks if t != src][0]
-            movable = [jid for jid in out[src] if cell.joint(jid).pose == 0 and dst in reach[jid]]
-            movable.sort(key=lambda k: _distance(cell, specs[dst], cell.joint(k)))
-            for jid in movable[:BEST_MOVE_CANDIDATES]:
-                if len(out[src]) <= 1:
-                    continue
-                t_src = robot_time(src, [k for k in out[src] if k != jid])
-                t_dst = robot_time(dst, out[dst] + [jid])
-                span = max(t_src, t_dst)
-                if span < max(times.values()) - 1e-6 and (best is None or span < best[0]):
-                    best = (span, jid, src, dst, t_src, t_dst)
-        if best is None:
+    # then (beyond the paper) local search, and a few perturbations of its result
+    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time)
+    for rec in records:
+        trace.append(dict(rec, step=len(trace)))
+    a, b = tasks
+    rng = np.random.default_rng(len(cell.joints))
+    kicks = KICKS if len(cell.joints) <= KICK_MAX_JOINTS else 0
+    for kick in range(kicks):
+        ma = [j for j in out[a] if cell.joint(j).pose == 0 and b in reach[j]]
+        mb = [j for j in out[b] if cell.joint(j).pose == 0 and a in reach[j]]
+        if len(ma) < 2 or len(mb) < 2:
             break
-        span, jid, src, dst, t_src, t_dst = best
-        out[src] = [k for k in out[src] if k != jid]
-        out[dst] = out[dst] + [jid]
-        times[src], times[dst] = t_src, t_dst
-        trace.append({"step": len(trace), "joint": jid, "from": src, "to": dst,
-                      "rule": "balance: the move that shortens the makespan most",
-                      "times_s": {t: round(v, 3) for t, v in times.items()}, "makespan_s": round(span, 3),
-                      "kept": True})
+        ga = [int(j) for j in rng.choice(ma, 2, replace=False)]
+        gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
+        start = {a: sorted([j for j in out[a] if j not in ga] + gb), b: sorted([j for j in out[b] if j not in gb] + ga)}
+        t0 = {t: robot_time(t, start[t]) for t in tasks}
+        alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time)
+        keep = _objective(alt_times) < _objective(times)
+        trace.append({"step": len(trace), "rule": f"balance: perturbation {kick + 1}: swap joints {ga} with {gb}, "
+                      "then local search", "makespan_s": round(max(alt_times.values()), 3), "kept": keep})
+        if keep:
+            for rec in alt_records:
+                trace.append(dict(rec, step=len(trace)))
+            out, times = alt, alt_times
     trace.append({"step": len(trace), "rule": "balance: done", "times_s": {t: round(v, 3) for t, v in times.items()},
                   "makespan_s": round(max(times.values()), 3)})
     return out, trace
+
+
+def _objective(times: dict) -> tuple[float, float]:
+    """Makespan first, then the total time (s), rounded so equal plans compare equal."""
+    return (round(max(times.values()), 9), round(sum(times.values()), 9))
+
+
+def _local_search(cell, tasks, reach, specs, out, times, robot_time):
+    """The best single move of a movable joint either way, or swap of two movable joints
+    between the robots, while one improves ``_objective``; candidates are the movable
+    joints nearest the other robot. Returns (assignment, times, trace records)."""
+    out = {t: list(v) for t, v in out.items()}
+    times = dict(times)
+    records = []
+
+    def movable(src: str, dst: str) -> list[int]:
+        ids = [jid for jid in out[src] if cell.joint(jid).pose == 0 and dst in reach[jid]]
+        ids.sort(key=lambda k: _distance(cell, specs[dst], cell.joint(k)))
+        return ids[:BEST_MOVE_CANDIDATES]
+
+    a, b = tasks
+    for _ in range(4 * len(cell.joints)):
+        best = None
+        current = _objective(times)
+        ma, mb = movable(a, b), movable(b, a)
+        options = [(a, [j], []) for j in ma] + [(b, [j], []) for j in mb]
+        options += [(a, [ja], [jb]) for ja in ma[:SWAP_CANDIDATES] for jb in mb[:SWAP_CANDIDATES]]
+        for src, give_ids, take_ids in options:
+            dst = b if src == a else a
+            new_src = [k for k in out[src] if k not in give_ids] + take_ids
+            new_dst = [k for k in out[dst] if k not in take_ids] + give_ids
+            if not new_src:
+                continue
+            cand = {src: robot_time(src, new_src), dst: robot_time(dst, new_dst)}
+            if _objective(cand) < current and (best is None or _objective(cand) < best[0]):
+                best = (_objective(cand), src, dst, give_ids, take_ids, new_src, new_dst, cand)
+        if best is None:
+            break
+        _, src, dst, give_ids, take_ids, new_src, new_dst, cand = best
+        out[src], out[dst] = sorted(new_src), sorted(new_dst)
+        times.update(cand)
+        rec = {"joint": give_ids[0], "from": src, "to": dst}
+        if take_ids:
+            rec.update({"swapped_with": take_ids[0], "rule": "balance: swap two joints between the robots"})
+        else:
+            rec["rule"] = "balance: the move that shortens the makespan most"
+        rec.update({"times_s": {t: round(v, 3) for t, v in times.items()}, "makespan_s": round(max(times.values()), 3),
+                    "kept": True})
+        records.append(rec)
+    return out, times, records

@@ -90,10 +90,18 @@ def make_robot_time(cell: Cell, robots: list[Robot], candidates: dict, ctx: Avoi
     by_task = {r.task: (i, r) for i, r in enumerate(robots)}
     full: dict[str, tuple[list[int], Problem, np.ndarray]] = {}
 
+    seen: dict[tuple, float] = {}
+
     def robot_time(task: str, joint_ids: list[int]) -> float:
         index, robot = by_task[task]
         if not joint_ids:
             return 0.0
+        key = (task, tuple(sorted(joint_ids)))
+        if key not in seen:
+            seen[key] = quick_time(task, index, robot, list(key[1]))
+        return seen[key]
+
+    def quick_time(task: str, index: int, robot: Robot, joint_ids: list[int]) -> float:
         if task not in full:
             ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
             full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}, candidates, model,
