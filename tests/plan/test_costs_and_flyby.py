@@ -105,3 +105,24 @@ def test_time_model_setting(tmp_path, value, ok):
             load_cell(path)
     else:
         assert load_cell(path).process.time_model == ok
+
+
+def test_crowding_windows_and_tool_reach():
+    from weldop.cell.model import Primitive, Tool
+    from weldop.plan.schedule import crowding, joint_windows, tool_reach
+    from weldop.sequence import Problem
+
+    wa, pa = np.array([[0.0, 2.0]]), np.array([[0.0, 0.0, 0.0]])
+    wb = np.array([[1.0, 3.0], [0.0, 5.0]])
+    pb = np.array([[0.1, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    assert crowding(wa, pa, wb, pb, 0.2) == pytest.approx(1.0)  # only the near joint, overlapping 1 s
+    assert crowding(wa, pa, wb, pb, 2.0) == pytest.approx(3.0)
+    assert crowding(wa, pa, wb[:0], pb[:0], 2.0) == 0.0
+    p = Problem(np.array([[0.0, 1.0, 2.0], [1.0, 0.0, 4.0], [2.0, 4.0, 0.0]]), np.array([0.5, 0.6, 0.7]),
+                np.zeros(3))
+    np.testing.assert_allclose(joint_windows(p, np.array([1.0, 2.0, 3.0]), [2, 0, 1]),
+                               [[0.7, 3.7], [5.7, 6.7], [7.7, 9.7]])
+    tcp = np.eye(4)
+    tcp[2, 3] = 0.25
+    tool = Tool("t", tcp, 1.0, (0, 0, 0), (Primitive("box", np.eye(4), size=(0.1, 0.1, 0.1)),))
+    assert tool_reach(tool) == pytest.approx(np.sqrt(0.05**2 + 0.05**2 + 0.3**2))

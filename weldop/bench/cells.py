@@ -76,7 +76,7 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     from weldop.kinematics import load_robot
     from weldop.plan.assign import assign_joints
     from weldop.plan.costs import cost_problem, joint_times
-    from weldop.plan.pipeline import make_robot_time, reach
+    from weldop.plan.pipeline import RobotTimes, reach
     from weldop.sequence import Problem
     from weldop.sequence.exact import two_robot_minmax
 
@@ -92,8 +92,8 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
         return Problem(p.cost + const[None, :], p.start_cost + const, p.end_cost)
 
     probs = {r.task: full_problem(r) for r in robots}
-    robot_time = make_robot_time(cell, robots, cands, ctx, seed, "paper")  # what the planner uses
-    assignment, _ = assign_joints(cell, [r.task for r in robots], cands, robot_time)
+    robot_time = RobotTimes(cell, robots, cands, ctx, seed, "paper")  # what the planner uses
+    assignment, _ = assign_joints(cell, [r.task for r in robots], cands, robot_time, robot_time.estimate)
     ours = max(robot_time(t, js) for t, js in assignment.items())
     allowed = [sum(1 << k for k, j in enumerate(ids) if cands[(r.task, j)]) for r in robots]
     exact, _ = two_robot_minmax(probs["T_ROB1"], probs["T_ROB2"], *allowed)

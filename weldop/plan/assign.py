@@ -29,6 +29,8 @@ QUICK_POPULATION = 30
 QUICK_ITERATIONS = 60
 BEST_MOVE_CANDIDATES = 10  # per robot: the movable joints nearest the other robot are tried
 SWAP_CANDIDATES = 6  # per robot, of those: every pair is tried as a swap
+SCREEN = 8  # changes solved per batch when they are screened by the estimate
+SCREEN_BATCHES = 3
 KICKS = 6  # perturbations of the local optimum (two random pairs swapped, then local search again)
 KICK_MAX_JOINTS = 60  # ... on cells up to this size, where a local search is cheap
 
@@ -39,8 +41,12 @@ def _distance(cell: Cell, robot_spec, joint) -> float:
 
 
 def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int], list[Candidate]],
-                  robot_time: Callable[[str, list[int]], float]) -> tuple[dict[str, list[int]], list[dict]]:
-    """``robot_time(task, joint_ids)`` estimates a robot's time for a set of joints (s)."""
+                  robot_time: Callable[[str, list[int]], float],
+                  estimate: Callable[[str, list[int], list[int], list[int]], float] | None = None,
+                  ) -> tuple[dict[str, list[int]], list[dict]]:
+    """``robot_time(task, joint_ids)`` estimates a robot's time for a set of joints (s);
+    ``estimate(task, joint_ids, removed, added)``, if given, screens the local search's
+    changes cheaply so that only the most promising are solved with ``robot_time``."""
     specs = {r.task: r for r in cell.robots}
     reach = {j.id: [t for t in tasks if candidates.get((t, j.id))] for j in cell.joints}
     out: dict[str, list[int]] = {t: [] for t in tasks}
@@ -75,13 +81,13 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
             give(j.id, task, "either pose: the nearer robot")
     if len(tasks) != 2:
         return out, trace
-    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time)
+    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate)
     # the paper's rule fixes which robot takes each tong pose only up to a swap: try the other
     # mapping too (where every joint of a group can be reached) and keep the better plan
     swapped = _swap_pose_groups(cell, tasks, reach, out)
     if swapped is not None:
         alt_trace = [{"step": 0, "rule": "alternative: tong pose groups swapped between the robots"}]
-        alt, alt_trace = _balance(cell, tasks, reach, specs, swapped, alt_trace, robot_time)
+        alt, alt_trace = _balance(cell, tasks, reach, specs, swapped, alt_trace, robot_time, estimate)
         if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
             for rec in alt_trace:
                 rec["step"] = len(trace)
@@ -112,7 +118,7 @@ def _swap_pose_groups(cell, tasks, reach, out):
     return new
 
 
-def _balance(cell, tasks, reach, specs, out, trace, robot_time):
+def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate):
     out = {t: list(v) for t, v in out.items()}
     times = {t: robot_time(t, out[t]) for t in tasks}
     trace.append({"step": len(trace), "rule": "balance: start", "times_s": {t: round(v, 3) for t, v in times.items()},
@@ -141,7 +147,7 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time):
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
     # then (beyond the paper) local search, and a few perturbations of its result
-    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time)
+    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate)
     for rec in records:
         trace.append(dict(rec, step=len(trace)))
     a, b = tasks
@@ -156,7 +162,7 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time):
         gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
         start = {a: sorted([j for j in out[a] if j not in ga] + gb), b: sorted([j for j in out[b] if j not in gb] + ga)}
         t0 = {t: robot_time(t, start[t]) for t in tasks}
-        alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time)
+        alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time, estimate)
         keep = _objective(alt_times) < _objective(times)
         trace.append({"step": len(trace), "rule": f"balance: perturbation {kick + 1}: swap joints {ga} with {gb}, "
                       "then local search", "makespan_s": round(max(alt_times.values()), 3), "kept": keep})
@@ -174,7 +180,7 @@ def _objective(times: dict) -> tuple[float, float]:
     return (round(max(times.values()), 9), round(sum(times.values()), 9))
 
 
-def _local_search(cell, tasks, reach, specs, out, times, robot_time):
+def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate):
     """The best single move of a movable joint either way, or swap of two movable joints
     between the robots, while one improves ``_objective``; candidates are the movable
     joints nearest the other robot. Returns (assignment, times, trace records)."""
@@ -194,15 +200,26 @@ def _local_search(cell, tasks, reach, specs, out, times, robot_time):
         ma, mb = movable(a, b), movable(b, a)
         options = [(a, [j], []) for j in ma] + [(b, [j], []) for j in mb]
         options += [(a, [ja], [jb]) for ja in ma[:SWAP_CANDIDATES] for jb in mb[:SWAP_CANDIDATES]]
-        for src, give_ids, take_ids in options:
-            dst = b if src == a else a
-            new_src = [k for k in out[src] if k not in give_ids] + take_ids
-            new_dst = [k for k in out[dst] if k not in take_ids] + give_ids
-            if not new_src:
-                continue
-            cand = {src: robot_time(src, new_src), dst: robot_time(dst, new_dst)}
-            if _objective(cand) < current and (best is None or _objective(cand) < best[0]):
-                best = (_objective(cand), src, dst, give_ids, take_ids, new_src, new_dst, cand)
+        options = [o for o in options if len(out[o[0]]) > len(o[1]) or o[2]]
+        batches = [options]
+        if estimate is not None:
+            def screened(o):
+                src, give_ids, take_ids = o
+                dst = b if src == a else a
+                return _objective({src: estimate(src, out[src], give_ids, take_ids),
+                                   dst: estimate(dst, out[dst], take_ids, give_ids)})
+            ranked = sorted(options, key=screened)
+            batches = [ranked[i:i + SCREEN] for i in range(0, min(len(ranked), SCREEN * SCREEN_BATCHES), SCREEN)]
+        for batch in batches:
+            for src, give_ids, take_ids in batch:
+                dst = b if src == a else a
+                new_src = [k for k in out[src] if k not in give_ids] + take_ids
+                new_dst = [k for k in out[dst] if k not in take_ids] + give_ids
+                cand = {src: robot_time(src, new_src), dst: robot_time(dst, new_dst)}
+                if _objective(cand) < current and (best is None or _objective(cand) < best[0]):
+                    best = (_objective(cand), src, dst, give_ids, take_ids, new_src, new_dst, cand)
+            if best is not None:
+                break
         if best is None:
             break
         _, src, dst, give_ids, take_ids, new_src, new_dst, cand = best

@@ -122,6 +122,8 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
         qb = home_q if b is None else qs[b]
         return ruckig_leg(robot, qa, qb, piece_lengths(air, pa, pb), v)
 
+    if model == "ruckig" and n > 1:
+        _straight_legs(robot, ctx, joint_ids, pts, qs, exact, memo, v)
     for i, a in enumerate(joint_ids):
         for k, b in enumerate(joint_ids):
             if i != k:
@@ -129,3 +131,32 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     start = np.array([leg(None, b, home_p, pts[k]) for k, b in enumerate(joint_ids)])
     end = np.array([leg(a, None, pts[i], home_p) for i, a in enumerate(joint_ids)])
     return Problem(cost, start, end)
+
+
+def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: list[np.ndarray], qs: dict,
+                   exact: dict, memo: dict, tcp_speed: float) -> None:
+    """``ruckig_leg`` of every straight joint-to-joint leg not yet in ``memo``, one row of
+    the matrix at a time (numpy over the other joints and all candidate pairs): the
+    cost matrix of a few hundred joints is otherwise seconds of Python calls."""
+    width = max(len(q) for q in qs.values())
+    # candidates padded to one width by repeating the first (the minimum is unchanged)
+    big_q = np.array([np.vstack([qs[j], np.repeat(qs[j][:1], width - len(qs[j]), axis=0)]) for j in joint_ids])
+    p = np.array(pts)
+    v, a, jerk = robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits
+    for i, ja in enumerate(joint_ids):
+        ks, keys = [], []
+        for k, jb in enumerate(joint_ids):
+            if k == i or (ja, jb) in exact or (jb, ja) in exact:
+                continue
+            air = air_path(ctx, p[i], p[k], None)
+            key = ("ruckig", ja, jb, air.method, round(air.length, 9))
+            if air.method == "straight" and key not in memo:
+                ks.append(k)
+                keys.append(key)
+        if not ks:
+            continue
+        dq = big_q[ks][:, None, :, :] - big_q[i][None, :, None, :]
+        t = rest_to_rest_time(dq, v, a, jerk)
+        length = np.linalg.norm(p[ks] - p[i], axis=1)
+        t = np.maximum(t, (TCP_PEAK_RATIO * length / tcp_speed)[:, None, None]).min(axis=(1, 2))
+        memo.update(zip(keys, t.tolist()))

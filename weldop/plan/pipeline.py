@@ -25,7 +25,7 @@ from weldop.plan.configs import Candidate, choose_configurations, joint_candidat
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan
 from weldop.plan.program import build_program, home_pose, seed_for, to_steps
-from weldop.plan.schedule import PairDistance, coordinate, time_program
+from weldop.plan.schedule import PairDistance, coordinate, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 
@@ -80,40 +80,99 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     return order, curve
 
 
-def make_robot_time(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext,
-                    seed: int, model: str | None = None, memos: dict | None = None) -> Callable[[str, list[int]], float]:
+class RobotTimes:
     """The assignment's quick estimate of a robot's time for a set of joints (s, in
     ``model``, default the cell's time model): gcpso-ls on one cost matrix per robot over
-    every joint it reaches, sub-indexed per call, plus each joint's own time. ``memos``
-    (per task) keep the leg times for the sequencing stage."""
-    memos = {} if memos is None else memos
-    by_task = {r.task: (i, r) for i, r in enumerate(robots)}
-    full: dict[str, tuple[list[int], Problem, np.ndarray]] = {}
+    every joint it reaches, sub-indexed per call, plus each joint's own time; cached per
+    joint set. ``estimate`` screens a change without solving: the known tour with joints
+    spliced out and the new ones put in at their cheapest places. ``memos`` (per task)
+    keep the leg times for the sequencing stage."""
 
-    seen: dict[tuple, float] = {}
+    def __init__(self, cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext, seed: int,
+                 model: str | None = None, memos: dict | None = None) -> None:
+        self.cell, self.candidates, self.ctx, self.seed = cell, candidates, ctx, seed
+        self.model = model or cell.process.time_model
+        self.memos = {} if memos is None else memos
+        self.by_task = {r.task: (i, r) for i, r in enumerate(robots)}
+        self.full: dict[str, tuple[dict[int, int], Problem, np.ndarray]] = {}
+        self.seen: dict[tuple, tuple[float, list[int]]] = {}
 
-    def robot_time(task: str, joint_ids: list[int]) -> float:
-        index, robot = by_task[task]
+    def _matrix(self, task: str):
+        if task not in self.full:
+            _, robot = self.by_task[task]
+            ids = [j.id for j in self.cell.joints if self.candidates[(task, j.id)]]
+            p = cost_problem(self.cell, robot, self.ctx, ids, {}, self.candidates, self.model,
+                             self.memos.setdefault(task, {}))
+            own = joint_times(self.cell, robot, ids, self.candidates, self.model)
+            self.full[task] = ({j: i for i, j in enumerate(ids)}, p, own)
+        return self.full[task]
+
+    def __call__(self, task: str, joint_ids: list[int]) -> float:
+        return self._solve(task, joint_ids)[0]
+
+    def _solve(self, task: str, joint_ids: list[int]) -> tuple[float, list[int]]:
         if not joint_ids:
-            return 0.0
+            return 0.0, []
         key = (task, tuple(sorted(joint_ids)))
-        if key not in seen:
-            seen[key] = quick_time(task, index, robot, list(key[1]))
-        return seen[key]
+        if key not in self.seen:
+            index, _ = self.by_task[task]
+            pos, p, own = self._matrix(task)
+            k = [pos[j] for j in key[1]]
+            problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
+            res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS,
+                        np.random.default_rng([self.seed, index, 99]))
+            self.seen[key] = (res.cost + float(own[k].sum()), [key[1][i] for i in res.order])
+        return self.seen[key]
 
-    def quick_time(task: str, index: int, robot: Robot, joint_ids: list[int]) -> float:
-        if task not in full:
-            ids = [j.id for j in cell.joints if candidates[(task, j.id)]]
-            full[task] = (ids, cost_problem(cell, robot, ctx, ids, {}, candidates, model,
-                                                 memos.setdefault(task, {})),
-                          joint_times(cell, robot, ids, candidates, model or cell.process.time_model))
-        ids, p, own = full[task]
-        k = [ids.index(j) for j in joint_ids]
-        problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
-        res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS, np.random.default_rng([seed, index, 99]))
-        return res.cost + float(own[k].sum())
+    def estimate(self, task: str, joint_ids: list[int], removed: list[int], added: list[int]) -> float:
+        """Approximate time (s) of ``joint_ids`` minus ``removed`` plus ``added``."""
+        t, tour = self._solve(task, joint_ids)
+        pos, p, own = self._matrix(task)
+        seq = [pos[j] for j in tour]
 
-    return robot_time
+        def c(i: int, k: int) -> float:  # -1: home
+            if i < 0 and k < 0:
+                return 0.0
+            return float(p.start_cost[k] if i < 0 else p.end_cost[i] if k < 0 else p.cost[i, k])
+
+        for j in removed:
+            i = seq.index(pos[j])
+            prev, nxt = (seq[i - 1] if i > 0 else -1), (seq[i + 1] if i + 1 < len(seq) else -1)
+            t += c(prev, nxt) - c(prev, seq[i]) - c(seq[i], nxt) - float(own[seq[i]])
+            del seq[i]
+        for j in added:
+            x = pos[j]
+            ext = np.array([-1] + seq + [-1])
+            prev, nxt = ext[:-1], ext[1:]
+            into = np.where(prev < 0, p.start_cost[x], p.cost[prev, x])
+            out_ = np.where(nxt < 0, p.end_cost[x], p.cost[x, nxt])
+            gone = np.array([c(int(a), int(b)) for a, b in zip(prev, nxt)])
+            best = int(np.argmin(into + out_ - gone))
+            t += float((into + out_ - gone)[best]) + float(own[x])
+            seq.insert(best, x)
+        return t
+
+
+def choose_direction(cell: Cell, robots: list[Robot], times: RobotTimes, orders: list[list[int]]):
+    """The second robot's order, as sequenced or reversed (the same time: home -> ... ->
+    home on symmetric costs), whichever keeps the two robots' tools apart for longer,
+    judged from the estimated time windows of the joints (``schedule.crowding``), so
+    that fewer interlocks are needed. Returns (order, crowding as sequenced, reversed)."""
+    clash = sum(tool_reach(r.spec.tool) for r in robots) + cell.process.clearance_margin
+    wobj = cell.workpiece.pose
+
+    def windows(task, order):
+        pos, p, own = times._matrix(task)
+        return joint_windows(p, own, [pos[j] for j in order])
+
+    def positions(order):
+        return np.array([(wobj @ np.append(cell.joint(j).position, 1.0))[:3] for j in order]).reshape(-1, 3)
+
+    a, b = orders
+    wa, pa = windows(robots[0].task, a), positions(a)
+    forward = crowding(wa, pa, windows(robots[1].task, b), positions(b), clash)
+    backward = crowding(wa, pa, windows(robots[1].task, b[::-1]), positions(b[::-1]), clash)
+    return (b[::-1] if backward < forward - 1e-9 else b), forward, backward
 
 
 def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
@@ -134,13 +193,22 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     ctx = make_context(cell)
     progress("assign: the paper's principles, then balance the two robots' times")
     memos: dict[str, dict] = {}
-    robot_time = make_robot_time(cell, robots, candidates, ctx, seed, memos=memos)
-    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time)
-    programs = []
+    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
+    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
+    orders = []
     for index, robot in enumerate(robots):
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
-        order, curve = order_joints(cell, robot, ctx, assignment[robot.task], seed, index, candidates,
-                                    memos.setdefault(robot.task, {}))
+        orders.append(order_joints(cell, robot, ctx, assignment[robot.task], seed, index, candidates,
+                                   memos.setdefault(robot.task, {})))
+    if len(robots) == 2:
+        order, forward, backward = choose_direction(cell, robots, robot_time, [o for o, _ in orders])
+        reversed_ = order != orders[1][0]
+        orders[1] = (order, orders[1][1])
+        trace.append({"step": len(trace), "rule": f"direction: {robots[1].task}'s order "
+                      f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
+                      f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
+    programs = []
+    for robot, (order, curve) in zip(robots, orders):
         chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
         progress(f"program {robot.task}: routes and whole-arm collision checks")
         ac = build_arm_collision(cell, robot)

@@ -3,7 +3,8 @@ common timeline, and interlocks where they would come closer than the margin.
 
 The later robot waits: at the first time the two robots come closer than the clearance
 margin, the robot whose current motion started later waits before that motion until
-the other robot has finished its own; both programs get the same ``WaitSyncTask``
+the other robot has finished its own, or a later step of its program if the waiting
+robot's motion would still come too close (up to LOOKAHEAD_STEPS steps); both programs get the same ``WaitSyncTask``
 (the first robot after its motion, the second before its own). Repeated until the
 whole timeline keeps the margin.
 """
@@ -23,7 +24,8 @@ from weldop.errors import InputError
 from weldop.plan.jerk import Segment, sample_positions, time_segment, via_velocities
 
 DT = 0.01  # s, finest sampling of the common clock
-MAX_INTERLOCKS = 400
+MAX_INTERLOCKS = 3000
+LOOKAHEAD_STEPS = 12  # steps of the first robot a wait may extend over to clear the second's motion
 RELATIVE_SPEED = 12.0  # m/s, bound on how fast any point of one robot closes on the other (2 x 6 m/s)
 
 
@@ -222,12 +224,63 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
         # the robot whose current motion started later waits before it
         later_is_b = (b.move_start(kb) >= a.move_start(ka)) if (moving_a and moving_b) else moving_b
         first, second, k_first, k_second = (a, b, ka, kb) if later_is_b else (b, a, kb, ka)
-        first_done = first.times()[k_first][1]
         resume = max(0.0, second.move_start(k_second) - second.waits[k_second] - DT)
         resume = DT * math.floor(resume / DT)
-        extra = max(DT, first_done - second.move_start(k_second) + DT)
-        second.waits[k_second] += extra
+        # wait until the first robot has finished step k_first, or a later one: the first
+        # whose end lets the second robot's motion (and its dwell) pass with the margin
+        base = second.waits[k_second]
+        last = min(len(first.segments) - 1, k_first + LOOKAHEAD_STEPS)
+        for k_done in range(k_first, last + 1):
+            second.waits[k_second] = base
+            extra = max(DT, first.times()[k_done][1] - second.move_start(k_second) + DT)
+            second.waits[k_second] = base + extra
+            if _clear(a, b, pair, margin, second.move_start(k_second), second.times()[k_second][1]):
+                break
         name = f"syncI{len(names) + 1}"
         names.append(name)
-        first.interlocks.setdefault(min(k_first + 1, len(first.segments) - 1), []).append(name)
+        first.interlocks.setdefault(min(k_done + 1, len(first.segments) - 1), []).append(name)
         second.interlocks.setdefault(k_second, []).append(name)
+
+
+def _clear(a: Timeline, b: Timeline, pair: PairDistance, margin: float, t0: float, t1: float) -> bool:
+    """Do the robots keep the margin from t0 to t1 (s)?"""
+    t = t0
+    while t <= t1 + DT:
+        d = pair.distance(a.state(t)[0], b.state(t)[0], margin)[0]
+        if d < margin:
+            return False
+        t += _advance(min(d, getattr(pair, "last_bound", d)), margin)
+    return True
+
+
+def tool_reach(tool) -> float:
+    """Radius (m) of the sphere around the TCP that holds the tool's collision geometry."""
+    pts = [p.to_mesh().vertices for p in tool.geometry]
+    if not pts:
+        return 0.0
+    v = np.vstack(pts)
+    return float(np.max(np.linalg.norm(v - tool.tcp[:3, 3], axis=1)))
+
+
+def crowding(windows_a: np.ndarray, pos_a: np.ndarray, windows_b: np.ndarray, pos_b: np.ndarray,
+             clash: float) -> float:
+    """Time (s) during which the two robots are expected at joints closer than ``clash``
+    (m): the overlap of their (start, end) time windows, summed over such pairs."""
+    if len(windows_a) == 0 or len(windows_b) == 0:
+        return 0.0
+    close = np.linalg.norm(pos_a[:, None, :] - pos_b[None, :, :], axis=2) < clash
+    overlap = np.minimum(windows_a[:, None, 1], windows_b[None, :, 1]) - np.maximum(windows_a[:, None, 0],
+                                                                                       windows_b[None, :, 0])
+    return float(np.sum(np.where(close, np.maximum(overlap, 0.0), 0.0)))
+
+
+def joint_windows(problem, own: np.ndarray, order: list[int]) -> np.ndarray:
+    """Estimated (arrival, leave) times (s) of each joint of ``order`` (indices into the
+    problem) from the cost model: legs and each joint's own time, cumulated."""
+    out, t, prev = [], 0.0, None
+    for k in order:
+        t += float(problem.start_cost[k] if prev is None else problem.cost[prev, k])
+        out.append((t, t + float(own[k])))
+        t += float(own[k])
+        prev = k
+    return np.array(out).reshape(-1, 2)

@@ -1,8 +1,8 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 c943c268f7f5f902e0a83ecf9783cd56f026dec3b03ccea16268c54e507669c5
-    ! timing model: ruckig; cycle time 35.078 s, interlock waits 0.000 s
-    ! weld order: 12 11 10 9 13 14 15 18 17 16 8 7 6 1 2 3 4 5
+    ! timing model: ruckig; cycle time 34.739 s, interlock waits 0.000 s
+    ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 11 12
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
@@ -16,194 +16,196 @@ MODULE Weld_T_ROB2
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pHome := [[0.000,776.032,852.461],[0.353553,0.612372,0.612372,-0.353553],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pVH_012_1 := [[162.500,573.016,461.231],[0.600635,0.788377,0.100026,0.087716],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pVH_012_2 := [[325.000,370.000,70.000],[0.517821,0.531369,-0.467260,0.480808],[0,0,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 12, tong pose -1
-    CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 11, tong pose -1
-    CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pT011_010_1 := [[175.000,511.317,191.317],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 10, tong pose -1
-    CONST robtarget pA010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW010 := [[80.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 9, tong pose -1
-    CONST robtarget pA009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW009 := [[0.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV009_013_1 := [[83.729,421.820,124.320],[0.401257,0.401257,-0.719013,0.401257],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV009_013_2 := [[125.594,457.730,148.980],[0.339688,0.339688,-0.808602,0.339688],[0,1,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pT009_013_3 := [[167.458,493.640,173.640],[0.271529,0.271529,-0.882505,0.271529],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 13, tong pose -1
-    CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 14, tong pose -1
-    CONST robtarget pA014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW014 := [[420.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 15, tong pose -1
-    CONST robtarget pA015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW015 := [[540.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV015_018_1 := [[550.000,285.000,195.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV015_018_2 := [[535.000,255.000,165.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 18, tong pose -1
-    CONST robtarget pA018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW018 := [[500.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 17, tong pose -1
-    CONST robtarget pA017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW017 := [[300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 16, tong pose -1
-    CONST robtarget pA016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW016 := [[100.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 8, tong pose -1
-    CONST robtarget pA008 := [[-150.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW008 := [[-150.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR008 := [[-150.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 7, tong pose -1
-    CONST robtarget pA007 := [[-300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW007 := [[-300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR007 := [[-300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 6, tong pose -1
-    CONST robtarget pA006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW006 := [[-450.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV006_001_1 := [[-495.000,255.000,165.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV006_001_2 := [[-500.000,285.000,195.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 1, tong pose -1
-    CONST robtarget pA001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW001 := [[-500.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 2, tong pose -1
-    CONST robtarget pA002 := [[-400.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW002 := [[-400.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR002 := [[-400.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 3, tong pose -1
-    CONST robtarget pA003 := [[-300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW003 := [[-300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR003 := [[-300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 4, tong pose -1
-    CONST robtarget pA004 := [[-200.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW004 := [[-200.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR004 := [[-200.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 5, tong pose -1
     CONST robtarget pA005 := [[-100.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW005 := [[-100.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR005 := [[-100.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 4, tong pose -1
+    CONST robtarget pA004 := [[-200.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW004 := [[-200.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR004 := [[-200.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 3, tong pose -1
+    CONST robtarget pA003 := [[-300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW003 := [[-300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR003 := [[-300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 2, tong pose -1
+    CONST robtarget pA002 := [[-400.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW002 := [[-400.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR002 := [[-400.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 1, tong pose -1
+    CONST robtarget pA001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW001 := [[-500.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV001_006_1 := [[-500.000,285.000,195.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV001_006_2 := [[-495.000,255.000,165.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 6, tong pose -1
+    CONST robtarget pA006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW006 := [[-450.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 7, tong pose -1
+    CONST robtarget pA007 := [[-300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW007 := [[-300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR007 := [[-300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 8, tong pose -1
+    CONST robtarget pA008 := [[-150.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW008 := [[-150.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR008 := [[-150.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 16, tong pose -1
+    CONST robtarget pA016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW016 := [[100.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR016 := [[100.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 17, tong pose -1
+    CONST robtarget pA017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW017 := [[300.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR017 := [[300.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 18, tong pose -1
+    CONST robtarget pA018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW018 := [[500.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV018_015_1 := [[535.000,255.000,165.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV018_015_2 := [[550.000,285.000,195.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 15, tong pose -1
+    CONST robtarget pA015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW015 := [[540.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 14, tong pose -1
+    CONST robtarget pA014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW014 := [[420.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR014 := [[420.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 13, tong pose -1
+    CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pT013_009_1 := [[167.458,493.640,173.640],[0.271529,0.271529,-0.882505,0.271529],[0,-1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_2 := [[83.729,421.820,124.320],[0.401257,0.401257,-0.719013,0.401257],[0,-2,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_3 := [[41.865,385.910,99.660],[0.455042,0.455042,-0.615476,0.455042],[0,-2,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_4 := [[20.932,367.955,87.330],[0.478683,0.478683,-0.559095,0.478683],[0,-2,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 9, tong pose -1
+    CONST robtarget pA009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW009 := [[0.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 10, tong pose -1
+    CONST robtarget pA010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW010 := [[80.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pT010_011_1 := [[175.000,511.317,191.317],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 11, tong pose -1
+    CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 12, tong pose -1
+    CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV012_H_1 := [[325.000,370.000,70.000],[0.517821,0.531369,-0.467260,0.480808],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV012_H_2 := [[162.500,573.016,461.231],[0.600635,0.788377,0.100026,0.087716],[0,0,-4,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
         ConfL \On;
         WaitSyncTask syncStart, taskList;
         MoveAbsJ jHome, vAir, fine, tGun2;
-        MoveJ pVH_012_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pVH_012_2, vAir, zAir, tGun2 \WObj:=wobjPart;
-        ! joint 12
-        MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 11
-        MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pT011_010_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        ! joint 10
-        MoveJ pA010, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 9
-        MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR009, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV009_013_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV009_013_2, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pT009_013_3, vAir, zAir, tGun2 \WObj:=wobjPart;
-        ! joint 13
-        MoveJ pA013, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 14
-        MoveJ pA014, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW014, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR014, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 15
-        MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW015, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR015, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV015_018_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV015_018_2, vAir, zAir, tGun2 \WObj:=wobjPart;
-        ! joint 18
-        MoveJ pA018, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 17
-        MoveJ pA017, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW017, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR017, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 16
-        MoveJ pA016, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW016, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR016, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 8
-        MoveJ pA008, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW008, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR008, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 7
-        MoveJ pA007, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW007, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR007, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 6
-        MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR006, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV006_001_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV006_001_2, vAir, zAir, tGun2 \WObj:=wobjPart;
-        ! joint 1
-        MoveJ pA001, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW001, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 2
-        MoveJ pA002, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW002, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR002, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 3
-        MoveJ pA003, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW003, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR003, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        ! joint 4
-        MoveJ pA004, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW004, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR004, vApproach, zApproach, tGun2 \WObj:=wobjPart;
         ! joint 5
         MoveJ pA005, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW005, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR005, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 4
+        MoveJ pA004, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW004, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR004, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 3
+        MoveJ pA003, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW003, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR003, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 2
+        MoveJ pA002, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW002, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR002, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 1
+        MoveJ pA001, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW001, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        ! joint 6
+        MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR006, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 7
+        MoveJ pA007, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW007, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR007, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 8
+        MoveJ pA008, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW008, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR008, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 16
+        MoveJ pA016, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW016, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR016, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 17
+        MoveJ pA017, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW017, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR017, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 18
+        MoveJ pA018, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pV018_015_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV018_015_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        ! joint 15
+        MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW015, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR015, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 14
+        MoveJ pA014, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW014, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR014, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 13
+        MoveJ pA013, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pT013_009_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_3, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_4, vAir, zAir, tGun2 \WObj:=wobjPart;
+        ! joint 9
+        MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR009, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 10
+        MoveJ pA010, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pT010_011_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        ! joint 11
+        MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        ! joint 12
+        MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pV012_H_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV012_H_2, vAir, zAir, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         WaitSyncTask syncEnd, taskList;
     ENDPROC
