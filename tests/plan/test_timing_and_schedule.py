@@ -142,3 +142,27 @@ def test_assignment_follows_the_paper_rules(sample_plan_dir, sample_cell):
     assigned = [t["joint"] for t in trace if "joint" in t and "from" not in t]
     assert sorted(assigned) == sorted(j.id for j in sample_cell.joints)
     assert any(t["rule"].startswith("balance") for t in trace)
+
+
+def _still(q, n, dwell):
+    """A timeline of n steps standing at q with fixed-duration fake segments of 1 s."""
+    segs = [Segment(q, q, 0.0, None)] + [Segment(q, q, 1.0, None) for _ in range(n - 1)]
+    return Timeline(segs, [dwell] * n, [0.0] * n)
+
+
+def test_syncs_are_rendezvous_as_the_controller_runs_them():
+    from weldop.plan.schedule import _consistent, apply_syncs
+
+    q = np.zeros(6)
+    a, b = _still(q, 5, 0.5), _still(q, 5, 0.0)
+    # without syncs a's segments 1-4 start at 0.5, 2, 3.5, 5 s; b's at 0, 1, 2, 3 s
+    apply_syncs(a, b, [(2, 4)])  # a's segment 2 and b's segment 4 start together, when both are ready
+    assert a.move_start(2) == pytest.approx(3.0) and b.move_start(4) == pytest.approx(3.0)
+    assert sum(a.waits) == pytest.approx(1.0) and sum(b.waits) == 0.0
+    # a later sync at the same point of b: b now waits for a's segment 4 (ready at 6 s)
+    apply_syncs(a, b, [(2, 4), (4, 4)])
+    assert a.move_start(4) == pytest.approx(6.0) and b.move_start(4) == pytest.approx(6.0)
+    assert a.end() == pytest.approx(7.5) and b.end() == pytest.approx(7.0)
+    # crossing syncs would deadlock the two tasks; shared sync points do not
+    assert not _consistent([(2, 3)], (3, 2))
+    assert _consistent([(2, 3)], (2, 4)) and _consistent([(2, 3)], (3, 3)) and _consistent([(2, 3)], (1, 1))

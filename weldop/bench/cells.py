@@ -54,18 +54,24 @@ def write_synthetic_cell(folder: Path, joints: int, seed: int) -> Path:
 
 def run_scaling(sizes: list[int], seed: int, progress=lambda m: None) -> str:
     from weldop.cell import load_cell
+    from weldop.errors import InputError
     from weldop.kinematics import load_robot
     from weldop.plan.pipeline import plan_cell
 
     lines = ["synthetic cells: N joints, wall time of weldop plan's stages (load .. timing), makespans",
-             f"{'joints':>6} {'wall s':>8} {'makespan s':>11} {'paper s':>9}"]
+             f"{'joints':>6} {'wall s':>8} {'makespan s':>11} {'paper s':>9} {'interlocks':>10}"]
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             path = write_synthetic_cell(Path(tmp) / f"c{n}", n, seed)
             t0 = time.perf_counter()
             cell = load_cell(path)
-            plan = plan_cell(cell, [load_robot(r) for r in cell.robots], progress=progress)
-            lines.append(f"{n:>6} {time.perf_counter() - t0:>8.2f} {plan.makespan:>11.3f} {plan.paper_makespan:>9.3f}")
+            try:
+                plan = plan_cell(cell, [load_robot(r) for r in cell.robots], progress=progress)
+            except InputError as exc:  # e.g. robots that interlocks cannot keep apart: say so, go on
+                lines.append(f"{n:>6} {time.perf_counter() - t0:>8.2f}  no plan: {exc.expected}")
+                continue
+            lines.append(f"{n:>6} {time.perf_counter() - t0:>8.2f} {plan.makespan:>11.3f} {plan.paper_makespan:>9.3f} "
+                         f"{len(plan.interlocks):>10}")
     return "\n".join(lines)
 
 
