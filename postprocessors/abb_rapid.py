@@ -136,6 +136,8 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add(_move(step, tool), 2)
         if step.kind == "weld":
             add(f"{WELD_PROC} {num(step.weld_time)};", 2)
+    for name in rp.end_interlocks:
+        add(f"WaitSyncTask {name}, {TASK_LIST};  ! interlock: the other robot waits for this task's end", 2)
     if multimove:
         add(f"WaitSyncTask syncEnd, {TASK_LIST};", 2)
     add("ENDPROC")

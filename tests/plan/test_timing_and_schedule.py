@@ -86,13 +86,20 @@ def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, t
     s2 = list(r2.steps)
     s1[3] = dataclasses.replace(s1[3], interlocks=("syncI1",))
     s2[5] = dataclasses.replace(s2[5], interlocks=("syncI1",))
-    plan = dataclasses.replace(plan, robots=(dataclasses.replace(r1, steps=tuple(s1)),
-                                             dataclasses.replace(r2, steps=tuple(s2))), interlocks=("syncI1",))
+    # syncI2: robot 2 waits before its step 8 until robot 1's program has ended
+    s2[8] = dataclasses.replace(s2[8], interlocks=("syncI2",))
+    plan = dataclasses.replace(plan, robots=(dataclasses.replace(r1, steps=tuple(s1), end_interlocks=("syncI2",)),
+                                             dataclasses.replace(r2, steps=tuple(s2))), interlocks=("syncI1", "syncI2"))
     for rp in plan.robots:
         text = abb_rapid.write_module(plan, rp)
         mod = check_module(text, {"doGunClose": "signaldo", "doGunOpen": "signaldo"})
-        assert "VAR syncident syncI1;" in text
-        assert sum(1 for c in mod.routine("main").body if c.routine == "WaitSyncTask") == 3
+        assert "VAR syncident syncI1;" in text and "VAR syncident syncI2;" in text
+        waits = [c for c in mod.routine("main").body if c.routine == "WaitSyncTask"]
+        assert len(waits) == 4
+    # robot 1: the end interlock comes after its last move, just before syncEnd
+    main = text_lines = abb_rapid.write_module(plan, plan.robots[0]).splitlines()
+    k = next(i for i, line in enumerate(text_lines) if "WaitSyncTask syncI2" in line)
+    assert "MoveAbsJ jHome" in main[k - 1] and "WaitSyncTask syncEnd" in main[k + 1]
 
 
 def brute_minmax(p1, p2):
@@ -163,6 +170,9 @@ def test_syncs_are_rendezvous_as_the_controller_runs_them():
     apply_syncs(a, b, [(2, 4), (4, 4)])
     assert a.move_start(4) == pytest.approx(6.0) and b.move_start(4) == pytest.approx(6.0)
     assert a.end() == pytest.approx(7.5) and b.end() == pytest.approx(7.0)
+    # a sync one past a's last segment is a's end: b's segment 2 waits for it
+    apply_syncs(a, b, [(5, 2)])
+    assert b.move_start(2) == pytest.approx(a.end()) == pytest.approx(6.5) and sum(a.waits) == 0.0
     # crossing syncs would deadlock the two tasks; shared sync points do not
     assert not _consistent([(2, 3)], (3, 2))
     assert _consistent([(2, 3)], (2, 4)) and _consistent([(2, 3)], (3, 3)) and _consistent([(2, 3)], (1, 1))

@@ -49,6 +49,7 @@ class RobotPlan:
     waits: float = 0.0  # s, interlock waits
     curve: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)  # sequencer's best cost per iteration
     min_clearance: float = float("inf")  # m, over every checked motion
+    end_interlocks: tuple[str, ...] = ()  # WaitSyncTask names after the last step (the other robot waits for the end)
 
     @property
     def task(self) -> str:

@@ -242,7 +242,8 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         paper = length / proc.tcp_speed + weld_total + reversals * proc.reversal_time_s
         plans.append(RobotPlan(robot, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
                                waits=float(sum(timeline.waits)), curve=curve,
-                               min_clearance=min(s.clearance for s in steps)))
+                               min_clearance=min(s.clearance for s in steps),
+                               end_interlocks=tuple(timeline.interlocks.get(len(raws), ()))))
     return Plan(cell, seed, tuple(plans), "ruckig", input_hash(cell), (),
                 ("makespan_s: Ruckig jerk-limited joint-space segments, rest to rest at every target (fly-by "
                  "zones not modelled, so an upper bound), TCP speed held to the move's speeddata, both robots on "

@@ -81,6 +81,11 @@ class Timeline:
     def move_start(self, k: int) -> float:
         return float(self._table()[0][k])
 
+    def ready(self, k: int) -> float:
+        """When the robot could start segment k with the waits so far (s); for k one past
+        the last segment, the end of the program."""
+        return self.end() if k >= len(self.segments) else self.move_start(k)
+
 
 FLYBY_PASSES = 2  # via velocities from the rest-to-rest pieces, then from the fly-by pieces
 
@@ -189,15 +194,18 @@ def _advance(lower_bound: float, margin: float) -> float:
 def apply_syncs(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> None:
     """Set both robots' waits from rendezvous points, as the controller runs WaitSyncTask:
     for a sync (ka, kb), robot a starts its segment ka and robot b its segment kb at the
-    same moment, when both are ready (each has finished the step before). ``syncs`` must
-    be in the same order in both programs (sorted by either index)."""
+    same moment, when both are ready (each has finished the step before). An index one
+    past the last segment is the end of that program. ``syncs`` must be in the same
+    order in both programs (sorted by either index)."""
     a.waits = [0.0] * len(a.segments)
     b.waits = [0.0] * len(b.segments)
     for ka, kb in sorted(syncs):
-        ready_a, ready_b = a.move_start(ka), b.move_start(kb)
+        ready_a, ready_b = a.ready(ka), b.ready(kb)
         go = max(ready_a, ready_b)
-        a.waits[ka] += go - ready_a
-        b.waits[kb] += go - ready_b
+        if ka < len(a.segments):
+            a.waits[ka] += go - ready_a
+        if kb < len(b.segments):
+            b.waits[kb] += go - ready_b
 
 
 def _consistent(syncs: list[tuple[int, int]], new: tuple[int, int]) -> bool:
@@ -245,8 +253,8 @@ def coordinate(timelines: list[Timeline], pair: PairDistance | None, margin: flo
                              f"({part_a} / {part_b}) at t = {t:.2f} s and interlocks could not separate them")
         syncs.append(new)
         apply_syncs(a, b, syncs)
-        resume = DT * math.floor(max(0.0, min(t, a.move_start(new[0]) - a.waits[new[0]],
-                                              b.move_start(new[1]) - b.waits[new[1]]) - DT) / DT)
+        before = [tl.ready(k) - (tl.waits[k] if k < len(tl.segments) else 0.0) for tl, k in ((a, new[0]), (b, new[1]))]
+        resume = DT * math.floor(max(0.0, min(t, *before) - DT) / DT)
     names = []
     for k, (ka, kb) in enumerate(sorted(syncs)):
         name = f"syncI{k + 1}"
@@ -262,7 +270,7 @@ def _resolve(a: Timeline, b: Timeline, syncs: list[tuple[int, int]], pair: PairD
     (``second``) does not start its segment k_wait (the one it is in, or up to
     BACK_STEPS earlier, so that it does not stand in the other's way while it waits)
     before the other (``first``) has finished step k_done (the one it is in, or up to
-    LOOKAHEAD_STEPS later). Both robots are tried in each role; the plain wait (the later
+    LOOKAHEAD_STEPS later, or its last: a sync at the end of its program). Both robots are tried in each role; the plain wait (the later
     robot before its motion until the other's step is done) is checked first, then the
     options earliest plan end first (at most MAX_CHECKS) and the first whose window (from the
     start of the wait to the end of the waiting robot's conflicting step) keeps the
@@ -275,9 +283,10 @@ def _resolve(a: Timeline, b: Timeline, syncs: list[tuple[int, int]], pair: PairD
         roles.reverse()
     options = []
     for r, (first, second, k_first, k_second, first_is_a) in enumerate(roles):
-        last = min(len(first.segments) - 2, k_first + LOOKAHEAD_STEPS)
+        last = min(len(first.segments) - 1, k_first + LOOKAHEAD_STEPS)
         for k_wait in range(k_second, max(1, k_second - BACK_STEPS) - 1, -1):
-            for k_done in range(k_first, last + 1):
+            # ... or until the other has finished its program (the last resort)
+            for k_done in sorted(set(range(k_first, last + 1)) | {len(first.segments) - 1}):
                 new = (k_done + 1, k_wait) if first_is_a else (k_wait, k_done + 1)
                 if new in syncs or not _consistent(syncs, new):
                     continue
