@@ -16,3 +16,6 @@ class InputError(Exception):
         self.expected = expected
         where = f"{self.file}: {key}" if key else self.file
         super().__init__(f"{where}: {expected}")
+
+    def __reduce__(self):  # raised in a worker process, re-raised in the parent
+        return (InputError, (self.file, self.key, self.expected))

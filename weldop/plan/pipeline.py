@@ -10,6 +10,8 @@ its own module; this one wires them and reports progress.
 from __future__ import annotations
 
 import hashlib
+import multiprocessing as mp
+import os
 from typing import Callable
 
 import numpy as np
@@ -31,6 +33,32 @@ from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
 REFINE_ROUNDS = 3
+
+
+_JOB: Callable | None = None
+
+
+def _run_job(index: int):
+    return _JOB(index)
+
+
+def for_each_robot(job: Callable[[int], object], n: int) -> list:
+    """``[job(0), ..., job(n - 1)]``, the first robot's in a forked worker process while
+    this one does the others (the two robots' sequencing and programs are independent:
+    on two cores the stage takes the longer robot's time, not the sum). The results are
+    the same as in one process; where fork is not available (or WELDOP_JOBS=1), it is
+    one process."""
+    global _JOB
+    if n < 2 or os.environ.get("WELDOP_JOBS") == "1" or "fork" not in mp.get_all_start_methods():
+        return [job(i) for i in range(n)]
+    _JOB = job
+    try:
+        with mp.get_context("fork").Pool(1) as pool:
+            first = pool.apply_async(_run_job, (0,))
+            rest = [job(i) for i in range(1, n)]
+            return [first.get()] + rest
+    finally:
+        _JOB = None
 
 
 def input_hash(cell: Cell) -> str:
@@ -195,11 +223,19 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     memos: dict[str, dict] = {}
     robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
     assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
-    orders = []
-    for index, robot in enumerate(robots):
+    for robot in robots:
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
-        orders.append(order_joints(cell, robot, ctx, assignment[robot.task], seed, index, candidates,
-                                   memos.setdefault(robot.task, {})))
+
+    def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
+        known = set(ctx.cache)
+        order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], seed, index, candidates,
+                             memos.setdefault(robots[index].task, {}))
+        return order, {k: v for k, v in ctx.cache.items() if k not in known}
+
+    orders = []
+    for order, routes in for_each_robot(sequence, len(robots)):
+        orders.append(order)
+        ctx.cache.update(routes)
     if len(robots) == 2:
         order, forward, backward = choose_direction(cell, robots, robot_time, [o for o, _ in orders])
         reversed_ = order != orders[1][0]
@@ -207,13 +243,17 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         trace.append({"step": len(trace), "rule": f"direction: {robots[1].task}'s order "
                       f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
                       f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
-    programs = []
-    for robot, (order, curve) in zip(robots, orders):
-        chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
+    for robot in robots:
         progress(f"program {robot.task}: routes and whole-arm collision checks")
-        ac = build_arm_collision(cell, robot)
-        raws = build_program(cell, robot, ac, ctx, order, chosen, seed)
-        programs.append((robot, order, curve, ac, raws))
+    arms = [build_arm_collision(cell, robot) for robot in robots]
+
+    def program(index: int):
+        robot, order = robots[index], orders[index][0]
+        chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
+        return build_program(cell, robot, arms[index], ctx, order, chosen, seed)
+
+    programs = [(robot, order, curve, ac, raws) for robot, (order, curve), ac, raws
+                in zip(robots, orders, arms, for_each_robot(program, len(robots)))]
     progress("time: Ruckig jerk-limited segments, both robots on one clock")
     proc = cell.process
     timelines = []
