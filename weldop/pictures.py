@@ -83,35 +83,34 @@ def cell_scene(plan: Plan) -> trimesh.Scene:
 
 def write_pictures(plan: Plan, out_dir: Path) -> list[Path]:
     """Write DIR/report/*; returns the files. Raises ImportError without matplotlib."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib  # noqa: F401  (ImportError here: the caller skips the pictures)
 
     report = out_dir / "report"
     report.mkdir(parents=True, exist_ok=True)
     written = [report / "cell.glb"]
     cell_scene(plan).export(written[0])
-    written += [_paths_png(plan, report / "paths.png", plt), _timeline_png(plan, report / "timeline.png", plt),
-                _convergence_png(plan, report / "convergence.png", plt)]
+    written += [_paths_png(plan, report / "paths.png"), _timeline_png(plan, report / "timeline.png"),
+                _convergence_png(plan, report / "convergence.png")]
     return written
 
 
 def _part_outline(ax, plan: Plan, dims: tuple[int, int]) -> None:
+    from matplotlib.collections import LineCollection
+
     part = plan.cell.workpiece.mesh.copy()
     part.apply_transform(plan.cell.workpiece.pose)
-    for e in part.edges_unique:
-        a, b = part.vertices[e] * 1000.0
-        ax.plot([a[dims[0]], b[dims[0]]], [a[dims[1]], b[dims[1]]], color="#b0b0b0", linewidth=0.6, zorder=1)
-    for f in plan.cell.fixtures:
-        m = f.world_mesh()
-        for e in m.edges_unique:
-            a, b = m.vertices[e] * 1000.0
-            ax.plot([a[dims[0]], b[dims[0]]], [a[dims[1]], b[dims[1]]], color="#5a7a5a", linewidth=0.8, zorder=1)
+    meshes = [(part, "#b0b0b0", 0.6)] + [(f.world_mesh(), "#5a7a5a", 0.8) for f in plan.cell.fixtures]
+    for mesh, colour, width in meshes:  # every edge, one artist per mesh
+        segs = (mesh.vertices[mesh.edges_unique] * 1000.0)[:, :, list(dims)]
+        ax.add_collection(LineCollection(segs, colors=colour, linewidths=width, zorder=1))
+    ax.autoscale_view()
 
 
-def _paths_png(plan: Plan, path: Path, plt) -> Path:
-    fig, axes = plt.subplots(2, 1, figsize=(12, 11), gridspec_kw={"height_ratios": [1.4, 1]})
+def _paths_png(plan: Plan, path: Path) -> Path:
+    from matplotlib.figure import Figure
+
+    fig = Figure(layout="constrained", figsize=(12, 11))
+    axes = fig.subplots(2, 1, gridspec_kw={"height_ratios": [1.4, 1]})
     views = [((0, 1), "top view (x-y)", "y [mm]"), ((0, 2), "side view (x-z)", "z [mm]")]
     for ax, (dims, title, ylabel) in zip(axes, views):
         placed: list[tuple[float, float]] = []
@@ -145,14 +144,16 @@ def _paths_png(plan: Plan, path: Path, plt) -> Path:
         ax.grid(True, alpha=0.25)
         ax.legend(loc="upper right", fontsize=8)
     fig.suptitle(f"{plan.cell.name}: TCP paths (dots: welds, numbers: joint ids)")
-    fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
-def _timeline_png(plan: Plan, path: Path, plt) -> Path:
-    fig, ax = plt.subplots(figsize=(13, 1.4 + 1.1 * len(plan.robots)))
+def _timeline_png(plan: Plan, path: Path) -> Path:
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+
+    fig = Figure(layout="constrained", figsize=(13, 1.4 + 1.1 * len(plan.robots)))
+    ax = fig.subplots()
     for row, rp in enumerate(plan.robots):
         prev_end = 0.0
         for s in rp.steps:
@@ -172,18 +173,19 @@ def _timeline_png(plan: Plan, path: Path, plt) -> Path:
     ax.set_yticks(range(len(plan.robots)))
     ax.set_yticklabels([rp.task for rp in plan.robots])
     ax.set_xlabel(f"time [s] ({plan.timing_model} timing, both robots on one clock)")
-    handles = [plt.Rectangle((0, 0), 1, 1, color=KIND_COLOURS[k]) for k in ("travel", "approach", "weld", "wait")]
+    handles = [Rectangle((0, 0), 1, 1, color=KIND_COLOURS[k]) for k in ("travel", "approach", "weld", "wait")]
     ax.legend(handles, ["travel (air moves)", "approach / retract", "weld", "interlock wait"], ncol=4,
               loc="upper center", bbox_to_anchor=(0.5, -0.35 if len(plan.robots) < 3 else -0.2), fontsize=8)
     ax.set_xlim(0, plan.makespan * 1.08)
-    fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
-def _convergence_png(plan: Plan, path: Path, plt) -> Path:
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+def _convergence_png(plan: Plan, path: Path) -> Path:
+    from matplotlib.figure import Figure
+
+    fig = Figure(layout="constrained", figsize=(8, 4.5))
+    ax = fig.subplots()
     for k, rp in enumerate(plan.robots):
         if len(rp.curve):
             ax.plot(np.arange(1, len(rp.curve) + 1), rp.curve, color=COLOURS[k % len(COLOURS)], label=rp.task)
@@ -192,7 +194,5 @@ def _convergence_png(plan: Plan, path: Path, plt) -> Path:
     ax.set_title(f"sequencer convergence ({plan.cell.process.sequencer})")
     ax.grid(True, alpha=0.3)
     ax.legend()
-    fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
