@@ -285,7 +285,8 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
                                min_clearance=min(s.clearance for s in steps),
                                end_interlocks=tuple(timeline.interlocks.get(len(raws), ()))))
     return Plan(cell, seed, tuple(plans), "ruckig", input_hash(cell), (),
-                ("makespan_s: Ruckig jerk-limited joint-space segments, rest to rest at every target (fly-by "
-                 "zones not modelled, so an upper bound), TCP speed held to the move's speeddata, both robots on "
-                 "one clock with interlock waits; paper_makespan_s: path length / TCP speed + weld times + "
+                ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "
+                 "retract point, via and transition points passed without stopping (the controller's zone "
+                 "blending is not modelled), TCP speed held to the move's speeddata, both robots on one clock "
+                 "with the interlocks run as rendezvous; paper_makespan_s: path length / TCP speed + weld times + "
                  "reversal times",), tuple(interlocks), robot_clear, tuple(trace))
