@@ -126,3 +126,23 @@ def test_crowding_windows_and_tool_reach():
     tcp[2, 3] = 0.25
     tool = Tool("t", tcp, 1.0, (0, 0, 0), (Primitive("box", np.eye(4), size=(0.1, 0.1, 0.1)),))
     assert tool_reach(tool) == pytest.approx(np.sqrt(0.05**2 + 0.05**2 + 0.3**2))
+
+
+def test_for_each_robot_runs_both_and_passes_errors_back():
+    import os
+
+    from weldop.errors import InputError
+    from weldop.plan.pipeline import for_each_robot
+
+    res = for_each_robot(lambda i: (i, os.getpid()), 2)
+    assert [r[0] for r in res] == [0, 1]
+    assert res[1][1] == os.getpid() and res[0][1] != os.getpid()  # the first robot's job in a worker
+
+    def job(i):
+        if i == 0:  # in the worker process
+            raise InputError("cell.yaml", "robots[0]", "the air move from joint 1 to joint 2 collides")
+        return i
+
+    with pytest.raises(InputError) as err:
+        for_each_robot(job, 2)
+    assert (err.value.file, err.value.key) == ("cell.yaml", "robots[0]") and "collides" in err.value.expected

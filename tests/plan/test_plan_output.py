@@ -124,8 +124,11 @@ def test_rapid_shape(sample_plan_dir):
 
 
 def test_deterministic_and_golden(tmp_path, sample_plan_dir):
+    import os
+
+    # one process (WELDOP_JOBS=1) gives the same bytes as the two robots side by side
     again = tmp_path / "again"
-    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet", "--no-report")
+    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet", "--no-report", env={**os.environ, "WELDOP_JOBS": "1"})
     assert res.returncode == 0, res.stderr
     assert tree_bytes(again) == tree_bytes(sample_plan_dir)
     # the committed golden output: regenerate with
