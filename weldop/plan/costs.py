@@ -6,9 +6,10 @@ Two models (``process.time_model``):
 - ``paper``: the paper's objective, air-path length / TCP speed, plus the reversal time
   where the move needs a transition point and the two joints' tong poses differ; a
   joint's own time is its weld time plus approach and retract at the approach speed.
-- ``ruckig`` (default): the time the programmed motion takes, as the final timing will
-  measure it. Every route point is a rest-to-rest joint move (fly-by not modelled), so a
-  leg costs the sum over its route's pieces of the jerk-limited rest-to-rest time of the
+- ``ruckig`` (default): the time the programmed motion takes, as the final timing
+  measures it for a straight move. A routed leg is costed as if the robot stopped at
+  every route point (the final timing passes them without stopping, so this is an upper
+  bound there): the sum over its pieces of the jerk-limited rest-to-rest time of the
   joint move (closed form, exact against Ruckig) or, if longer, the time the TCP needs at
   its speed limit (peak about TCP_PEAK_RATIO x the mean on an S-curve profile). The joint
   move of each piece is the leg's joint move split in proportion to the pieces' lengths,
@@ -116,8 +117,6 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
                 if pose_a != 0 and pose_b != 0 and pose_a != pose_b:
                     t += rev
             return t
-        if exact.get((a, b)) is None and exact.get((b, a)) is not None:
-            air = AirPath(air.points[::-1], air.kinds[::-1], air.length, air.method)
         qa = home_q if a is None else qs[a]
         qb = home_q if b is None else qs[b]
         return ruckig_leg(robot, qa, qb, piece_lengths(air, pa, pb), v)

@@ -125,7 +125,8 @@ class RobotTimes:
         self.full: dict[str, tuple[dict[int, int], Problem, np.ndarray]] = {}
         self.seen: dict[tuple, tuple[float, list[int]]] = {}
 
-    def _matrix(self, task: str):
+    def matrix(self, task: str) -> tuple[dict[int, int], Problem, np.ndarray]:
+        """(index of each joint id, cost Problem over every joint the robot reaches, own times)."""
         if task not in self.full:
             _, robot = self.by_task[task]
             ids = [j.id for j in self.cell.joints if self.candidates[(task, j.id)]]
@@ -144,7 +145,7 @@ class RobotTimes:
         key = (task, tuple(sorted(joint_ids)))
         if key not in self.seen:
             index, _ = self.by_task[task]
-            pos, p, own = self._matrix(task)
+            pos, p, own = self.matrix(task)
             k = [pos[j] for j in key[1]]
             problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
             res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS,
@@ -155,7 +156,7 @@ class RobotTimes:
     def estimate(self, task: str, joint_ids: list[int], removed: list[int], added: list[int]) -> float:
         """Approximate time (s) of ``joint_ids`` minus ``removed`` plus ``added``."""
         t, tour = self._solve(task, joint_ids)
-        pos, p, own = self._matrix(task)
+        pos, p, own = self.matrix(task)
         seq = [pos[j] for j in tour]
 
         def c(i: int, k: int) -> float:  # -1: home
@@ -190,7 +191,7 @@ def choose_direction(cell: Cell, robots: list[Robot], times: RobotTimes, orders:
     wobj = cell.workpiece.pose
 
     def windows(task, order):
-        pos, p, own = times._matrix(task)
+        pos, p, own = times.matrix(task)
         return joint_windows(p, own, [pos[j] for j in order])
 
     def positions(order):

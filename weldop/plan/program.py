@@ -101,24 +101,21 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             q = qn
         return out
 
-    points, kinds = list(air.points), list(air.kinds)
-    vias = build(points, kinds)
-    if vias is not None:
-        vias = _split_failing(cell, robot, ac, a, vias, b, margin)
-        if vias is not None:
-            return _named(vias, a, b)
-    # keep the fixtures at the gun body's clearance, not only the electrode's
-    try:
-        air = route_points(wide_context(ctx), a, b, seed)
-    except InputError:
-        air = None
-    if air is not None:
+    built: list[Raw] = []
+    for attempt in ("route", "wide"):
+        if attempt == "wide":  # keep the fixtures at the gun body's clearance, not only the electrode's
+            try:
+                air = route_points(wide_context(ctx), a, b, seed)
+            except InputError:
+                break
         vias = build(list(air.points), list(air.kinds))
-        if vias is not None:
-            vias = _split_failing(cell, robot, ac, a, vias, b, margin)
-            if vias is not None:
-                return _named(vias, a, b)
-    worst = _worst(ac, a, vias or [], b)
+        if vias is None:
+            continue
+        built = vias
+        checked = _split_failing(cell, robot, ac, a, vias, b, margin)
+        if checked is not None:
+            return _named(checked, a, b)
+    worst = _worst(ac, a, built, b)
     raise InputError(str(cell.path), f"{robot.spec.key}",
                      f"{robot.task}: the air move {route_label(a, b)} collides: {worst.robot_part} comes "
                      f"{worst.distance * 1000:.1f} mm from {worst.obstacle} (margin {margin * 1000:.0f} mm)")

@@ -299,7 +299,7 @@ def _resolve(a: Timeline, b: Timeline, syncs: list[tuple[int, int]], pair: PairD
     # the plain wait first (the later robot, before its motion, until the other's step is done)
     plain = [o for o in options if o[1] == 0 and o[2] == 0 and o[3] == roles[0][2]]
     chosen, latest = options[0][4], -math.inf
-    for end, r, _, _, new, k_wait, k_second in plain + options[:MAX_CHECKS]:
+    for end, r, _, _, new, k_wait, k_second in plain + [o for o in options[:MAX_CHECKS] if o not in plain]:
         second = roles[r][1]
         apply_syncs(a, b, syncs + [new])
         hit = _first_conflict(a, b, pair, margin, second.times()[k_wait - 1][1], second.times()[k_second][1])
