@@ -68,6 +68,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     progress = _progress(args.quiet, stages)
     progress(f"load {args.cell}")
     cell, robots = _load(args.cell)
+    check_target(out_dir, args.force, cell.input_files())  # never over the cell's own files
     if args.postprocessor:
         name, post = args.postprocessor, postprocessors.get(args.postprocessor)
     else:

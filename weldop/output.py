@@ -14,7 +14,22 @@ from typing import Iterator
 from weldop.errors import InputError
 
 
-def check_target(out_dir: Path, force: bool) -> None:
+def check_target(out_dir: Path, force: bool, inputs: list[Path] = ()) -> None:
+    """Refuse an output folder that replacing could destroy something: ``.``, ``""``, ``/``,
+    the home folder, or a folder that is or contains the folder of one of ``inputs`` (the
+    cell file, URDFs, meshes): replacing DIR removes everything in it. A DIR inside an input
+    folder (``cells/my_cell/out``) is allowed: replacing it touches nothing else."""
+    if str(out_dir).strip() == "":
+        raise InputError("--out", "--out", "expected an output folder name, got an empty string")
+    real = Path(os.path.realpath(out_dir))
+    if real == Path(os.path.realpath(os.getcwd())) or real == Path(real.anchor) or real == Path.home().resolve():
+        raise InputError(str(out_dir), "--out", "refusing to write over the current, home or root folder; "
+                         "expected a new folder of its own, e.g. --out out")
+    for f in inputs:
+        folder = Path(os.path.realpath(f)).parent
+        if folder.is_relative_to(real):
+            raise InputError(str(out_dir), "--out", f"the output folder is or contains the folder of the input file "
+                             f"{f}, which replacing it would delete; expected a folder of its own, e.g. --out out")
     if out_dir.exists() and not force:
         raise InputError(str(out_dir), "--out", "output folder exists; expected a new folder, or --force to replace it")
     if out_dir.exists() and not out_dir.is_dir():

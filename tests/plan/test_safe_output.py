@@ -56,3 +56,14 @@ def test_postprocessor_by_name(tmp_path, small_cell):
     res = run_weldop("plan", small_cell, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
     assert res.returncode == 0
     assert json.loads((tmp_path / "o" / "plan.json").read_text())["postprocessor"] == "abb_rapid"
+
+
+
+@pytest.mark.parametrize("where", ["cell_folder", "parent", "dot", "empty"])
+def test_out_that_would_delete_inputs_is_refused(tmp_path, small_cell, where, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    out = {"cell_folder": small_cell.parent, "parent": tmp_path.parent, "dot": ".", "empty": ""}[where]
+    before = tree_bytes(tmp_path)
+    assert cli.main(["plan", str(small_cell), "--out", str(out), "--quiet", "--force"]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+    assert tree_bytes(tmp_path) == before  # cell.yaml and part.stl still there, nothing added

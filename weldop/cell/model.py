@@ -134,6 +134,11 @@ class Cell:
     fixtures: tuple[Fixture, ...]
     joints: tuple[WeldJoint, ...]
 
+    def input_files(self) -> list[Path]:
+        """Every file the plan reads: the cell file, the URDFs and the meshes."""
+        files = [self.path] + [r.urdf for r in self.robots] + [self.workpiece.mesh_path]
+        return files + [f.mesh_path for f in self.fixtures if f.mesh_path is not None]
+
     def joint(self, joint_id: int) -> WeldJoint:
         for j in self.joints:
             if j.id == joint_id:

@@ -40,9 +40,7 @@ def input_hash(cell: Cell) -> str:
     """sha256 of the cell file and the contents of every file it names (not their paths),
     so moving a cell folder does not change the programs."""
     h = hashlib.sha256()
-    files = [cell.path] + [r.urdf for r in cell.robots] + [cell.workpiece.mesh_path]
-    files += [f.mesh_path for f in cell.fixtures if f.mesh_path is not None]
-    for f in files:
+    for f in cell.input_files():
         data = f.read_bytes()
         h.update(len(data).to_bytes(8, "little"))
         h.update(data)
