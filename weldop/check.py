@@ -1,5 +1,7 @@
 """Reachability report of a cell: for every weld joint, robot and allowed tong pose,
-the IK configurations, the best joint-limit margin and the TCP's clearance to fixtures.
+the usable configurations (the planner's reach: IK, a joint-continuous straight
+approach, whole-arm clearance), the best joint-limit margin, the TCP's clearance to
+the fixtures, and why a robot cannot weld a joint in a pose.
 
 What an engineer runs first on a new cell, before planning anything.
 """
@@ -12,34 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from weldop.cell.model import Cell, WeldJoint
+from weldop.collision.arm import build_arm_collision
 from weldop.collision.scene import fixture_obstacles, point_distance
-from weldop.kinematics import IKSolution, Robot, ik_all, weld_tcp_pose
-
-
-def allowed_poses(joint: WeldJoint) -> tuple[int, ...]:
-    """Tong poses a joint may be welded in: pose 0 means either."""
-    return (1, -1) if joint.pose == 0 else (joint.pose,)
-
-
-def limit_margin(robot: Robot, q: np.ndarray) -> tuple[float, int]:
-    """Smallest distance (rad) of any joint to its limit, and that joint's index."""
-    margins = np.minimum(q - robot.lower, robot.upper - q)
-    i = int(np.argmin(margins))
-    return float(margins[i]), i
-
-
-@dataclass(frozen=True)
-class PoseReport:
-    task: str
-    tong_pose: int
-    solutions: tuple[IKSolution, ...]
-    margin: float  # rad, best solution's smallest joint-limit margin (nan if unreachable)
-    margin_axis: int  # 1-based axis of that margin (0 if unreachable)
-    approach_reachable: bool
-
-    @property
-    def reachable(self) -> bool:
-        return bool(self.solutions) and self.approach_reachable
+from weldop.kinematics import Robot
+from weldop.plan.reach import PoseReach, joint_reach, limit_margin
 
 
 @dataclass(frozen=True)
@@ -47,7 +25,7 @@ class JointReport:
     joint: WeldJoint
     fixture_clearance: float  # m, TCP at the joint to the nearest fixture (inf without fixtures)
     nearest_fixture: str
-    poses: tuple[PoseReport, ...]
+    poses: tuple[PoseReach, ...]
 
     @property
     def reachable(self) -> bool:
@@ -55,29 +33,25 @@ class JointReport:
 
 
 def check_cell(cell: Cell, robots: list[Robot]) -> list[JointReport]:
+    """The planner's own reach (``weldop.plan.reach.joint_reach``) of every joint."""
     obstacles = fixture_obstacles(cell)
+    arms = [build_arm_collision(cell, robot) for robot in robots]
     wobj = cell.workpiece.pose
     reports = []
     for joint in cell.joints:
         world_point = (wobj @ np.append(joint.position, 1.0))[:3]
         clearance, nearest = point_distance(obstacles, world_point) if obstacles else (math.inf, "")
-        poses = []
-        for robot in robots:
-            for tong in allowed_poses(joint):
-                sols = ik_all(robot, wobj @ weld_tcp_pose(joint, tong))
-                approach = ik_all(robot, wobj @ weld_tcp_pose(joint, tong, cell.process.approach_distance))
-                if sols:
-                    margin, axis = max(limit_margin(robot, s.q) for s in sols)
-                    axis += 1
-                else:
-                    margin, axis = math.nan, 0
-                poses.append(PoseReport(robot.task, tong, tuple(sols), margin, axis, bool(approach)))
+        poses = [p for robot, ac in zip(robots, arms) for p in joint_reach(cell, robot, ac, joint)]
         reports.append(JointReport(joint, clearance, nearest, tuple(poses)))
     return reports
 
 
-def format_report(cell: Cell, reports: list[JointReport]) -> str:
+def format_report(cell: Cell, robots: list[Robot], reports: list[JointReport]) -> str:
     lines = [f"cell {cell.name}: {len(cell.joints)} weld joints, robots {', '.join(r.task for r in cell.robots)}"]
+    for robot in robots:
+        for part, obstacle, d in build_arm_collision(cell, robot).mounting:
+            lines.append(f"{robot.task}: {part} (fixed to the base) is {d * 1000:.1f} mm from {obstacle}: "
+                         "mounting contact, not checked in motions")
     safety = cell.process.safety_distance
     for rep in reports:
         j = rep.joint
@@ -90,15 +64,17 @@ def format_report(cell: Cell, reports: list[JointReport]) -> str:
         lines.append(f"joint {j.id:>3}  pose {j.pose:>2}  at [{x:.1f}, {y:.1f}, {z:.1f}] mm  {fix}")
         for p in rep.poses:
             head = f"    {p.task} pose {p.tong_pose:>2}: "
-            if not p.solutions:
-                lines.append(head + "unreachable")
+            if not p.reachable:
+                lines.append(head + f"unreachable: {p.reason}")
                 continue
-            confs = sorted({s.conf for s in p.solutions})
+            robot = next(r for r in robots if r.task == p.task)
+            margin, axis = max(limit_margin(robot, c.weld.q) for c in p.candidates)
+            confs = sorted({c.weld.conf for c in p.candidates})
             conf_text = " ".join("[" + ",".join(str(c) for c in conf) + "]" for conf in confs)
-            approach = "" if p.approach_reachable else "  approach point UNREACHABLE"
+            clear = max(c.clearance for c in p.candidates)
             lines.append(
-                head + f"{len(p.solutions)} configurations, limit margin {math.degrees(p.margin):.1f} deg "
-                f"(axis {p.margin_axis}){approach}"
+                head + f"{len(p.candidates)} of {len(p.solutions)} configurations usable, limit margin "
+                f"{math.degrees(margin):.1f} deg (axis {axis + 1}), arm clearance {clear * 1000:.1f} mm"
             )
             lines.append("        confdata " + conf_text)
     bad = [r.joint.id for r in reports if not r.reachable]

@@ -27,7 +27,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     cell, robots = _load(args.cell)
     reports = check_cell(cell, robots)
-    print(format_report(cell, reports))
+    print(format_report(cell, robots, reports))
     return 0 if all(r.reachable for r in reports) else 1
 
 

@@ -19,3 +19,12 @@ class InputError(Exception):
 
     def __reduce__(self):  # raised in a worker process, re-raised in the parent
         return (InputError, (self.file, self.key, self.expected))
+
+
+class PlanningError(InputError):
+    """The input is well formed but no feasible plan was found (an air move no attempt
+    could make collision-free, robots interlocks cannot keep apart): names the file,
+    the key of what to change and what was tried. Exit status 2, like bad input."""
+
+    def __reduce__(self):
+        return (PlanningError, (self.file, self.key, self.expected))

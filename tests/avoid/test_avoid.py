@@ -93,7 +93,7 @@ def test_transition_point_on_a_thin_plate(tmp_path):
 
 def test_sample_pillar_move_uses_a_transition_point_and_passes_the_arm_check(sample_cell, sample_robots):
     from weldop.collision.arm import build_arm_collision
-    from weldop.plan.configs import joint_candidates
+    from weldop.plan.reach import joint_reach
     from weldop.plan.program import Raw, air_move, seed_for
     from weldop.kinematics import weld_tcp_pose
 
@@ -113,9 +113,10 @@ def test_sample_pillar_move_uses_a_transition_point_and_passes_the_arm_check(sam
     # the whole arm follows it without coming closer than the margin
     robot = sample_robots[1]
     ac = build_arm_collision(sample_cell, robot)
-    ca, cb = joint_candidates(sample_cell, robot, j10)[0], joint_candidates(sample_cell, robot, j11)[0]
+    ca, cb = (joint_reach(sample_cell, robot, ac, j)[0].candidates[0] for j in (j10, j11))
     a = Raw("retract", "pR010", 10, weld_tcp_pose(j10, -1, d), ca.approach_q, "linear", "approach", "approach")
     b = Raw("approach", "pA011", 11, weld_tcp_pose(j11, -1, d), cb.approach_q, "joint", "air", "approach")
-    vias = air_move(sample_cell, robot, ac, ctx, a, b, seed_for(1, 10, 11), False)
+    vias, tried = air_move(sample_cell, robot, ac, ctx, a, b, seed_for(1, 10, 11), False)
+    assert tried == []  # the first attempt (the transition point) passes
     assert [v.kind for v in vias] == ["transition"] and vias[0].target == "pT010_011_1"
     assert b.clearance >= sample_cell.process.clearance_margin

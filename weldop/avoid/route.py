@@ -23,7 +23,6 @@ from weldop.avoid.aco import ACOOptions, aco_path, segment_mask_check, shortest_
 from weldop.avoid.fixtures import fixture_distance, fixture_edges, min_fixture_distance
 from weldop.avoid.grid import Grid, build_grid, dilate, sample_segment
 from weldop.cell.model import Cell
-from weldop.errors import InputError
 from weldop.geometry import inverse
 
 
@@ -265,36 +264,36 @@ def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None
     return pts
 
 
-def air_path(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None = 0, label: str = "") -> AirPath:
+def air_path(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None = 0, label: str = "",
+             allow_transition: bool = True) -> AirPath:
     """The TCP path for an air move s -> e (workpiece frame, m); cached per (s, e, quick).
 
     ``seed`` None gives the quick estimate (A* on the same grid instead of the ant
-    colony) that fills the sequencer's cost matrix; the programmed moves use the ants."""
+    colony) that fills the sequencer's cost matrix; the programmed moves use the ants.
+    ``allow_transition`` False skips the fixture transition point (for an arm that
+    cannot follow it). When no path is found the method is "none", with the estimate's
+    prohibitive length and no points."""
     ks, ke = tuple(np.round(s, 9)), tuple(np.round(e, 9))
     if ke < ks:  # routes are symmetric: b -> a is a -> b reversed (so costs are symmetric too)
-        rev = air_path(ctx, e, s, seed, label)
+        rev = air_path(ctx, e, s, seed, label, allow_transition)
         return AirPath(rev.points[::-1], rev.kinds[::-1], rev.length, rev.method)
-    key = (ks, ke, seed is None)
+    key = (ks, ke, seed is None) if allow_transition else (ks, ke, seed is None, "no transition")
     if key in ctx.cache:
         return ctx.cache[key]
     direct = float(np.linalg.norm(e - s))
     if segment_clear(ctx, s, e):
         res = AirPath((), (), direct, "straight")
     else:
-        t = transition_point(ctx, s, e) if ctx.grid.segment_free(s, e) else None
+        t = transition_point(ctx, s, e) if allow_transition and ctx.grid.segment_free(s, e) else None
         if t is not None:
             res = AirPath((t,), ("transition",), path_length([s, t, e]), "transition")
         else:
             pts = grid_route(ctx, s, e, seed)
-            if pts is None and seed is None:  # the quick estimate: a prohibitive cost, not an error
+            if pts is None:  # a prohibitive cost for the estimate; the program stage tries the arm's planner
                 res = AirPath((), (), 100.0 * max(direct, 1.0), "none")
-                ctx.cache[key] = res
-                return res
-            if pts is None:
-                raise InputError(str(ctx.cell.path), "fixtures" if ctx.cell.fixtures else "workpiece",
-                                 f"no collision-free TCP path found for the air move {label}")
-            pts = shortcut(ctx, pts)
-            res = AirPath(tuple(pts[1:-1]), ("via",) * (len(pts) - 2), path_length(pts),
-                          "aco" if seed is not None else "grid")
+            else:
+                pts = shortcut(ctx, pts)
+                res = AirPath(tuple(pts[1:-1]), ("via",) * (len(pts) - 2), path_length(pts),
+                              "aco" if seed is not None else "grid")
     ctx.cache[key] = res
     return res

@@ -82,13 +82,14 @@ def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     from weldop.kinematics import load_robot
     from weldop.plan.assign import assign_joints
     from weldop.plan.costs import cost_problem, joint_times
-    from weldop.plan.pipeline import RobotTimes, reach
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.pipeline import RobotTimes, candidates_of, reach
     from weldop.sequence import Problem
     from weldop.sequence.exact import two_robot_minmax
 
     cell = load_cell(path)
     robots = [load_robot(r) for r in cell.robots]
-    cands = reach(cell, robots)
+    cands = candidates_of(reach(cell, robots, [build_arm_collision(cell, r) for r in robots]))
     ctx = make_context(cell)
     ids = [j.id for j in cell.joints]
 

@@ -14,6 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from weldop.cell.model import Cell, Primitive
+from weldop.errors import InputError
 from weldop.kinematics.robot import Robot
 
 
@@ -28,6 +29,7 @@ class ArmCollision:
     pair_obstacle: np.ndarray  # per collision pair: index into obstacle_names
     tip: int  # index (robot_names) of the tool primitive nearest the TCP
     workpiece: int  # index (obstacle_names) of the workpiece
+    mounting: tuple = ()  # (base part, obstacle, distance m) closer than the margin: never checked
     extra: dict = field(default_factory=dict)
 
 
@@ -77,15 +79,48 @@ def build_arm_collision(cell: Cell, robot: Robot) -> ArmCollision:
     for name, shape, placement in obstacles:
         obj = pin.GeometryObject(f"obstacle:{name}", 0, 0, _se3(placement), shape)
         obstacle_ids.append(gmodel.addGeometryObject(obj))
+    names = [o[0] for o in obstacles]
+    static = _static_pairs(robot, gmodel, robot_ids, obstacle_ids)
+    mounting = []
     pr, po = [], []
     for ri, gid in enumerate(robot_ids):
         for oi, oid in enumerate(obstacle_ids):
+            if static.get((ri, oi), np.inf) < cell.process.clearance_margin:  # fixed to the base, mounted on it
+                mounting.append((robot_names[ri], names[oi], static[(ri, oi)]))
+                continue
             gmodel.addCollisionPair(pin.CollisionPair(gid, oid))
             pr.append(ri)
             po.append(oi)
+    for part, obstacle, d in mounting:
+        if obstacle == "workpiece":
+            raise InputError(str(cell.path), f"{robot.spec.key}.base_frame",
+                             f"{robot.task}'s {part}, fixed to its base, is {d * 1000:.1f} mm from the workpiece "
+                             f"(margin {cell.process.clearance_margin * 1000:.0f} mm); expected the robot clear of the part")
     gdata = pin.GeometryData(gmodel)
-    return ArmCollision(robot, gmodel, gdata, robot_names, [o[0] for o in obstacles], np.array(pr), np.array(po),
-                        robot_ids.index(tip) if tip >= 0 else -1, 0)
+    return ArmCollision(robot, gmodel, gdata, robot_names, names, np.array(pr), np.array(po),
+                        robot_ids.index(tip) if tip >= 0 else -1, 0, mounting=tuple(mounting))
+
+
+def _static_pairs(robot: Robot, gmodel, robot_ids: list[int], obstacle_ids: list[int]) -> dict:
+    """Distance (m) of every (robot part, obstacle) pair whose part is fixed to the robot's
+    base (no joint moves it), keyed by (index in robot_ids, index in obstacle_ids)."""
+    fixed = [ri for ri, gid in enumerate(robot_ids) if gmodel.geometryObjects[gid].parentJoint == 0]
+    if not fixed:
+        return {}
+    probe = pin.GeometryModel()
+    for gid in [robot_ids[ri] for ri in fixed] + obstacle_ids:
+        probe.addGeometryObject(gmodel.geometryObjects[gid].copy())
+    for a in range(len(fixed)):
+        for b in range(len(obstacle_ids)):
+            probe.addCollisionPair(pin.CollisionPair(a, len(fixed) + b))
+    pdata = pin.GeometryData(probe)
+    pin.updateGeometryPlacements(robot.model, robot.data, probe, pdata, np.asarray(robot.spec.home, dtype=float))
+    out, k = {}, 0
+    for ri in fixed:
+        for oi in range(len(obstacle_ids)):
+            out[(ri, oi)] = float(pin.computeDistance(probe, pdata, k).min_distance)
+            k += 1
+    return out
 
 
 @dataclass(frozen=True)

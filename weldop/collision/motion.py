@@ -53,3 +53,20 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float, tip_cont
                                len(dense))
     ok = worst is None or worst.distance >= margin
     return MotionCheck(ok, worst, len(dense))
+
+
+def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float) -> bool:
+    """Whether the motion through ``qs`` (joint interpolation; first configuration excluded,
+    as in ``check_motion``) keeps the margin everywhere: the same samples as
+    ``check_motion``, visited coarse to fine (bisection order) and stopped at the first
+    that comes closer, for planners that only need yes or no."""
+    dense = densify(ac.robot, qs)
+    n = len(dense)
+    order, seen, step = [], set(), 1 << max(0, (n - 1).bit_length())
+    while step >= 1:
+        for k in range(step - 1, n, step):
+            if k not in seen:
+                seen.add(k)
+                order.append(k)
+        step //= 2
+    return all(clearance(ac, dense[k], below=margin).distance >= margin for k in order)

@@ -142,6 +142,15 @@ def ik_all(robot: Robot, tcp_world: np.ndarray) -> list[IKSolution]:
     return out
 
 
+def unreachable_reason(robot: Robot, tcp_world: np.ndarray) -> str:
+    """Why ``ik_all`` has no solution for a pose: beyond the arm's reach (or at a wrist
+    singularity), or every solution outside the joint limits."""
+    flange = robot.base_inv @ tcp_world @ robot.tcp_inv
+    if not _base_solutions(robot, flange):
+        return "out of the arm's reach (or at a wrist singularity)"
+    return "every IK solution is outside the joint limits"
+
+
 def tcp_orientation(normal: np.ndarray, tong_pose: int, tong_x: np.ndarray | None = None) -> np.ndarray:
     """TCP rotation (3x3, workpiece frame) for a weld joint and a tong pose (1 or -1).
 

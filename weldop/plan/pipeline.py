@@ -23,10 +23,10 @@ from weldop.errors import InputError
 from weldop.kinematics import Robot
 from weldop.parallel import side_by_side
 from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
-from weldop.plan.configs import Candidate, choose_configurations, joint_candidates
+from weldop.plan.reach import PoseReach, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan
-from weldop.plan.program import build_program, home_pose, seed_for, to_steps
+from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.plan.schedule import PairDistance, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
@@ -47,8 +47,25 @@ def input_hash(cell: Cell) -> str:
     return h.hexdigest()
 
 
-def reach(cell: Cell, robots: list[Robot]) -> dict[tuple[str, int], list[Candidate]]:
-    return {(r.task, j.id): joint_candidates(cell, r, j) for r in robots for j in cell.joints}
+def reach(cell: Cell, robots: list[Robot], arms: list) -> dict[tuple[str, int], list[PoseReach]]:
+    """Per (task, joint id) the planner's reach of every allowed tong pose."""
+    return {(r.task, j.id): joint_reach(cell, r, ac, j) for r, ac in zip(robots, arms) for j in cell.joints}
+
+
+def candidates_of(reports: dict[tuple[str, int], list[PoseReach]]) -> dict[tuple[str, int], list]:
+    """Per (task, joint id) every usable candidate, over the allowed tong poses."""
+    return {k: [c for p in poses for c in p.candidates] for k, poses in reports.items()}
+
+
+def unreached_error(cell: Cell, reports: dict, unreached: list) -> InputError:
+    """One line: which joints no robot reaches, and why for the first of them."""
+    ids = ", ".join(str(j.id) for j in unreached)
+    first = unreached[0]
+    why = "; ".join(f"{p.task} pose {p.tong_pose}: {p.reason}" for (task, jid), poses in reports.items()
+                    if jid == first.id for p in poses)
+    return InputError(str(cell.path), first.key if len(unreached) == 1 else "weld_joints",
+                      f"no robot reaches weld joint(s) {ids} in an allowed pose (joint {first.id}: {why}; "
+                      "run weldop check for every joint)")
 
 
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
@@ -184,13 +201,12 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
             raise InputError(str(cell.path), f"{r.spec.key}.home_deg", "expected home joint values within the joint limits")
     progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
-    candidates = reach(cell, robots)
+    arms = [build_arm_collision(cell, robot) for robot in robots]
+    reports = reach(cell, robots, arms)
+    candidates = candidates_of(reports)
     unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
     if unreached:
-        ids = ", ".join(str(j.id) for j in unreached)
-        raise InputError(str(cell.path), unreached[0].key if len(unreached) == 1 else "weld_joints",
-                         f"no robot reaches weld joint(s) {ids} in an allowed pose with a straight approach "
-                         "(run weldop check for details)")
+        raise unreached_error(cell, reports, unreached)
     progress("avoid: 3-D grid of the part and free space around the fixtures")
     ctx = make_context(cell)
     progress("assign: the paper's principles, then balance the two robots' times")
@@ -231,13 +247,11 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
                       f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
     for robot in robots:
         progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
-    arms = [build_arm_collision(cell, robot) for robot in robots]
     proc = cell.process
 
     def program(index: int, order: list[int]):
         robot = robots[index]
-        chosen = choose_configurations(robot, robot.spec.home, [candidates[(robot.task, j)] for j in order])
-        raws = build_program(cell, robot, arms[index], ctx, order, chosen, seed)
+        raws = plan_program(cell, robot, arms[index], ctx, order, [candidates[(robot.task, j)] for j in order], seed)
         limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
         flyby = [r.kind in ("via", "transition") for r in raws]
 

@@ -4,12 +4,16 @@ points), every target given an IK solution, and every motion checked whole-arm.
 
 Air moves are MoveJ between the route's points; a MoveJ whose swept arm comes closer
 than the margin is split halfway along the straight TCP line and both halves checked
-again (down to 50 mm), then the route is tried with the gun body's clearance; if it
-still collides the plan fails naming the joints and the links.
+again (down to 50 mm). Then, in order: the ant colony's route instead of a transition
+point the arm cannot follow, the route with the gun body's clearance to the fixtures,
+and a whole-arm joint-space path (RRT-Connect). An air move that fails them all is an
+infinite edge for the configuration choice, which is made again; if no choice works
+the plan fails naming the robot, the move and what each attempt measured.
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -17,12 +21,13 @@ import numpy as np
 
 from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
-from weldop.collision.arm import ArmCollision
-from weldop.collision.motion import check_motion
-from weldop.errors import InputError
+from weldop.avoid.rrt import RRTOptions, rrt_connect
+from weldop.collision.arm import ArmCollision, clearance
+from weldop.collision.motion import check_motion, motion_clear
+from weldop.errors import PlanningError
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, weld_tcp_pose
-from weldop.plan.configs import Candidate, ptp_time
+from weldop.plan.configs import Candidate, choose_configurations, ptp_time
 from weldop.plan.model import Step
 
 SPLIT_STEP = 0.05  # m, shortest MoveJ split in two when its swept arm comes too close
@@ -72,17 +77,41 @@ def _tag(joint_id: int | None) -> str:
     return "H" if joint_id is None else f"{joint_id:03d}"
 
 
-def route_points(ctx: AvoidContext, a: Raw, b: Raw, seed: int | None):
+def route_points(ctx: AvoidContext, a: Raw, b: Raw, seed: int | None, allow_transition: bool = True):
     """The TCP route from a to b (workpiece frame): (points, kinds, method)."""
-    return air_path(ctx, a.pose[:3, 3], b.pose[:3, 3], seed, route_label(a, b))
+    return air_path(ctx, a.pose[:3, 3], b.pose[:3, 3], seed, route_label(a, b), allow_transition)
+
+
+@dataclass(frozen=True)
+class ProgramOptions:
+    joint_space: RRTOptions = RRTOptions()  # the whole-arm planner of the last attempt
+    config_retries: int = 12  # configuration choices tried after an infeasible air move
+
+
+@dataclass(frozen=True)
+class AirMoveFailure:
+    """An air move that no attempt could make collision-free: what each attempt measured."""
+
+    leg: int  # leg k ends at the k-th joint of the order (len(order): the move home)
+    label: str  # "from joint 13 to joint 1"
+    tried: tuple[str, ...]
+
+
+def _describe(c) -> str:
+    return f"{c.robot_part} comes {c.distance * 1000:.1f} mm from {c.obstacle}"
 
 
 def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: Raw, b: Raw, seed: int,
-             tong_change: bool) -> list[Raw]:
-    """Via/transition targets between a and b (not including them), with checked motions."""
-    air = route_points(ctx, a, b, seed)
+             tong_change: bool, options: ProgramOptions = ProgramOptions()) -> tuple[list[Raw] | None, list[str]]:
+    """Via/transition targets between a and b (not including them), with checked motions,
+    or None; and what each attempt measured. Attempts, in order: the TCP route (straight,
+    else a fixture transition point, else the ant colony's), each MoveJ that fails the
+    whole-arm check split along the TCP line; the ant-colony route instead of a
+    transition point the arm cannot follow; the route with the fixtures kept at the gun
+    body's clearance; the whole-arm joint-space planner (RRT-Connect)."""
     margin = cell.process.clearance_margin
     wobj = cell.workpiece.pose
+    tried: list[str] = []
 
     def build(points, kinds):
         out, q = [], a.q
@@ -96,29 +125,66 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             pose[:3, 3] = p
             qn = nearest_solution(robot, wobj @ pose, q)
             if qn is None:
-                return None
+                return None, f"{kind} point {k + 1} of {len(points)}"
             out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air", reversal=kind == "transition" and tong_change))
             q = qn
-        return out
+        return out, ""
 
-    built: list[Raw] = []
-    for attempt in ("route", "wide"):
-        if attempt == "wide":  # keep the fixtures at the gun body's clearance, not only the electrode's
-            try:
-                air = route_points(wide_context(ctx), a, b, seed)
-            except InputError:
-                break
-        vias = build(list(air.points), list(air.kinds))
-        if vias is None:
-            continue
-        built = vias
-        checked = _split_failing(cell, robot, ac, a, vias, b, margin)
-        if checked is not None:
-            return _named(checked, a, b)
-    worst = _worst(ac, a, built, b)
-    raise InputError(str(cell.path), f"{robot.spec.key}",
-                     f"{robot.task}: the air move {route_label(a, b)} collides: {worst.robot_part} comes "
-                     f"{worst.distance * 1000:.1f} mm from {worst.obstacle} (margin {margin * 1000:.0f} mm)")
+    routes = [("TCP route", ctx, True)]
+    seen: set = set()
+    while routes:
+        name, context, allow = routes.pop(0)
+        air = route_points(context, a, b, seed, allow)
+        if air.method == "none":
+            tried.append(f"{name}: no collision-free TCP path on the grid")
+        elif (key := tuple(tuple(np.round(p, 9)) for p in air.points)) not in seen:
+            seen.add(key)
+            vias, missing = build(list(air.points), list(air.kinds))
+            if vias is None:
+                tried.append(f"{name} ({air.method}): no IK solution near the arm's configuration at its {missing}")
+            else:
+                checked = _split_failing(cell, robot, ac, a, vias, b, margin)
+                if checked is not None:
+                    return _named(checked, a, b), tried
+                tried.append(f"{name} ({air.method}): {_describe(_worst(ac, a, vias, b))}")
+        if name == "TCP route":
+            if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
+                routes.append(("route without transition point", ctx, False))
+            routes.append(("route with the gun body's clearance to fixtures", wide_context(ctx), True))
+    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
+    if vias is not None:
+        return _named(vias, a, b), tried
+    tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
+                 "no collision-free path")
+    return None, tried
+
+
+def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, seed: int,
+                     options: RRTOptions) -> list[Raw] | None:
+    """Via targets of a whole-arm joint-space path a -> b (RRT-Connect over the arm's
+    joint limits, every configuration and joint-interpolated segment checked whole-arm
+    with the clearance margin), or None."""
+    margin = cell.process.clearance_margin
+    wobj_inv = inverse(cell.workpiece.pose)
+
+    def valid(q):
+        return clearance(ac, q, below=margin).distance >= margin
+
+    def segment_valid(qa, qb):
+        return motion_clear(ac, [qa, qb], margin)
+
+    rng = np.random.default_rng(seed)
+    path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid, segment_valid, rng, options,
+                       scale=1.0 / robot.velocity)
+    if path is None:
+        return None
+    out = []
+    for q in path[1:-1]:
+        pose = wobj_inv @ fk_tcp(robot, q)
+        out.append(Raw("via", "", None, pose, np.array(q), "joint", "air", "air"))
+    for r0, r1 in zip([a] + out, out + [b]):
+        r1.clearance = min(r1.clearance, check_motion(ac, [r0.q, r1.q], margin).worst.distance)
+    return out
 
 
 def _named(vias: list[Raw], a: Raw, b: Raw) -> list[Raw]:
@@ -179,35 +245,32 @@ def _worst(ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw):
     return worst
 
 
-def linear_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw) -> None:
-    """Check the straight approach or retract move a -> b (MoveL) whole-arm, tracking the
-    configuration along the line at <= 5 mm; only the tool tip may come closer to the
-    part than the margin (it must not touch it); records the clearance on b."""
-    wobj = cell.workpiece.pose
-    n = max(1, math.ceil(np.linalg.norm(b.pose[:3, 3] - a.pose[:3, 3]) / 0.005))
-    qs, q = [a.q], a.q
-    for k in range(1, n + 1):
-        pose = a.pose.copy()
-        pose[:3, 3] = a.pose[:3, 3] + (b.pose[:3, 3] - a.pose[:3, 3]) * k / n
-        q = b.q if k == n else nearest_solution(robot, wobj @ pose, q)
-        qs.append(q)
-    res = check_motion(ac, qs, cell.process.clearance_margin, tip_contact_allowed=True)
-    if not res.ok:
-        raise InputError(str(cell.path), robot.spec.key,
-                         f"{robot.task}: the {b.kind} move at joint {b.joint_id} collides: {res.worst.robot_part} "
-                         f"comes {res.worst.distance * 1000:.1f} mm from {res.worst.obstacle}")
-    b.clearance = min(b.clearance, res.worst.distance)
-
-
 def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
-                  chosen: list[Candidate], seed: int) -> list[Raw]:
+                  chosen: list[Candidate], seed: int, options: ProgramOptions = ProgramOptions(),
+                  legs: dict | None = None) -> tuple[list[Raw] | None, AirMoveFailure | None]:
+    """The program along ``order`` in the configurations ``chosen``, or the first air
+    move that cannot be made collision-free. ``legs`` caches air moves between calls
+    (keyed by their end configurations)."""
+    legs = {} if legs is None else legs
     d = cell.process.approach_distance
     home = Raw("home", "pHome", None, home_pose(cell, robot), robot.spec.home, "abs_joint", "air", "fine")
     home.clearance = check_motion(ac, [robot.spec.home, robot.spec.home], -math.inf).worst.distance
     out = [home]
     prev = home
     prev_tong = None
-    for jid, cand in zip(order, chosen):
+
+    def leg(k: int, a: Raw, b: Raw, change: bool):
+        key = (a.joint_id, b.joint_id, a.q.tobytes(), b.q.tobytes(), change)
+        if key not in legs:
+            vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(seed, a.joint_id, b.joint_id), change, options)
+            legs[key] = (vias, tried, b.clearance)
+        vias, tried, clear = legs[key]
+        if vias is None:
+            return None, AirMoveFailure(k, route_label(a, b), tuple(tried))
+        b.clearance = min(b.clearance, clear)
+        return [copy.copy(v) for v in vias], None
+
+    for k, (jid, cand) in enumerate(zip(order, chosen)):
         joint = cell.joint(jid)
         tag = f"{jid:03d}"
         common = dict(joint_id=jid, tong=cand.tong_pose)
@@ -218,17 +281,53 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
         ret = Raw("retract", f"pR{tag}", pose=app.pose, q=cand.approach_q, move="linear", speed="approach",
                   zone="approach", **common)
         change = prev_tong is not None and prev_tong != cand.tong_pose
-        out += air_move(cell, robot, ac, ctx, prev, app, seed_for(seed, prev.joint_id, jid), change)
+        vias, failure = leg(k, prev, app, change)
+        if failure is not None:
+            return None, failure
+        out += vias
         out.append(app)
-        linear_move(cell, robot, ac, app, weld)
-        out.append(weld)
-        linear_move(cell, robot, ac, weld, ret)
-        out.append(ret)
+        weld.clearance = ret.clearance = cand.clearance  # the straight approach, checked in reach
+        out += [weld, ret]
         prev, prev_tong = ret, cand.tong_pose
     end = Raw("home", "pHome", None, home.pose, robot.spec.home, "abs_joint", "air", "fine")
-    out += air_move(cell, robot, ac, ctx, prev, end, seed_for(seed, prev.joint_id, None), False)
+    vias, failure = leg(len(order), prev, end, False)
+    if failure is not None:
+        return None, failure
+    out += vias
     out.append(end)
-    return out
+    return out, None
+
+
+def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
+                 layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions()) -> list[Raw]:
+    """The cheapest configuration chain whose every air move can be made collision-free:
+    an air move that fails every attempt becomes an infinite edge of the configuration
+    graph and the chain is chosen again (up to ``options.config_retries`` times)."""
+    blocked: set = set()
+    legs: dict = {}
+    failures: list[AirMoveFailure] = []
+    for _ in range(options.config_retries + 1):
+        chosen = choose_configurations(robot, robot.spec.home, layers, frozenset(blocked))
+        if chosen is None:
+            break
+        raws, failure = build_program(cell, robot, ac, ctx, order, chosen, seed, options, legs)
+        if failure is None:
+            return raws
+        failures.append(failure)
+        k = failure.leg
+        i = -1 if k == 0 else _index(layers[k - 1], chosen[k - 1])
+        j = -1 if k == len(order) else _index(layers[k], chosen[k])
+        blocked.add((k, i, j))
+    first = failures[0]
+    pairs = sum(1 for f in failures if f.leg == first.leg)
+    raise PlanningError(str(cell.path), robot.spec.key,
+                        f"{robot.task}: no collision-free air move {first.label} (margin "
+                     f"{cell.process.clearance_margin * 1000:.0f} mm) for {pairs} configuration pair(s) tried; tried: "
+                     + "; ".join(first.tried) + ". Run weldop check; move the joint's approach, the fixture or the robot")
+
+
+def _index(layer: list[Candidate], cand: Candidate) -> int:
+    return next(i for i, c in enumerate(layer) if c is cand)
 
 
 def seed_for(seed: int, a: int | None, b: int | None) -> int:

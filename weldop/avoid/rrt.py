@@ -1,0 +1,118 @@
+"""Joint-space path planning for the whole arm: bidirectional RRT-Connect (Kuffner and
+LaValle 2000) with path shortcutting, for the air moves that a TCP route cannot give
+(a tong that must back out, turn and come down again near the part).
+
+The algorithm only asks two questions of the caller: is a configuration valid, and is
+the straight joint-space segment between two valid configurations valid; the caller
+answers them with the whole-arm collision model. Deterministic for a given generator.
+
+OMPL 2.0.1 (``pip install ompl``) installs and plans here, but its nanobind bindings
+print reference-leak reports on stderr at every interpreter exit and its planners stop
+on wall-clock time; this small planner stops on an iteration count, so the same seed
+gives the same path on any machine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+Segment = Callable[[np.ndarray, np.ndarray], bool]
+
+
+@dataclass(frozen=True)
+class RRTOptions:
+    max_iterations: int = 1500  # extensions of either tree before giving up
+    step: float = math.radians(12.0)  # rad, longest extension (max over the joints)
+    goal_bias: float = 0.1  # probability of sampling the other tree's root
+    shortcut_passes: int = 3  # greedy shortcutting passes over the found path
+
+
+class _Tree:
+    def __init__(self, root: np.ndarray, capacity: int) -> None:
+        self.q = np.empty((capacity + 1, len(root)))
+        self.parent = np.full(capacity + 1, -1, dtype=np.int64)
+        self.q[0] = root
+        self.n = 1
+
+    def nearest(self, q: np.ndarray, scale: np.ndarray) -> int:
+        d = np.max(np.abs((self.q[:self.n] - q) * scale), axis=1)
+        return int(np.argmin(d))
+
+    def add(self, q: np.ndarray, parent: int) -> int:
+        self.q[self.n] = q
+        self.parent[self.n] = parent
+        self.n += 1
+        return self.n - 1
+
+    def branch(self, k: int) -> list[np.ndarray]:
+        out = []
+        while k >= 0:
+            out.append(self.q[k].copy())
+            k = int(self.parent[k])
+        return out
+
+
+def _steer(q_from: np.ndarray, q_to: np.ndarray, step: float, scale: np.ndarray) -> tuple[np.ndarray, bool]:
+    d = float(np.max(np.abs((q_to - q_from) * scale)))
+    if d <= step:
+        return q_to.copy(), True
+    return q_from + (q_to - q_from) * (step / d), False
+
+
+def rrt_connect(q_start: np.ndarray, q_goal: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                valid: Callable[[np.ndarray], bool], segment_valid: Segment, rng: np.random.Generator,
+                options: RRTOptions = RRTOptions(), scale: np.ndarray | None = None) -> list[np.ndarray] | None:
+    """A valid joint path q_start -> ... -> q_goal (both included), shortcut, or None
+    after ``options.max_iterations`` extensions. ``scale`` weighs the joints in the
+    distance (default 1: radians); ``segment_valid(qa, qb)`` checks the straight
+    joint-space segment (the caller's discretisation)."""
+    q_start, q_goal = np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)
+    scale = np.ones(len(q_start)) if scale is None else np.asarray(scale, dtype=float)
+    if segment_valid(q_start, q_goal):
+        return [q_start, q_goal]
+    trees = [_Tree(q_start, 4 * options.max_iterations), _Tree(q_goal, 4 * options.max_iterations)]
+    for it in range(options.max_iterations):
+        grow, other = trees[it % 2], trees[(it + 1) % 2]
+        if grow.n >= len(grow.q) or other.n >= len(other.q):
+            break
+        target = other.q[0] if rng.random() < options.goal_bias else rng.uniform(lower, upper)
+        near = grow.nearest(target, scale)
+        q_new, _ = _steer(grow.q[near], target, options.step, scale)
+        if not valid(q_new) or not segment_valid(grow.q[near], q_new):
+            continue
+        k_new = grow.add(q_new, near)
+        # connect: the other tree walks towards q_new until it arrives or is blocked
+        k_other = other.nearest(q_new, scale)
+        while True:
+            q_next, arrived = _steer(other.q[k_other], q_new, options.step, scale)
+            if not (arrived or valid(q_next)) or not segment_valid(other.q[k_other], q_next):
+                break
+            if arrived:
+                a, b = grow.branch(k_new), other.branch(k_other)
+                path = a[::-1] + b if grow is trees[0] else b[::-1] + a
+                return shortcut(path, segment_valid, options.shortcut_passes)
+            if other.n >= len(other.q):
+                break
+            k_other = other.add(q_next, k_other)
+    return None
+
+
+def shortcut(path: list[np.ndarray], segment_valid: Segment, passes: int = 3) -> list[np.ndarray]:
+    """From each kept node, jump to the farthest later node joined by a valid segment;
+    repeated while a pass removes nodes (at most ``passes`` times)."""
+    for _ in range(passes):
+        out, i = [path[0]], 0
+        while i < len(path) - 1:
+            j = len(path) - 1
+            while j > i + 1 and not segment_valid(path[i], path[j]):
+                j -= 1
+            out.append(path[j])
+            i = j
+        if len(out) == len(path):
+            break
+        path = out
+    return path
