@@ -27,7 +27,7 @@ robots:
         size_mm: [40, 40, 90]
       pose:
         xyz_mm: [0, 0, 195]
-  home_deg: [0, -30, 0, 0, 60, 0]
+  home_deg: [0, 40, 40, 0, 60, 0]
   accel_limits_deg_s2: [600, 600, 600, 1500, 1500, 2000]
   jerk_limits_deg_s3: [3000, 3000, 3000, 8000, 8000, 10000]
 - task: T_ROB2

@@ -51,7 +51,7 @@ def cell():
         "name": "roof_gantry_inverted_irb2400",
         "seed": 1,
         "process": {"approach_distance_mm": 50, "clearance_margin_mm": 10},
-        "robots": [robot("T_ROB1", [-200, 0, 2600], [180, 0, 0], "tGun1"),
+        "robots": [robot("T_ROB1", [-200, 0, 2600], [180, 0, 0], "tGun1", home=(0, 40, 40, 0, 60, 0)),
                    robot("T_ROB2", [900, 1100, 0], [0, 0, -120], "tGun2")],
         "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 900]}},
         "fixtures": [

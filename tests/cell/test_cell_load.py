@@ -81,6 +81,8 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["weld_joints"][6].update(pose="1"), "weld_joints[6].pose", "1, -1 or 0"),
         (lambda d: d["weld_joints"][6].update(pose=True), "weld_joints[6].pose", "1, -1 or 0"),
         (lambda d: d["robots"][1].update(task="T_ROB1"), "robots[1].task", "unique task"),
+        (lambda d: d["robots"].append(copy.deepcopy(d["robots"][0])), "robots", "exactly two robots"),
+        (lambda d: d["robots"].pop(), "robots", "exactly two robots"),
         (lambda d: d["robots"][0].update(task="1ROB"), "robots[0].task", "RAPID identifier"),
         (lambda d: d["robots"][0]["base_frame"].update(quat_wxyz=[1, 0, 0, 0]), "robots[0].base_frame.quat_wxyz", "not both"),
         (lambda d: d["process"].update(weld_routine="laser"), "process.weld_routine", "generic, spotware"),

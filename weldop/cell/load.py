@@ -277,6 +277,9 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
 def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
     if not isinstance(node, list) or not node:
         raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
+    if len(node) != 2:  # robot-robot checks and interlocks are for two robots
+        raise r.fail("robots", f"expected exactly two robots (MultiMove tasks, e.g. T_ROB1 and T_ROB2), got "
+                     f"{len(node)}: cells with one, three or four robots are not supported yet")
     robots = []
     tasks: set[str] = set()
     tools: set[str] = set()

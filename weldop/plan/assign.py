@@ -1,8 +1,10 @@
 """Joint-to-robot assignment by the paper's principles (Steps 1-7).
 
 1. A joint only one robot reaches goes to that robot.
-2. Joints with the same tong pose go to the same robot: each pose group (1 and -1) goes to
-   the robot that reaches most of its joints (ties: the nearer robot on average).
+2. Joints with the same tong pose go to the same robot: the pose groups (1 and -1) are
+   mapped to the robots jointly, every mapping where a robot reaches its whole group
+   scored by the robots' estimated times (makespan, then total), so two groups that are
+   equally near both robots do not both go to the first.
 3. Either-pose joints (0) go to the nearer robot, so the workspaces do not overlap.
 4. Balance: while the robots' times differ, move the movable joint (pose 0, reachable by
    both) of the slower robot that lies farthest from it to the other robot, re-sequence
@@ -10,7 +12,7 @@
    Then (beyond the paper) a local search: the best move of one movable joint either
    way or swap of two between the robots, while one shortens the makespan; a few seeded
    perturbations of its result (two pairs swapped, local search again) on small cells;
-   and the pose groups tried swapped between the robots.
+   and the next best mapping of the pose groups balanced the same way.
 Times here are the paper's model (air-path length / TCP speed + weld times + the
 approach and retract moves), from a quick run of the sequencer. Every decision is
 recorded in the trace so an engineer can see why a joint went where it went.
@@ -18,6 +20,7 @@ recorded in the trace so an engineer can see why a joint went where it went.
 
 from __future__ import annotations
 
+import itertools
 from typing import Callable
 
 import numpy as np
@@ -49,73 +52,61 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
     changes cheaply so that only the most promising are solved with ``robot_time``."""
     specs = {r.task: r for r in cell.robots}
     reach = {j.id: [t for t in tasks if candidates.get((t, j.id))] for j in cell.joints}
-    out: dict[str, list[int]] = {t: [] for t in tasks}
     trace: list[dict] = []
-
-    def give(jid: int, task: str, rule: str) -> None:
-        out[task].append(jid)
-        trace.append({"step": len(trace), "joint": jid, "to": task, "rule": rule})
-
-    pending = []
-    for j in cell.joints:
-        if len(reach[j.id]) == 1:
-            give(j.id, reach[j.id][0], "only this robot reaches it")
-        else:
-            pending.append(j)
-    for pose in (1, -1):
-        group = [j for j in pending if j.pose == pose]
-        if not group:
+    fixed = [(j.id, reach[j.id][0]) for j in cell.joints if len(reach[j.id]) == 1]
+    pending = [j for j in cell.joints if len(reach[j.id]) > 1]
+    groups = [pose for pose in (1, -1) if any(j.pose == pose for j in pending)]
+    starts = []  # every mapping of the pose groups to robots that reach all their joints
+    for mapping in itertools.product(tasks, repeat=len(groups)):
+        if any(t not in reach[j.id] for pose, t in zip(groups, mapping) for j in pending if j.pose == pose):
             continue
-        owned = [j for j in cell.joints if j.pose == pose and j.id in sum(out.values(), [])]
-
-        def score(t: str) -> tuple:
-            reached = sum(1 for j in group if t in reach[j.id]) + sum(1 for j in owned if j.id in out[t])
-            return (-reached, np.mean([_distance(cell, specs[t], j) for j in group]))
-
-        task = min(tasks, key=score)
-        for j in group:
-            give(j.id, task, f"tong pose {pose} joints go to one robot")
-    for j in pending:
-        if j.pose == 0:
-            task = min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))
-            give(j.id, task, "either pose: the nearer robot")
+        start = {t: [] for t in tasks}
+        for jid, t in fixed:
+            start[t].append(jid)
+        for j in pending:
+            t = mapping[groups.index(j.pose)] if j.pose != 0 else min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))
+            start[t].append(j.id)
+        times = {t: robot_time(t, start[t]) for t in tasks}
+        starts.append((_objective(times), len(starts), dict(zip(groups, mapping)), start))
+    if not starts:  # no robot reaches a whole group: each joint of it to the nearer robot
+        start = {t: [] for t in tasks}
+        for jid, t in fixed:
+            start[t].append(jid)
+        for j in pending:
+            start[min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))].append(j.id)
+        starts.append(((0.0, 0.0), 0, {}, start))
+    starts.sort(key=lambda s: (s[0], s[1]))
+    for jid, t in fixed:
+        trace.append({"step": len(trace), "joint": jid, "to": t, "rule": "only this robot reaches it"})
+    if len(starts) > 1:
+        for (obj, _, mapping, _) in starts:
+            trace.append({"step": len(trace), "rule": "tong pose groups to robots: " + ", ".join(
+                f"pose {p} -> {t}" for p, t in mapping.items()) + f", either-pose joints to the nearer robot: "
+                f"makespan {obj[0]:.3f} s", "makespan_s": round(obj[0], 3)})
+    best = starts[0]
+    out = best[3]
+    for j in sorted(pending, key=lambda j: {1: 0, -1: 1, 0: 2}[j.pose]):  # the paper's order of the rules
+        t = next(t for t in tasks if j.id in out[t])
+        rule = f"tong pose {j.pose} joints go to one robot" if j.pose != 0 else "either pose: the nearer robot"
+        trace.append({"step": len(trace), "joint": j.id, "to": t, "rule": rule})
     if len(tasks) != 2:
         return out, trace
     out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate)
-    # the paper's rule fixes which robot takes each tong pose only up to a swap: try the other
-    # mapping too (where every joint of a group can be reached) and keep the better plan
-    swapped = _swap_pose_groups(cell, tasks, reach, out)
-    if swapped is not None:
-        alt_trace = [{"step": 0, "rule": "alternative: tong pose groups swapped between the robots"}]
-        alt, alt_trace = _balance(cell, tasks, reach, specs, swapped, alt_trace, robot_time, estimate)
+    # the next best mapping of the pose groups, balanced too: keep the better plan
+    if len(starts) > 1:
+        alt_trace = [{"step": 0, "rule": "alternative: the next best mapping of the tong pose groups, "
+                      + ", ".join(f"pose {p} -> {t}" for p, t in starts[1][2].items())}]
+        alt, alt_trace = _balance(cell, tasks, reach, specs, starts[1][3], alt_trace, robot_time, estimate)
         if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
             for rec in alt_trace:
                 rec["step"] = len(trace)
                 trace.append(rec)
-            trace.append({"step": len(trace), "rule": "kept the swapped pose groups (shorter makespan)",
-                          "makespan_s": alt_trace[-1]["makespan_s"]})
+            trace.append({"step": len(trace), "rule": "kept the alternative mapping of the pose groups (shorter "
+                          "makespan)", "makespan_s": alt_trace[-1]["makespan_s"]})
             return alt, trace
-        trace.append({"step": len(trace), "rule": "swapping the pose groups was tried and was not shorter",
-                      "makespan_s": alt_trace[-1]["makespan_s"]})
+        trace.append({"step": len(trace), "rule": "the alternative mapping of the pose groups was tried and was not "
+                      "shorter", "makespan_s": alt_trace[-1]["makespan_s"]})
     return out, trace
-
-
-def _swap_pose_groups(cell, tasks, reach, out):
-    a, b = tasks
-    new = {a: [], b: []}
-    for t in tasks:
-        other = b if t == a else a
-        for jid in out[t]:
-            joint = cell.joint(jid)
-            target = other if joint.pose != 0 else t
-            if target not in reach[jid]:
-                if joint.pose != 0:
-                    return None
-                target = t
-            new[target].append(jid)
-    if new == out:
-        return None
-    return new
 
 
 def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate):

@@ -11,13 +11,14 @@ from __future__ import annotations
 
 import hashlib
 import math
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
 from weldop.avoid.route import AvoidContext, air_path, make_context
 from weldop.cell.model import Cell
-from weldop.collision.arm import build_arm_collision
+from weldop.collision.arm import build_arm_collision, clearance
 from weldop.collision.motion import check_motion
 from weldop.errors import InputError
 from weldop.kinematics import Robot
@@ -96,6 +97,19 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
             label = f"from {'home' if a is None else f'joint {a}'} to {'home' if b is None else f'joint {b}'}"
             exact[(a, b)] = air_path(ctx, pa, pb, seed_for(seed, a, b), label)
     return order, curve
+
+
+@dataclass
+class Coordinated:
+    """One assignment sequenced, programmed, timed and coordinated."""
+
+    programs: list  # per robot (Robot, order, convergence curve, ArmCollision, raws)
+    timelines: list
+    robot_clear: float  # m
+    interlocks: list
+    trace: list  # assignment_trace records of this stage (the second robot's direction)
+    end: float  # s, plan end on the coordinated clock
+    error: InputError | None = None
 
 
 class RobotTimes:
@@ -194,34 +208,14 @@ def choose_direction(cell: Cell, robots: list[Robot], times: RobotTimes, orders:
     return (b[::-1] if backward < forward - 1e-9 else b), forward, backward
 
 
-def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
-              progress: Progress = lambda msg: None) -> Plan:
-    seed = cell.seed if seed is None else seed
-    for r in robots:
-        if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
-            raise InputError(str(cell.path), f"{r.spec.key}.home_deg", "expected home joint values within the joint limits")
-    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
-    arms = [build_arm_collision(cell, robot) for robot in robots]
-    reports = reach(cell, robots, arms)
-    candidates = candidates_of(reports)
-    unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
-    if unreached:
-        raise unreached_error(cell, reports, unreached)
-    progress("avoid: 3-D grid of the part and free space around the fixtures")
-    ctx = make_context(cell)
-    progress("assign: the paper's principles, then balance the two robots' times")
-    memos: dict[str, dict] = {}
-    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
-
-    def matrix(index: int):  # each robot's cost matrix, its leg times and the routes found on the way
-        known, task = set(ctx.cache), robots[index].task
-        full = robot_time.matrix(task)
-        return full, memos[task], {k: v for k, v in ctx.cache.items() if k not in known}
-
-    for robot, (full, memo, routes) in zip(robots, side_by_side(matrix, len(robots))):
-        robot_time.full[robot.task], memos[robot.task] = full, memo
-        ctx.cache.update(routes)
-    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
+def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: AvoidContext, candidates: dict,
+                          robot_time: RobotTimes, memos: dict, assignment: dict[str, list[int]], seed: int,
+                          progress: Progress) -> Coordinated:
+    """Sequence, program, time and coordinate the robots for one assignment: the orders,
+    the checked programs and timelines, and the rendezvous that keep the robots apart.
+    ``end`` is the plan's end on the coordinated clock (inf, with ``error``, when the
+    interlocks cannot keep the robots apart)."""
+    trace: list[dict] = []
     for robot in robots:
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
 
@@ -242,7 +236,7 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
             other = order[::-1]
         orders[1] = (order, orders[1][1])
-        trace.append({"step": len(trace), "rule": f"direction: {robots[1].task}'s order "
+        trace.append({"rule": f"direction: {robots[1].task}'s order "
                       f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
                       f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
     for robot in robots:
@@ -296,10 +290,10 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         results = side_by_side(coordinated, len(options))
         best = min(range(len(options)), key=lambda k: (results[k][1], k))
         if results[best][0] is None:
-            raise results[0][3]
+            return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][3])
         if len(options) == 2:
             ends = ", ".join(f"{results[k][1]:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
-            trace.append({"step": len(trace), "rule": f"direction: both of {robots[1].task}'s directions "
+            trace.append({"rule": f"direction: both of {robots[1].task}'s directions "
                           f"coordinated: plan end {ends}", "kept": best == 1})
         order, raws, timeline = options[best]
         orders[1] = (order, orders[1][1])
@@ -308,6 +302,88 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         timelines[1] = timeline
         robot_clear = results[best][2]
         interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
+        end = results[best][1]
+    else:
+        end = max(t.times()[-1][1] for t in timelines)
+    return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None)
+
+
+def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
+                  assignment: dict[str, list[int]]) -> dict[str, list[int]] | None:
+    """The assignment with every movable joint (either pose, reached by both) given to the
+    robot whose base is nearer, the others as they are: the split that keeps the robots
+    in their own halves. None when it equals ``assignment``."""
+    tasks = [r.task for r in robots]
+    out = {t: [] for t in tasks}
+    for t in tasks:
+        for jid in assignment[t]:
+            joint = cell.joint(jid)
+            both = all(candidates[(u, jid)] for u in tasks)
+            if joint.pose == 0 and both:
+                p = (cell.workpiece.pose @ np.append(joint.position, 1.0))[:3]
+                t = min(tasks, key=lambda u: float(np.linalg.norm(p - cell.robots[tasks.index(u)].base[:3, 3])))
+            out[t].append(jid)
+    out = {t: sorted(v) for t, v in out.items()}
+    if all(not v for v in out.values()) or out == {t: sorted(v) for t, v in assignment.items()}:
+        return None
+    return out
+
+
+def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
+              progress: Progress = lambda msg: None) -> Plan:
+    seed = cell.seed if seed is None else seed
+    for r in robots:
+        if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
+            raise InputError(str(cell.path), f"{r.spec.key}.home_deg", "expected home joint values within the joint limits")
+    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
+    arms = [build_arm_collision(cell, robot) for robot in robots]
+    for robot, ac in zip(robots, arms):
+        at_home = clearance(ac, robot.spec.home)
+        if at_home.distance < cell.process.clearance_margin:
+            raise InputError(str(cell.path), f"{robot.spec.key}.home_deg",
+                             f"{robot.task} at home: {at_home.robot_part} comes {at_home.distance * 1000:.1f} mm from "
+                             f"{at_home.obstacle} (margin {cell.process.clearance_margin * 1000:.0f} mm); expected a "
+                             "home position clear of the part and the fixtures")
+    reports = reach(cell, robots, arms)
+    candidates = candidates_of(reports)
+    unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
+    if unreached:
+        raise unreached_error(cell, reports, unreached)
+    progress("avoid: 3-D grid of the part and free space around the fixtures")
+    ctx = make_context(cell)
+    progress("assign: the paper's principles, then balance the two robots' times")
+    memos: dict[str, dict] = {}
+    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
+
+    def matrix(index: int):  # each robot's cost matrix, its leg times and the routes found on the way
+        known, task = set(ctx.cache), robots[index].task
+        full = robot_time.matrix(task)
+        return full, memos[task], {k: v for k, v in ctx.cache.items() if k not in known}
+
+    for robot, (full, memo, routes) in zip(robots, side_by_side(matrix, len(robots))):
+        robot_time.full[robot.task], memos[robot.task] = full, memo
+        ctx.cache.update(routes)
+    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
+    run = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, assignment, seed, progress)
+    waits = sum(sum(t.waits) for t in run.timelines)
+    other = nearest_split(cell, robots, candidates, assignment)
+    if other is not None and (run.error is not None or waits > 0.01 * run.end):
+        progress("assign: the robots wait for each other; planning the nearest-robot split too")
+        alt = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, other, seed, progress)
+        keep = alt.end < run.end - 1e-9
+        trace.append({"rule": f"coordinated: the balanced assignment ends at {run.end:.3f} s ({waits:.3f} s of "
+                      f"waits), each movable joint with the nearer robot at {alt.end:.3f} s",
+                      "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
+        if keep:
+            run, assignment = alt, other
+    if run.error is not None:
+        raise run.error
+    for rec in run.trace:
+        trace.append(rec)
+    trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
+    programs, timelines, robot_clear, interlocks = run.programs, run.timelines, run.robot_clear, run.interlocks
+    orders = [(p[1], p[2]) for p in programs]
+    proc = cell.process
     plans = []
     for (robot, order, curve, ac, raws), timeline in zip(programs, timelines):
         lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))

@@ -86,6 +86,7 @@ def route_points(ctx: AvoidContext, a: Raw, b: Raw, seed: int | None, allow_tran
 class ProgramOptions:
     joint_space: RRTOptions = RRTOptions()  # the whole-arm planner of the last attempt
     config_retries: int = 12  # configuration choices tried after an infeasible air move
+    leg_retries: int = 3  # configuration pairs tried for one air move before the plan is refused
 
 
 @dataclass(frozen=True)
@@ -314,12 +315,14 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
         if failure is None:
             return raws
         failures.append(failure)
+        if sum(1 for f in failures if f.label == failure.label) > options.leg_retries:
+            break
         k = failure.leg
         i = -1 if k == 0 else _index(layers[k - 1], chosen[k - 1])
         j = -1 if k == len(order) else _index(layers[k], chosen[k])
         blocked.add((k, i, j))
-    first = failures[0]
-    pairs = sum(1 for f in failures if f.leg == first.leg)
+    first = failures[-1]
+    pairs = sum(1 for f in failures if f.label == first.label)
     raise PlanningError(str(cell.path), robot.spec.key,
                         f"{robot.task}: no collision-free air move {first.label} (margin "
                      f"{cell.process.clearance_margin * 1000:.0f} mm) for {pairs} configuration pair(s) tried; tried: "
