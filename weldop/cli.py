@@ -63,6 +63,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from weldop.report import write_reports
 
     out_dir = Path(args.out)
+    if args.seed is not None and args.seed < 0:
+        raise InputError("--seed", "--seed", f"expected a non-negative integer, got {args.seed}")
     check_target(out_dir, args.force)  # refuse before any work
     stages: list = []
     progress = _progress(args.quiet, stages)

@@ -96,6 +96,7 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["weld_joints"].clear(), "weld_joints", "non-empty list"),
         (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
+        (lambda d: d.update(seed=-1), "seed", "non-negative"),
     ],
 )
 def test_rejects_bad_values(tmp_path, mutate, key, expected):
@@ -113,6 +114,33 @@ def test_unreadable_mesh(tmp_path):
     (tmp_path / "garbage.stl").write_bytes(b"\x00\x01 this is not a mesh")
     err = rejected(tmp_path, mutated(lambda d: d["workpiece"].update(mesh="garbage.stl")))
     assert err.key == "workpiece.mesh" and "cannot read mesh" in err.expected
+
+
+def test_duplicate_yaml_key_is_refused(tmp_path):
+    text = write_cell(tmp_path).read_text()
+    text += "weld_joints:\n  - {id: 1, position_mm: [0, 0, 0], normal: [0, 0, 1], pose: 1}\n"
+    err = rejected(tmp_path, text=text)
+    assert "duplicate key 'weld_joints'" in err.expected and err.key.startswith("line ")
+
+
+def test_mesh_with_a_nan_vertex_is_refused_from_the_raw_file(tmp_path):
+    import trimesh
+
+    mesh = trimesh.creation.box(extents=[100, 100, 2])
+    lines = trimesh.exchange.obj.export_obj(mesh).splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("v "))
+    parts = lines[k].split()
+    lines[k] = " ".join([parts[0], "nan"] + parts[2:])
+    (tmp_path / "holey.obj").write_text("\n".join(lines) + "\n")
+    err = rejected(tmp_path, mutated(lambda d: d["workpiece"].update(mesh="holey.obj")))
+    assert err.key == "workpiece.mesh" and "non-finite" in err.expected
+
+
+def test_negative_seed_on_the_command_line(tmp_path, capsys):
+    from weldop import cli
+
+    assert cli.main(["plan", str(write_cell(tmp_path)), "--out", str(tmp_path / "o"), "--seed", "-1"]) == 2
+    assert "--seed" in capsys.readouterr().err and not (tmp_path / "o").exists()
 
 
 def test_missing_urdf(tmp_path):

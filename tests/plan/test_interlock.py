@@ -192,7 +192,7 @@ def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept
     # 12 joints scattered near the centre line: the robots meet either way round
     cell = load_cell(write_synthetic_cell(tmp_path, 12, 3))
     plan = plan_cell(cell, [load_robot(r) for r in cell.robots])
-    rec = [t for t in plan.assignment_trace if "coordinated" in t.get("rule", "")]
+    rec = [t for t in plan.assignment_trace if "directions coordinated" in t.get("rule", "")]
     assert len(rec) == 1
     ends = [float(x) for x in re.findall(r"plan end ([0-9.]+) s", rec[0]["rule"])] + \
         [float(x) for x in re.findall(r", ([0-9.]+) s the other way", rec[0]["rule"])]

@@ -1,33 +1,16 @@
 """`weldop plan` end to end on the sample cell: the output contract of DESIGN.md."""
 
-import csv
 import json
 
-import numpy as np
 import pytest
 
 from conftest import SAMPLE_CELL, SAMPLE_OUTPUT, run_weldop, tree_bytes
-from rapid_checker import check_module
-from weldop.geometry import quat_to_matrix, rotation_error
-from weldop.kinematics import confdata, fk_flange
-from weldop.report import CSV_COLUMNS
+from output_checks import check_motions, check_rows, read_csv
 
 SIGNALS = {"doGunClose": "signaldo", "doGunOpen": "signaldo"}
 PLAN_KEYS = {"cell", "weldop_version", "seed", "makespan_s", "paper_makespan_s", "robots", "unreached"}
 ROBOT_KEYS = {"task", "joints", "path_length_mm", "end_time_s", "paper_time_s", "weld_time_s", "waits_s",
               "base_frame", "wobj_uframe", "tool_tcp"}
-
-
-def read_csv(path):
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
-
-
-def frame(d):
-    t = np.eye(4)
-    t[:3, :3] = quat_to_matrix(d["quat_wxyz"])
-    t[:3, 3] = np.array(d["xyz_mm"]) / 1000.0
-    return t
 
 
 def test_layout(sample_plan_dir):
@@ -60,51 +43,7 @@ def test_plan_json_contract(sample_plan_dir, sample_cell):
 
 
 def test_csv_rows_match_rapid_and_kinematics(sample_plan_dir, sample_cell, sample_robots):
-    s = json.loads((sample_plan_dir / "plan.json").read_text())
-    for r_sum, robot in zip(s["robots"], sample_robots):
-        task = r_sum["task"]
-        rows = read_csv(sample_plan_dir / task / "sequence.csv")
-        with open(sample_plan_dir / task / "sequence.csv") as fh:
-            assert fh.readline().strip().split(",")[: len(CSV_COLUMNS)] == CSV_COLUMNS
-        mod = check_module((sample_plan_dir / task / f"Weld_{task}.mod").read_text(), SIGNALS)
-        robtargets = {d.name: d.value for d in mod.data if d.type == "robtarget"}
-        # program order: the targets of main's moves are the CSV's rows
-        main = mod.routine("main")
-        moved = [c.args[0].value.name for c in main.body if c.routine in ("MoveJ", "MoveL", "MoveAbsJ")]
-        assert moved == ["jHome" if row["kind"] == "home" else row["target"] for row in rows]
-        assert rows[0]["kind"] == rows[-1]["kind"] == "home"
-        base, wobj, tcp = frame(r_sum["base_frame"]), frame(r_sum["wobj_uframe"]), frame(r_sum["tool_tcp"])
-        last_end = 0.0
-        weld_ids = []
-        for i, row in enumerate(rows):
-            assert int(row["step"]) == i
-            assert row["kind"] in ("home", "approach", "weld", "retract", "via", "transition")
-            assert (row["joint_id"] != "") == (row["kind"] in ("approach", "weld", "retract"))
-            q = np.radians([float(row[f"q{k}_deg"]) for k in range(1, 7)])
-            assert np.all(q >= robot.lower - 1e-6) and np.all(q <= robot.upper + 1e-6)
-            conf = tuple(int(row[c]) for c in ("cf1", "cf4", "cf6", "cfx"))
-            assert conf == confdata(robot, q)
-            target = np.eye(4)
-            target[:3, :3] = quat_to_matrix([float(row[c]) for c in ("qw", "qx", "qy", "qz")])
-            target[:3, 3] = np.array([float(row[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000.0
-            # the contract's check: base_frame . FK(q) . tool_tcp = wobj_uframe . target
-            lhs = base @ fk_flange(robot, q) @ tcp
-            rhs = wobj @ target
-            assert np.linalg.norm(lhs[:3, 3] - rhs[:3, 3]) < 1e-5, row["target"]
-            assert rotation_error(lhs[:3, :3], rhs[:3, :3]) < 1e-5, row["target"]
-            if row["kind"] != "home":
-                rt = robtargets[row["target"]]
-                assert [f"{v:.3f}" for v in rt[0]] == [row["x_mm"], row["y_mm"], row["z_mm"]]
-                assert [f"{v:.6f}" for v in rt[1]] == [row["qw"], row["qx"], row["qy"], row["qz"]]
-                assert tuple(int(v) for v in rt[2]) == conf
-            t0, t1 = float(row["t_start_s"]), float(row["t_end_s"])
-            assert last_end - 1e-9 <= t0 <= t1
-            last_end = t1
-            if row["kind"] == "weld":
-                weld_ids.append(int(row["joint_id"]))
-                assert t1 - t0 == pytest.approx(sample_cell.joint(int(row["joint_id"])).weld_time_s, abs=2e-3)
-        assert weld_ids == r_sum["joints"]
-        assert float(rows[-1]["t_end_s"]) == pytest.approx(r_sum["end_time_s"], abs=1e-3)
+    check_rows(sample_plan_dir, sample_cell, sample_robots, SIGNALS)
 
 
 def test_rapid_shape(sample_plan_dir):
@@ -154,31 +93,8 @@ def test_progress_on_stderr_and_quiet(tmp_path, small_cell):
 
 
 def test_every_written_motion_passes_the_whole_arm_check(sample_plan_dir, sample_cell, sample_robots):
-    from weldop.collision.arm import build_arm_collision
-    from weldop.collision.motion import check_motion
-    from weldop.kinematics import ik_all
-
+    check_motions(sample_plan_dir, sample_cell, sample_robots)
     margin = sample_cell.process.clearance_margin
     for robot in sample_robots:
-        ac = build_arm_collision(sample_cell, robot)
-        rows = read_csv(sample_plan_dir / robot.task / "sequence.csv")
-        qs = [np.radians([float(r[f"q{k}_deg"]) for k in range(1, 7)]) for r in rows]
-        for i in range(1, len(rows)):
-            kind = rows[i]["kind"]
-            if kind in ("weld", "retract"):  # MoveL: follow the line, only the tip may come close
-                a, b = rows[i - 1], rows[i]
-                pa = np.array([float(a[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
-                pb = np.array([float(b[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
-                rot = quat_to_matrix([float(b[c]) for c in ("qw", "qx", "qy", "qz")])
-                path, q = [qs[i - 1]], qs[i - 1]
-                for t in np.linspace(0, 1, 11)[1:]:
-                    pose = np.eye(4)
-                    pose[:3, :3], pose[:3, 3] = rot, pa + t * (pb - pa)
-                    q = min(ik_all(robot, sample_cell.workpiece.pose @ pose),
-                            key=lambda s: np.abs(s.q - q).max()).q
-                    path.append(q)
-                res = check_motion(ac, path, margin, tip_contact_allowed=True)
-            else:  # MoveJ / MoveAbsJ: joint interpolation
-                res = check_motion(ac, [qs[i - 1], qs[i]], margin)
-            assert res.ok, (robot.task, rows[i]["target"], res.worst)
-            assert float(rows[i]["clearance_mm"]) >= margin * 1000 - 0.05 or kind in ("weld", "retract")
+        for row in read_csv(sample_plan_dir / robot.task / "sequence.csv"):
+            assert float(row["clearance_mm"]) >= margin * 1000 - 0.05 or row["kind"] in ("weld", "retract")

@@ -101,7 +101,12 @@ class _Reader:
 
         p = self.path(node, key)
         try:
+            raw = trimesh.load(p, force="mesh", process=False)  # as in the file: nothing dropped yet
+            if isinstance(raw, trimesh.Trimesh) and not np.all(np.isfinite(raw.vertices)):
+                raise self.fail(key, f"mesh {p} has non-finite (NaN or infinite) vertex coordinates")
             mesh = trimesh.load(p, force="mesh")
+        except InputError:
+            raise
         except Exception as exc:  # trimesh raises many types for bad files
             raise self.fail(key, f"cannot read mesh {p} (STL/OBJ/PLY expected): {exc}") from None
         if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
@@ -171,6 +176,29 @@ def _join(key: str, sub: str) -> str:
     return f"{key}.{sub}" if key else sub
 
 
+class _DuplicateKey(Exception):
+    def __init__(self, key: object, where: str) -> None:
+        self.key, self.where = key, where
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.safe_load that refuses a mapping with the same key twice."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                duplicate = key in seen
+            except TypeError:  # an unhashable key: the base class reports it
+                break
+            if duplicate:
+                m = key_node.start_mark
+                raise _DuplicateKey(key, f"line {m.line + 1}, column {m.column + 1}")
+            seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
 def load_cell(path: str | Path) -> Cell:
     """Read a cell file; raise ``InputError`` on anything wrong with it or the files it names."""
     file = Path(path)
@@ -181,7 +209,10 @@ def load_cell(path: str | Path) -> Cell:
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(str(file), "", f"cannot read the cell file: {exc}") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = yaml.load(text, Loader=_UniqueKeyLoader)
+    except _DuplicateKey as exc:
+        raise InputError(str(file), exc.where, f"duplicate key {exc.key!r}: expected each key once (a second "
+                         "one would silently replace the first)") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
@@ -191,6 +222,8 @@ def load_cell(path: str | Path) -> Cell:
     top = r.mapping(doc, "", ("name", "robots", "workpiece", "weld_joints"), ("seed", "process", "fixtures"))
     name = r.string(top["name"], "name")
     seed = r.integer(top.get("seed", 1), "seed")
+    if seed < 0:
+        raise r.fail("seed", f"expected a non-negative integer, got {seed}")
     process = _process(r, top.get("process", {}))
     robots = _robots(r, top["robots"])
     workpiece = _workpiece(r, top["workpiece"])

@@ -23,7 +23,7 @@ import coal
 import numpy as np
 from numba import njit
 
-from weldop.errors import InputError
+from weldop.errors import PlanningError
 from weldop.kinematics import fk_tcp
 from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
 
@@ -358,7 +358,7 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         if syncs is None:
             labels = [unit_labels(k, [j for _, j in st]) for k, st in zip(kinds, steps)]
             (i, j), (d, part_a, part_b) = min(conf.example.items())
-            raise InputError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} cannot be kept apart by interlocks: "
+            raise PlanningError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} cannot be kept apart by interlocks: "
                              "even one robot's whole program run after the other's comes closer than the margin "
                              f"(they conflict e.g. in {tasks[0]}'s {labels[0][i]} and {tasks[1]}'s {labels[1][j]}: "
                              f"{part_a} / {part_b} {d * 1000:.1f} mm); check the home poses and the assignment")
@@ -368,7 +368,7 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         if worst >= margin:
             return at_steps, max(a.end(), b.end()), worst
         wide += (margin - worst) + 0.001
-    raise InputError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} come {worst * 1000:.1f} mm close on the "
+    raise PlanningError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} come {worst * 1000:.1f} mm close on the "
                      f"planned clock and interlocks chosen on a {wide * 1000:.0f} mm margin did not keep them apart")
 
 

@@ -16,11 +16,11 @@ from typing import Callable
 
 import numpy as np
 
-from weldop.avoid.route import AvoidContext, air_path, make_context
+from weldop.avoid.route import AirPath, AvoidContext, air_path, make_context
 from weldop.cell.model import Cell
 from weldop.collision.arm import build_arm_collision, clearance
 from weldop.collision.motion import check_motion
-from weldop.errors import InputError
+from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
 from weldop.parallel import side_by_side
 from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
@@ -35,6 +35,7 @@ from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
 REFINE_ROUNDS = 3
+SEQUENCE_RETRIES = 2  # orders tried again without an air move that no attempt could make
 
 
 def input_hash(cell: Cell) -> str:
@@ -70,7 +71,8 @@ def unreached_error(cell: Cell, reports: dict, unreached: list) -> InputError:
 
 
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
-                 index: int, candidates: dict, memo: dict | None = None) -> tuple[list[int], np.ndarray]:
+                 index: int, candidates: dict, memo: dict | None = None,
+                 forbidden: set | None = None) -> tuple[list[int], np.ndarray]:
     """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``; then the pairs
     the order uses get their ant-colony routes and the order is solved again, until it
     uses only pairs whose programmed route is known (at most REFINE_ROUNDS rounds)."""
@@ -78,6 +80,10 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
         return [], np.zeros(0)
     proc = cell.process
     exact: dict = {}
+    for a, b in forbidden or ():  # moves known to be impossible: the estimate's prohibitive cost
+        pa = home_pose(cell, robot)[:3, 3] if a is None else approach_point(cell, a)
+        pb = home_pose(cell, robot)[:3, 3] if b is None else approach_point(cell, b)
+        exact[(a, b)] = AirPath((), (), 100.0 * max(float(np.linalg.norm(pb - pa)), 1.0), "none")
     order, curve = None, np.zeros(0)
     home = home_pose(cell, robot)[:3, 3]
     for rnd in range(REFINE_ROUNDS):
@@ -219,33 +225,21 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
     for robot in robots:
         progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
 
+    proc = cell.process
+    forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
+
     def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
         known = set(ctx.cache)
         order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], seed, index, candidates,
-                             memos.setdefault(robots[index].task, {}))
+                             memos.setdefault(robots[index].task, {}), forbidden[index])
         return order, {k: v for k, v in ctx.cache.items() if k not in known}
 
-    orders = []
-    for order, routes in side_by_side(sequence, len(robots)):
-        orders.append(order)
-        ctx.cache.update(routes)
-    other = None  # the second robot's order the other way round, when it is worth planning too
-    if len(robots) == 2:
-        order, forward, backward = choose_direction(cell, robots, robot_time, [o for o, _ in orders])
-        reversed_ = order != orders[1][0]
-        if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
-            other = order[::-1]
-        orders[1] = (order, orders[1][1])
-        trace.append({"rule": f"direction: {robots[1].task}'s order "
-                      f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
-                      f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
-    for robot in robots:
-        progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
-    proc = cell.process
-
-    def program(index: int, order: list[int]):
+    def program(index: int, order: list[int]):  # (raws, timeline) or (None, (failure, message))
         robot = robots[index]
-        raws = plan_program(cell, robot, arms[index], ctx, order, [candidates[(robot.task, j)] for j in order], seed)
+        raws, failure, message = plan_program(cell, robot, arms[index], ctx, order,
+                                              [candidates[(robot.task, j)] for j in order], seed)
+        if raws is None:
+            return None, (failure, message)
         limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
         flyby = [r.kind in ("via", "transition") for r in raws]
 
@@ -264,7 +258,36 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
             out.append(program(1, other))
         return out
 
-    built = side_by_side(programs_of, len(robots))
+    for attempt in range(SEQUENCE_RETRIES + 1):
+        orders = []
+        for order, routes in side_by_side(sequence, len(robots)):
+            orders.append(order)
+            ctx.cache.update(routes)
+        other = None  # the second robot's order the other way round, when it is worth planning too
+        if len(robots) == 2:
+            order, forward, backward = choose_direction(cell, robots, robot_time, [o for o, _ in orders])
+            reversed_ = order != orders[1][0]
+            if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
+                other = order[::-1]
+            orders[1] = (order, orders[1][1])
+            trace.append({"rule": f"direction: {robots[1].task}'s order "
+                          f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
+                          f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
+        for robot in robots:
+            progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
+        built = side_by_side(programs_of, len(robots))
+        failed = [(i, b[0][1]) for i, b in enumerate(built) if b[0][0] is None]
+        if not failed:
+            break
+        for i, (failure, message) in failed:  # sequence again without that move
+            forbidden[i].add(failure.joints)
+            trace.append({"rule": f"sequence: {robots[i].task} again without the air move {failure.label} "
+                          f"(no attempt made it collision-free)"})
+            progress(f"sequence {robots[i].task} again without the air move {failure.label}")
+    else:
+        raise PlanningError(str(cell.path), robots[failed[0][0]].spec.key, failed[0][1][1])
+    if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed: not an option
+        other = None
     programs, timelines = [], []
     for robot, (order, curve), ac, (raws, timeline) in zip(robots, orders, arms, [b[0] for b in built]):
         programs.append((robot, order, curve, ac, raws))
@@ -382,7 +405,6 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         trace.append(rec)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     programs, timelines, robot_clear, interlocks = run.programs, run.timelines, run.robot_clear, run.interlocks
-    orders = [(p[1], p[2]) for p in programs]
     proc = cell.process
     plans = []
     for (robot, order, curve, ac, raws), timeline in zip(programs, timelines):

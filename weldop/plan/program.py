@@ -24,7 +24,6 @@ from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, rrt_connect
 from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import check_motion, motion_clear
-from weldop.errors import PlanningError
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, weld_tcp_pose
 from weldop.plan.configs import Candidate, choose_configurations, ptp_time
@@ -96,6 +95,7 @@ class AirMoveFailure:
     leg: int  # leg k ends at the k-th joint of the order (len(order): the move home)
     label: str  # "from joint 13 to joint 1"
     tried: tuple[str, ...]
+    joints: tuple = (None, None)  # the move's two joint ids (None: home)
 
 
 def _describe(c) -> str:
@@ -105,7 +105,7 @@ def _describe(c) -> str:
 def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: Raw, b: Raw, seed: int,
              tong_change: bool, options: ProgramOptions = ProgramOptions()) -> tuple[list[Raw] | None, list[str]]:
     """Via/transition targets between a and b (not including them), with checked motions,
-    or None; and what each attempt measured. Attempts, in order: the TCP route (straight,
+    or None; and what each attempt measured (the last says "clear" on success). Attempts, in order: the TCP route (straight,
     else a fixture transition point, else the ant colony's), each MoveJ that fails the
     whole-arm check split along the TCP line; the ant-colony route instead of a
     transition point the arm cannot follow; the route with the fixtures kept at the gun
@@ -146,7 +146,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             else:
                 checked = _split_failing(cell, robot, ac, a, vias, b, margin)
                 if checked is not None:
-                    return _named(checked, a, b), tried
+                    return _named(checked, a, b), tried + [f"{name} ({air.method}): clear"]
                 tried.append(f"{name} ({air.method}): {_describe(_worst(ac, a, vias, b))}")
         if name == "TCP route":
             if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
@@ -154,7 +154,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             routes.append(("route with the gun body's clearance to fixtures", wide_context(ctx), True))
     vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
     if vias is not None:
-        return _named(vias, a, b), tried
+        return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
                  "no collision-free path")
     return None, tried
@@ -267,7 +267,7 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
             legs[key] = (vias, tried, b.clearance)
         vias, tried, clear = legs[key]
         if vias is None:
-            return None, AirMoveFailure(k, route_label(a, b), tuple(tried))
+            return None, AirMoveFailure(k, route_label(a, b), tuple(tried), (a.joint_id, b.joint_id))
         b.clearance = min(b.clearance, clear)
         return [copy.copy(v) for v in vias], None
 
@@ -300,10 +300,13 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
 
 
 def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
-                 layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions()) -> list[Raw]:
+                 layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions()
+                 ) -> tuple[list[Raw] | None, AirMoveFailure | None, str]:
     """The cheapest configuration chain whose every air move can be made collision-free:
     an air move that fails every attempt becomes an infinite edge of the configuration
-    graph and the chain is chosen again (up to ``options.config_retries`` times)."""
+    graph and the chain is chosen again (up to ``options.config_retries`` times, and
+    ``options.leg_retries`` configuration pairs per move). Returns the program, or None
+    with the failing move and a one-line account of what was tried."""
     blocked: set = set()
     legs: dict = {}
     failures: list[AirMoveFailure] = []
@@ -313,7 +316,7 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
             break
         raws, failure = build_program(cell, robot, ac, ctx, order, chosen, seed, options, legs)
         if failure is None:
-            return raws
+            return raws, None, ""
         failures.append(failure)
         if sum(1 for f in failures if f.label == failure.label) > options.leg_retries:
             break
@@ -321,12 +324,12 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
         i = -1 if k == 0 else _index(layers[k - 1], chosen[k - 1])
         j = -1 if k == len(order) else _index(layers[k], chosen[k])
         blocked.add((k, i, j))
-    first = failures[-1]
-    pairs = sum(1 for f in failures if f.label == first.label)
-    raise PlanningError(str(cell.path), robot.spec.key,
-                        f"{robot.task}: no collision-free air move {first.label} (margin "
-                     f"{cell.process.clearance_margin * 1000:.0f} mm) for {pairs} configuration pair(s) tried; tried: "
-                     + "; ".join(first.tried) + ". Run weldop check; move the joint's approach, the fixture or the robot")
+    last = failures[-1]
+    pairs = sum(1 for f in failures if f.label == last.label)
+    return None, last, (f"{robot.task}: no collision-free air move {last.label} (margin "
+                        f"{cell.process.clearance_margin * 1000:.0f} mm) for {pairs} configuration pair(s) tried; "
+                        "tried: " + "; ".join(last.tried) + ". Run weldop check; move the joint's approach, the "
+                        "fixture or the robot")
 
 
 def _index(layer: list[Candidate], cand: Candidate) -> int:

@@ -1,0 +1,122 @@
+"""RRT-Connect against brute force on 2-D scenes: it finds a valid path whenever a fine
+grid search says start and goal are connected (easy scenes), returns None when a wall
+separates them, and is deterministic for a seed. Then on the arm: a move of the upright
+side-frame cell that no TCP route gives is found in joint space and passes the
+whole-arm check."""
+
+from collections import deque
+
+import numpy as np
+import pytest
+
+from weldop.avoid.rrt import RRTOptions, rrt_connect, shortcut
+
+
+def scene(rng, n):
+    """n random discs in the unit square, none covering the start or the goal."""
+    start, goal = np.array([0.05, 0.05]), np.array([0.95, 0.95])
+    discs = []
+    while len(discs) < n:
+        c, r = rng.uniform(0.1, 0.9, 2), rng.uniform(0.05, 0.15)
+        if min(np.linalg.norm(c - start), np.linalg.norm(c - goal)) > r + 0.03:
+            discs.append((c, r))
+    return start, goal, discs
+
+
+def make_checks(discs, walls=()):
+    def valid(q):
+        if np.any(q < 0) or np.any(q > 1):
+            return False
+        if any(np.linalg.norm(q - c) < r for c, r in discs):
+            return False
+        return not any(lo[0] <= q[0] <= hi[0] and lo[1] <= q[1] <= hi[1] for lo, hi in walls)
+
+    def segment(a, b):
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / 0.002)))
+        return all(valid(a + (b - a) * t) for t in np.linspace(0, 1, n + 1)[1:])
+
+    return valid, segment
+
+
+def grid_connected(valid, start, goal, n=200):
+    """Brute force: 4-connected flood fill over an n x n grid of valid cells."""
+    ok = np.array([[valid(np.array([(i + 0.5) / n, (j + 0.5) / n])) for j in range(n)] for i in range(n)])
+    s = tuple(np.minimum((start * n).astype(int), n - 1))
+    g = tuple(np.minimum((goal * n).astype(int), n - 1))
+    seen, todo = {s}, deque([s])
+    while todo:
+        i, j = todo.popleft()
+        if (i, j) == g:
+            return True
+        for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            k = (i + di, j + dj)
+            if 0 <= k[0] < n and 0 <= k[1] < n and ok[k] and k not in seen:
+                seen.add(k)
+                todo.append(k)
+    return False
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_finds_a_valid_path_wherever_brute_force_connects(seed):
+    rng = np.random.default_rng(seed)
+    start, goal, discs = scene(rng, 6)
+    valid, segment = make_checks(discs)
+    connected = grid_connected(valid, start, goal)
+    opts = RRTOptions(max_iterations=3000, step=0.05)
+    path = rrt_connect(start, goal, np.zeros(2), np.ones(2), valid, segment, np.random.default_rng(seed), opts)
+    assert (path is not None) == connected
+    if path is not None:
+        assert np.allclose(path[0], start) and np.allclose(path[-1], goal)
+        assert all(segment(a, b) for a, b in zip(path[:-1], path[1:]))
+        again = rrt_connect(start, goal, np.zeros(2), np.ones(2), valid, segment, np.random.default_rng(seed), opts)
+        assert all(np.array_equal(a, b) for a, b in zip(path, again)) and len(path) == len(again)
+
+
+def test_a_wall_that_separates_start_and_goal_gives_none():
+    valid, segment = make_checks([], walls=[((0.0, 0.48), (1.0, 0.52))])
+    assert not grid_connected(valid, np.array([0.5, 0.1]), np.array([0.5, 0.9]))
+    path = rrt_connect(np.array([0.5, 0.1]), np.array([0.5, 0.9]), np.zeros(2), np.ones(2), valid, segment,
+                       np.random.default_rng(1), RRTOptions(max_iterations=400, step=0.05))
+    assert path is None
+
+
+def test_a_gap_in_the_wall_is_found():
+    valid, segment = make_checks([], walls=[((0.0, 0.48), (0.8, 0.52))])
+    path = rrt_connect(np.array([0.1, 0.1]), np.array([0.1, 0.9]), np.zeros(2), np.ones(2), valid, segment,
+                       np.random.default_rng(2), RRTOptions(max_iterations=3000, step=0.05))
+    assert path is not None and max(p[0] for p in path) > 0.8  # it goes round the end of the wall
+
+
+def test_shortcut_never_keeps_a_removable_corner():
+    path = [np.array([0.0, 0.0]), np.array([0.5, 0.0]), np.array([1.0, 0.0])]
+    assert len(shortcut(path, lambda a, b: True)) == 2
+    assert len(shortcut(path, lambda a, b: np.linalg.norm(b - a) < 0.6)) == 3
+
+
+def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
+    from conftest import ROOT
+    from weldop.avoid.route import make_context
+    from weldop.cell import load_cell
+    from weldop.collision.arm import build_arm_collision
+    from weldop.collision.motion import check_motion
+    from weldop.kinematics import load_robot, weld_tcp_pose
+    from weldop.plan.program import Raw, air_move, seed_for
+    from weldop.plan.reach import joint_reach
+
+    cell = load_cell(ROOT / "cells" / "sideframe_upright_irb2400" / "cell.yaml")
+    robot = load_robot(cell.robots[1])
+    ac = build_arm_collision(cell, robot)
+    ctx = make_context(cell)
+    d = cell.process.approach_distance
+    ja, jb = cell.joint(13), cell.joint(1)  # the roof rail, then the flange inside the door opening
+    ca = joint_reach(cell, robot, ac, ja)[0].candidates[0]
+    cb = joint_reach(cell, robot, ac, jb)[0].candidates[0]
+    a = Raw("retract", "pR013", 13, weld_tcp_pose(ja, ca.tong_pose, d), ca.approach_q, "linear", "approach", "approach")
+    b = Raw("approach", "pA001", 1, weld_tcp_pose(jb, cb.tong_pose, d), cb.approach_q, "joint", "air", "approach")
+    vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(1, 13, 1), False)
+    assert tried[0].startswith("TCP route") and "comes" in tried[0]  # the TCP route fails for the arm
+    assert tried[-1] == "whole-arm joint-space planner: clear"
+    assert vias is not None
+    chain = [a.q] + [v.q for v in vias] + [b.q]
+    for qa, qb in zip(chain[:-1], chain[1:]):
+        assert check_motion(ac, [qa, qb], cell.process.clearance_margin).ok

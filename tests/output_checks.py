@@ -1,0 +1,155 @@
+"""Independent re-checks of a `weldop plan` output folder, from the files alone plus the
+cell: the contract's frame identity (base_frame . FK(q) . tool_tcp = wobj_uframe .
+target) of every CSV row, joint limits and confdata, the RAPID targets, the program
+order, and a whole-arm collision check of every programmed motion."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from rapid_checker import check_module
+from weldop.geometry import quat_to_matrix, rotation_error
+from weldop.kinematics import confdata, fk_flange, ik_all
+from weldop.report import CSV_COLUMNS
+
+
+def read_csv(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def frame(d):
+    t = np.eye(4)
+    t[:3, :3] = quat_to_matrix(d["quat_wxyz"])
+    t[:3, 3] = np.array(d["xyz_mm"]) / 1000.0
+    return t
+
+
+def signals_of(cell):
+    io = cell.process.io or {}
+    return {v: "signaldo" for k, v in io.items() if k.endswith("_output")}
+
+
+def check_rows(out_dir, cell, robots, signals=None):
+    """Every row of every robot's sequence.csv against kinematics, RAPID and plan.json."""
+    s = json.loads((out_dir / "plan.json").read_text())
+    signals = signals_of(cell) if signals is None else signals
+    for r_sum, robot in zip(s["robots"], robots):
+        task = r_sum["task"]
+        rows = read_csv(out_dir / task / "sequence.csv")
+        with open(out_dir / task / "sequence.csv") as fh:
+            assert fh.readline().strip().split(",")[: len(CSV_COLUMNS)] == CSV_COLUMNS
+        mod = check_module((out_dir / task / f"Weld_{task}.mod").read_text(), signals)
+        robtargets = {d.name: d.value for d in mod.data if d.type == "robtarget"}
+        main = mod.routine("main")
+        moved = [c.args[0].value.name for c in main.body if c.routine in ("MoveJ", "MoveL", "MoveAbsJ")]
+        assert moved == ["jHome" if row["kind"] == "home" else row["target"] for row in rows]
+        assert rows[0]["kind"] == rows[-1]["kind"] == "home"
+        base, wobj, tcp = frame(r_sum["base_frame"]), frame(r_sum["wobj_uframe"]), frame(r_sum["tool_tcp"])
+        last_end = 0.0
+        weld_ids = []
+        for i, row in enumerate(rows):
+            assert int(row["step"]) == i
+            assert row["kind"] in ("home", "approach", "weld", "retract", "via", "transition")
+            assert (row["joint_id"] != "") == (row["kind"] in ("approach", "weld", "retract"))
+            q = np.radians([float(row[f"q{k}_deg"]) for k in range(1, 7)])
+            assert np.all(q >= robot.lower - 1e-6) and np.all(q <= robot.upper + 1e-6)
+            conf = tuple(int(row[c]) for c in ("cf1", "cf4", "cf6", "cfx"))
+            assert conf == confdata(robot, q)
+            target = np.eye(4)
+            target[:3, :3] = quat_to_matrix([float(row[c]) for c in ("qw", "qx", "qy", "qz")])
+            target[:3, 3] = np.array([float(row[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000.0
+            lhs = base @ fk_flange(robot, q) @ tcp
+            rhs = wobj @ target
+            assert np.linalg.norm(lhs[:3, 3] - rhs[:3, 3]) < 1e-5, row["target"]
+            assert rotation_error(lhs[:3, :3], rhs[:3, :3]) < 1e-5, row["target"]
+            if row["kind"] != "home":
+                rt = robtargets[row["target"]]
+                assert [f"{v:.3f}" for v in rt[0]] == [row["x_mm"], row["y_mm"], row["z_mm"]]
+                assert [f"{v:.6f}" for v in rt[1]] == [row["qw"], row["qx"], row["qy"], row["qz"]]
+                assert tuple(int(v) for v in rt[2]) == conf
+            t0, t1 = float(row["t_start_s"]), float(row["t_end_s"])
+            assert last_end - 1e-9 <= t0 <= t1
+            last_end = t1
+            if row["kind"] == "weld":
+                weld_ids.append(int(row["joint_id"]))
+                assert t1 - t0 == pytest.approx(cell.joint(int(row["joint_id"])).weld_time_s, abs=2e-3)
+        assert weld_ids == r_sum["joints"]
+        assert float(rows[-1]["t_end_s"]) == pytest.approx(r_sum["end_time_s"], abs=1e-3)
+    welded = sorted(j for r in s["robots"] for j in r["joints"])
+    assert welded == sorted(j.id for j in cell.joints)
+
+
+def check_motions(out_dir, cell, robots):
+    """Every programmed motion, re-planned from the rows alone, keeps the clearance margin
+    whole-arm: MoveJ/MoveAbsJ as joint interpolation, MoveL along the TCP line (IK at
+    5 mm, nearest solution), where only the electrode may come closer to the part."""
+    from weldop.collision.arm import build_arm_collision
+    from weldop.collision.motion import check_motion
+
+    margin = cell.process.clearance_margin
+    for robot in robots:
+        ac = build_arm_collision(cell, robot)
+        rows = read_csv(out_dir / robot.task / "sequence.csv")
+        qs = [np.radians([float(r[f"q{k}_deg"]) for k in range(1, 7)]) for r in rows]
+        for i in range(1, len(rows)):
+            kind = rows[i]["kind"]
+            if kind in ("weld", "retract"):
+                a, b = rows[i - 1], rows[i]
+                pa = np.array([float(a[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
+                pb = np.array([float(b[c]) for c in ("x_mm", "y_mm", "z_mm")]) / 1000
+                rot = quat_to_matrix([float(b[c]) for c in ("qw", "qx", "qy", "qz")])
+                n = max(1, int(np.ceil(np.linalg.norm(pb - pa) / 0.005)))
+                path, q = [qs[i - 1]], qs[i - 1]
+                for t in np.linspace(0, 1, n + 1)[1:]:
+                    pose = np.eye(4)
+                    pose[:3, :3], pose[:3, 3] = rot, pa + t * (pb - pa)
+                    q = min(ik_all(robot, cell.workpiece.pose @ pose), key=lambda s: np.abs(s.q - q).max()).q
+                    path.append(q)
+                assert np.abs(path[-1] - qs[i]).max() < 1e-4, (robot.task, rows[i]["target"])  # same configuration
+                res = check_motion(ac, path, margin, tip_contact_allowed=True)
+            else:
+                res = check_motion(ac, [qs[i - 1], qs[i]], margin)
+            assert res.ok, (robot.task, rows[i]["target"], res.worst)
+
+
+class LinearMove:
+    """A programmed move as a joint-space line run at constant speed (one timing among
+    all those the interlocks must hold for)."""
+
+    def __init__(self, qa, qb, duration):
+        self.qa, self.qb, self.duration = np.asarray(qa), np.asarray(qb), max(float(duration), 0.0)
+
+    def at(self, t):
+        if self.duration <= 0.0 or t >= self.duration:
+            return self.qb
+        return self.qa + (self.qb - self.qa) * max(t, 0.0) / self.duration
+
+
+def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5)), rendezvous=True):
+    """The robots' smallest distance (m) with each robot's moves and dwells stretched by a
+    factor (a speed override), the rendezvous of the written programs run as the
+    controller runs WaitSyncTask (or ignored, ``rendezvous`` False): one figure per factor pair."""
+    from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
+
+    pair = PairDistance(*arms)
+    at = []
+    for rp in plan.robots:
+        names = {n: k for k, s in enumerate(rp.steps) for n in s.interlocks}
+        names.update({n: len(rp.steps) for n in rp.end_interlocks})
+        at.append(names)
+    syncs = sorted((at[0][n], at[1][n]) for n in at[0])
+    assert set(at[0]) == set(at[1])  # every rendezvous in both programs
+    out = []
+    for fa, fb in factors:
+        tls = []
+        for rp, f in zip(plan.robots, (fa, fb)):
+            steps = rp.steps
+            segs = [LinearMove(steps[0].q, steps[0].q, 0.0)]
+            segs += [LinearMove(a.q, b.q, f * (b.t_start - a.t_end)) for a, b in zip(steps[:-1], steps[1:])]
+            tls.append(Timeline(segs, [f * (s.t_end - s.t_start) for s in steps], [0.0] * len(steps)))
+        apply_syncs(tls[0], tls[1], syncs if rendezvous else [])
+        out.append(clock_clearance(tls[0], tls[1], pair, plan.cell.process.clearance_margin))
+    return out

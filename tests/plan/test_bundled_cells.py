@@ -1,0 +1,118 @@
+"""Every bundled cell plans, and its output passes the independent re-checks; weldop
+check reports exactly the planner's reach; on the shared-zone cell the assignment is as
+good as the best split an engineer would make by hand."""
+
+
+import pytest
+
+from conftest import ROOT
+from output_checks import check_motions, check_rows, replayed_clearances
+
+CELLS = sorted(p.parent.name for p in (ROOT / "cells").glob("*/cell.yaml"))
+PLANNED = [c for c in CELLS if c != "whitebody_dual_irb2400"]  # the sample has its own tests
+
+
+def load(name):
+    from weldop.cell import load_cell
+    from weldop.kinematics import load_robot
+
+    cell = load_cell(ROOT / "cells" / name / "cell.yaml")
+    return cell, [load_robot(s) for s in cell.robots]
+
+
+def test_the_library_covers_the_cell_classes():
+    assert len(PLANNED) >= 5
+    assert {"sideframe_upright_irb2400", "floorpan_rotated_riser_irb2400", "rocker_same_side_irb2400",
+            "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400"} <= set(PLANNED)
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory):
+    """Plans a bundled cell on first use (once per module): (cell, robots, plan, output folder)."""
+    import postprocessors
+    from weldop.plan.pipeline import plan_cell
+    from weldop.report import write_reports
+
+    done = {}
+
+    def get(name):
+        if name not in done:
+            cell, robots = load(name)
+            plan = plan_cell(cell, robots)
+            out = tmp_path_factory.mktemp(name)
+            postprocessors.get("abb_rapid").write(plan, out)
+            write_reports(plan, out, "abb_rapid")
+            done[name] = (cell, robots, plan, out)
+        return done[name]
+
+    return get
+
+
+@pytest.mark.parametrize("name", PLANNED)
+def test_bundled_cell_plans_and_passes_the_re_checks(planned, name):
+    cell, robots, plan, out = planned(name)
+    check_rows(out, cell, robots)
+    check_motions(out, cell, robots)
+    assert plan.robot_clearance >= cell.process.clearance_margin
+    # robot-robot with either robot slowed down, the written rendezvous run as the controller does
+    from weldop.collision.arm import build_arm_collision
+
+    arms = [build_arm_collision(cell, r) for r in robots]
+    for d in replayed_clearances(plan, arms):
+        assert d >= cell.process.clearance_margin - 1e-4
+    if name == "rocker_same_side_irb2400":  # the check bites: without the rendezvous the robots collide
+        assert plan.interlocks
+        free = replayed_clearances(plan, arms, ((0.5, 1.0), (1.0, 0.5), (0.7, 1.0), (1.0, 0.7)), rendezvous=False)
+        assert min(free) < cell.process.clearance_margin
+    assert all(r.joints for r in plan.robots)  # no robot idle
+
+
+@pytest.mark.parametrize("name", CELLS)
+def test_check_reports_the_planners_reach(name):
+    from weldop.check import check_cell
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.pipeline import candidates_of, reach
+
+    cell, robots = load(name)
+    planner = candidates_of(reach(cell, robots, [build_arm_collision(cell, r) for r in robots]))
+    for rep in check_cell(cell, robots):
+        for robot in robots:
+            checked = [c for p in rep.poses if p.task == robot.task for c in p.candidates]
+            assert [(c.tong_pose, tuple(c.weld.q)) for c in checked] == \
+                [(c.tong_pose, tuple(c.weld.q)) for c in planner[(robot.task, rep.joint.id)]], (name, rep.joint.id)
+        for p in rep.poses:
+            assert p.reachable == (p.reason == "")
+
+
+def test_a_mounted_robot_plans_and_its_mounting_is_reported():
+    from weldop.check import check_cell, format_report
+
+    cell, robots = load("roof_gantry_inverted_irb2400")
+    text = format_report(cell, robots, check_cell(cell, robots))
+    assert "T_ROB1: base_link_0 (fixed to the base)" in text and "gantry_beam: mounting contact" in text
+
+
+def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planned):
+    cell, robots, plan, _ = planned("panel_shared_zone_irb2400")
+    from weldop.avoid.route import make_context
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.pipeline import RobotTimes, candidates_of, coordinate_assignment, reach
+
+    arms = [build_arm_collision(cell, r) for r in robots]
+    candidates = candidates_of(reach(cell, robots, arms))
+    ctx = make_context(cell)
+    memos: dict = {}
+    times = RobotTimes(cell, robots, candidates, ctx, cell.seed, memos=memos)
+    a, b = (r.task for r in robots)
+    left = [j.id for j in cell.joints if j.position[0] < 0]
+    right = [j.id for j in cell.joints if j.position[0] >= 0]
+    near_a = [j.id for j in cell.joints if j.pose == 1 or (j.pose == 0 and j.position[0] < 0)]
+    splits = {"left/right": {a: left, b: right}, "right/left": {a: right, b: left},
+              "pose groups, either-pose by half": {a: near_a, b: [j.id for j in cell.joints if j.id not in near_a]}}
+    ends = {}
+    for name, split in splits.items():
+        run = coordinate_assignment(cell, robots, arms, ctx, candidates, times, memos, split, cell.seed,
+                                    lambda m: None)
+        ends[name] = run.end
+    assert plan.makespan <= 1.02 * min(ends.values()), (plan.makespan, ends)
+    assert all(r.joints for r in plan.robots)
