@@ -88,3 +88,30 @@ def test_the_sequencer_leaves_out_a_forbidden_move(sample_cell, sample_robots):
     assert sorted(again) == sorted(ids)
     adjacent = set(zip(again[:-1], again[1:])) | set(zip(again[1:], again[:-1]))
     assert pair not in adjacent
+
+
+def test_nearest_split_moves_only_movable_joints_to_the_nearer_robot():
+    from conftest import ROOT
+    from weldop.cell import load_cell
+    from weldop.collision.arm import build_arm_collision
+    from weldop.kinematics import load_robot
+    from weldop.plan.pipeline import candidates_of, nearest_split, reach
+
+    cell = load_cell(ROOT / "cells" / "rocker_same_side_irb2400" / "cell.yaml")
+    robots = [load_robot(s) for s in cell.robots]
+    candidates = candidates_of(reach(cell, robots, [build_arm_collision(cell, r) for r in robots]))
+    tasks = [r.task for r in robots]
+    # everything the first robot reaches on it, the rest on the second
+    start = {tasks[0]: [j.id for j in cell.joints if candidates[(tasks[0], j.id)]]}
+    start[tasks[1]] = [j.id for j in cell.joints if j.id not in start[tasks[0]]]
+    split = nearest_split(cell, robots, candidates, start)
+    assert sorted(split[tasks[0]] + split[tasks[1]]) == sorted(j.id for j in cell.joints)
+    for task, spec in zip(tasks, cell.robots):
+        other = cell.robots[1 - tasks.index(task)]
+        for jid in split[task]:
+            assert candidates[(task, jid)]  # only to a robot that reaches it
+            joint = cell.joint(jid)
+            p = (cell.workpiece.pose @ np.append(joint.position, 1.0))[:3]
+            mine, theirs = (np.linalg.norm(p - s.base[:3, 3]) for s in (spec, other))
+            movable = joint.pose == 0 and all(candidates[(t, jid)] for t in tasks)
+            assert (mine <= theirs) if movable else (jid in start[task])

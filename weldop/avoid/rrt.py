@@ -25,7 +25,7 @@ Segment = Callable[[np.ndarray, np.ndarray], bool]
 
 @dataclass(frozen=True)
 class RRTOptions:
-    max_iterations: int = 1500  # extensions of either tree before giving up
+    max_iterations: int = 600  # extensions of either tree before giving up (successes here took < 260 checks)
     step: float = math.radians(12.0)  # rad, longest extension (max over the joints)
     goal_bias: float = 0.1  # probability of sampling the other tree's root
     shortcut_passes: int = 3  # greedy shortcutting passes over the found path

@@ -227,6 +227,7 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
 
     proc = cell.process
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
+    history: list = []  # (robot index, (failure, message)) of every round
 
     def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
         known = set(ctx.cache)
@@ -279,13 +280,15 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
         failed = [(i, b[0][1]) for i, b in enumerate(built) if b[0][0] is None]
         if not failed:
             break
+        history += failed
         for i, (failure, message) in failed:  # sequence again without that move
             forbidden[i].add(failure.joints)
             trace.append({"rule": f"sequence: {robots[i].task} again without the air move {failure.label} "
                           f"(no attempt made it collision-free)"})
             progress(f"sequence {robots[i].task} again without the air move {failure.label}")
     else:
-        raise PlanningError(str(cell.path), robots[failed[0][0]].spec.key, failed[0][1][1])
+        key, message = _trapped(cell, robots, history) or (robots[failed[0][0]].spec.key, failed[0][1][1])
+        raise PlanningError(str(cell.path), key, message)
     if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed: not an option
         other = None
     programs, timelines = [], []
@@ -331,6 +334,27 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
     return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None)
 
 
+def _trapped(cell: Cell, robots: list[Robot], history: list) -> tuple[str, str] | None:
+    """(key, message) for failures that all leave (or all reach) the same joint of one
+    robot: that joint's configuration is the trap, not the moves; None otherwise."""
+    if len({i for i, _ in history}) != 1:
+        return None
+    for end, word in ((0, "out of"), (1, "into")):
+        ends = {f.joints[end] for _, (f, _) in history}
+        if len(ends) == 1 and None not in ends:
+            jid = ends.pop()
+            others = sorted({f.joints[1 - end] for _, (f, _) in history}, key=lambda j: -1 if j is None else j)
+            names = ", ".join("home" if j is None else f"joint {j}" for j in others)
+            f, message = history[-1][1]
+            last = message.split(": ", 1)[1].split(". Run weldop check", 1)[0]
+            task = robots[history[0][0]].task
+            return cell.joint(jid).key, (f"{task}: every air move {word} joint {jid} that was tried "
+                                         f"({'to' if end == 0 else 'from'} {names}) collides, so the arm is boxed "
+                                         f"in there; last: {last}. Change joint {jid}'s normal or tong pose, or "
+                                         "move the robot")
+    return None
+
+
 def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
                   assignment: dict[str, list[int]]) -> dict[str, list[int]] | None:
     """The assignment with every movable joint (either pose, reached by both) given to the
@@ -338,14 +362,14 @@ def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
     in their own halves. None when it equals ``assignment``."""
     tasks = [r.task for r in robots]
     out = {t: [] for t in tasks}
-    for t in tasks:
-        for jid in assignment[t]:
+    for task in tasks:
+        for jid in assignment[task]:
             joint = cell.joint(jid)
-            both = all(candidates[(u, jid)] for u in tasks)
-            if joint.pose == 0 and both:
+            to = task
+            if joint.pose == 0 and all(candidates[(u, jid)] for u in tasks):
                 p = (cell.workpiece.pose @ np.append(joint.position, 1.0))[:3]
-                t = min(tasks, key=lambda u: float(np.linalg.norm(p - cell.robots[tasks.index(u)].base[:3, 3])))
-            out[t].append(jid)
+                to = min(tasks, key=lambda u: float(np.linalg.norm(p - cell.robots[tasks.index(u)].base[:3, 3])))
+            out[to].append(jid)
     out = {t: sorted(v) for t, v in out.items()}
     if all(not v for v in out.values()) or out == {t: sorted(v) for t, v in assignment.items()}:
         return None

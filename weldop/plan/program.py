@@ -86,6 +86,7 @@ class ProgramOptions:
     joint_space: RRTOptions = RRTOptions()  # the whole-arm planner of the last attempt
     config_retries: int = 12  # configuration choices tried after an infeasible air move
     leg_retries: int = 3  # configuration pairs tried for one air move before the plan is refused
+    joint_space_pairs: int = 2  # of those, how many get the joint-space planner (a failing search costs seconds)
 
 
 @dataclass(frozen=True)
@@ -103,13 +104,14 @@ def _describe(c) -> str:
 
 
 def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: Raw, b: Raw, seed: int,
-             tong_change: bool, options: ProgramOptions = ProgramOptions()) -> tuple[list[Raw] | None, list[str]]:
+             tong_change: bool, options: ProgramOptions = ProgramOptions(),
+             joint_space: bool = True) -> tuple[list[Raw] | None, list[str]]:
     """Via/transition targets between a and b (not including them), with checked motions,
     or None; and what each attempt measured (the last says "clear" on success). Attempts, in order: the TCP route (straight,
     else a fixture transition point, else the ant colony's), each MoveJ that fails the
     whole-arm check split along the TCP line; the ant-colony route instead of a
     transition point the arm cannot follow; the route with the fixtures kept at the gun
-    body's clearance; the whole-arm joint-space planner (RRT-Connect)."""
+    body's clearance; the whole-arm joint-space planner (RRT-Connect), if ``joint_space``."""
     margin = cell.process.clearance_margin
     wobj = cell.workpiece.pose
     tried: list[str] = []
@@ -152,6 +154,10 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
                 routes.append(("route without transition point", ctx, False))
             routes.append(("route with the gun body's clearance to fixtures", wide_context(ctx), True))
+    if not joint_space:
+        tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
+                     "pairs of this move, not tried again")
+        return None, tried
     vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
@@ -248,11 +254,14 @@ def _worst(ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw):
 
 def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
                   chosen: list[Candidate], seed: int, options: ProgramOptions = ProgramOptions(),
-                  legs: dict | None = None) -> tuple[list[Raw] | None, AirMoveFailure | None]:
+                  legs: dict | None = None, failed: dict | None = None
+                  ) -> tuple[list[Raw] | None, AirMoveFailure | None]:
     """The program along ``order`` in the configurations ``chosen``, or the first air
     move that cannot be made collision-free. ``legs`` caches air moves between calls
-    (keyed by their end configurations)."""
+    (keyed by their end configurations); ``failed`` counts the failed configuration
+    pairs per move (joint ids), which get the joint-space planner only so many times."""
     legs = {} if legs is None else legs
+    failed = {} if failed is None else failed
     d = cell.process.approach_distance
     home = Raw("home", "pHome", None, home_pose(cell, robot), robot.spec.home, "abs_joint", "air", "fine")
     home.clearance = check_motion(ac, [robot.spec.home, robot.spec.home], -math.inf).worst.distance
@@ -263,8 +272,12 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
     def leg(k: int, a: Raw, b: Raw, change: bool):
         key = (a.joint_id, b.joint_id, a.q.tobytes(), b.q.tobytes(), change)
         if key not in legs:
-            vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(seed, a.joint_id, b.joint_id), change, options)
+            pair = (a.joint_id, b.joint_id)
+            vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(seed, a.joint_id, b.joint_id), change, options,
+                                   failed.get(pair, 0) < options.joint_space_pairs)
             legs[key] = (vias, tried, b.clearance)
+            if vias is None:
+                failed[pair] = failed.get(pair, 0) + 1
         vias, tried, clear = legs[key]
         if vias is None:
             return None, AirMoveFailure(k, route_label(a, b), tuple(tried), (a.joint_id, b.joint_id))
@@ -309,12 +322,13 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
     with the failing move and a one-line account of what was tried."""
     blocked: set = set()
     legs: dict = {}
+    failed: dict = {}
     failures: list[AirMoveFailure] = []
     for _ in range(options.config_retries + 1):
         chosen = choose_configurations(robot, robot.spec.home, layers, frozenset(blocked))
         if chosen is None:
             break
-        raws, failure = build_program(cell, robot, ac, ctx, order, chosen, seed, options, legs)
+        raws, failure = build_program(cell, robot, ac, ctx, order, chosen, seed, options, legs, failed)
         if failure is None:
             return raws, None, ""
         failures.append(failure)
