@@ -19,6 +19,7 @@ import numpy as np
 from weldop import __version__
 from weldop.geometry import matrix_to_quat
 from weldop.plan.model import Plan, RobotPlan, Step
+from weldop.rapid.names import EMITTED_NAMES
 from weldop.units import deg, mm, num, quat
 
 NAME = "abb_rapid"
@@ -29,6 +30,7 @@ TASK_LIST = "taskList"
 SPEEDS = {"air": "vAir", "approach": "vApproach"}
 ZONES = {"air": "zAir", "approach": "zApproach", "fine": "fine"}
 WELD_PROC = "WeldSpot"
+assert {WOBJ, TASK_LIST, WELD_PROC, "jHome", "weldTime", *SPEEDS.values()} <= EMITTED_NAMES  # the loader refuses these
 
 
 def module_name(task: str) -> str:
@@ -58,7 +60,8 @@ def jointtarget(q: np.ndarray) -> str:
 def tooldata(plan: Plan, rp: RobotPlan) -> str:
     tool = rp.robot.spec.tool
     cog = ",".join(mm(c) for c in tool.cog)
-    return f"[TRUE,{pose_fields(tool.tcp)},[{num(tool.mass_kg)},[{cog}],[1,0,0,0],0,0,0]]"
+    ix, iy, iz = tool.inertia()
+    return f"[TRUE,{pose_fields(tool.tcp)},[{num(tool.mass_kg)},[{cog}],[1,0,0,0],{num(ix, 5)},{num(iy, 5)},{num(iz, 5)}]]"
 
 
 def wobjdata(plan: Plan) -> str:
@@ -76,9 +79,29 @@ def zonedata(zone: float) -> str:
     return f"[FALSE,{num(z)},{num(1.5 * z)},{num(1.5 * z)},{num(0.15 * z)},{num(1.5 * z)},{num(0.15 * z)}]"
 
 
+def zone_name(zone: str) -> str:
+    """RAPID zonedata of a step's zone: zAir, zApproach, fine, or zAir<mm> for an air
+    zone made smaller where the clearance is short ("air5" -> zAir5)."""
+    return ZONES.get(zone) or f"zAir{zone[3:]}"
+
+
 def _move(step: Step, tool: str) -> str:
     instr = {"joint": "MoveJ", "linear": "MoveL"}[step.move]
-    return f"{instr} {step.target}, {SPEEDS[step.speed]}, {ZONES[step.zone]}, {tool} \\WObj:={WOBJ};"
+    return f"{instr} {step.target}, {SPEEDS[step.speed]}, {zone_name(step.zone)}, {tool} \\WObj:={WOBJ};"
+
+
+def partners(plan: Plan, rp: RobotPlan) -> dict[str, str]:
+    """Per interlock name, where the other robot meets this one: 'T_ROB2 before pA012'."""
+    out = {}
+    for other in plan.robots:
+        if other is rp:
+            continue
+        for k, step in enumerate(other.steps):
+            for name in step.interlocks:
+                out[name] = f"{other.task} before {'jHome' if step.kind == 'home' else step.target}"
+        for name in other.end_interlocks:
+            out[name] = f"{other.task} at the end of its program"
+    return out
 
 
 def write_module(plan: Plan, rp: RobotPlan) -> str:
@@ -86,15 +109,27 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     cell = plan.cell
     proc = cell.process
     tool = rp.robot.spec.tool.name
+    gun = rp.robot.spec.gun_io
     tasks = [r.task for r in plan.robots]
     multimove = len(tasks) > 1
     spot = proc.weld_routine == "spotware"
+    meets = partners(plan, rp)
+    mine = [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
     lines = [f"MODULE {module_name(rp.task)}"]
     add = lambda text="", level=1: lines.append(INDENT * level + text if text else "")  # noqa: E731
     add(f"! weldop {__version__} - cell {comment(cell.name)} - task {rp.task}")
     add(f"! seed {plan.seed} - inputs sha256 {plan.input_hash}")
     add(f"! timing model: {plan.timing_model}; cycle time {rp.end_time:.3f} s, interlock waits {rp.waits:.3f} s")
-    add("! weld order: " + " ".join(str(j) for j in rp.joints))
+    add("! weld order: " + (" ".join(str(j) for j in rp.joints) if rp.joints else "none"))
+    add("! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move "
+        "between two joints (H: home)")
+    add("! interlocks: " + (", ".join(f"{n} ({meets.get(n, '?')})" for n in mine) if mine else "none"))
+    if spot:
+        add(f"! gun: SpotWare spotdata {gun.spotdata}, gundata {gun.gundata}")
+    else:
+        add(f"! gun I/O: {gun.close_output}, {gun.open_output}" + "".join(f", {n}" for n in (gun.closed_input,
+                                                                                        gun.opened_input) if n)
+            + f" ({EIO_FILE})")
     add("! generated: change the cell file and plan again rather than editing this module")
     add()
     if multimove:
@@ -103,16 +138,19 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add("VAR syncident syncEnd;")
         for name in plan.interlocks:
             add(f"VAR syncident {name};")
-    add(f"PERS tooldata {tool} := {tooldata(plan, rp)};")
-    add(f"PERS wobjdata {WOBJ} := {wobjdata(plan)};")
+    add(f"TASK PERS tooldata {tool} := {tooldata(plan, rp)};")
+    add(f"TASK PERS wobjdata {WOBJ} := {wobjdata(plan)};")
     add(f"CONST speeddata vAir := {speeddata(proc.tcp_speed)};")
     add(f"CONST speeddata vApproach := {speeddata(proc.approach_speed)};")
     add(f"CONST zonedata zAir := {zonedata(proc.air_zone)};")
     add(f"CONST zonedata zApproach := {zonedata(proc.approach_zone)};")
+    for zone in sorted({s.zone for s in rp.steps if s.zone.startswith("air") and s.zone != "air"},
+                       key=lambda z: int(z[3:])):
+        add(f"CONST zonedata {zone_name(zone)} := {zonedata(int(zone[3:]) / 1000.0)};  ! air zone cut: clearance less the margin")
     add(f"CONST jointtarget jHome := {jointtarget(rp.robot.spec.home)};")
     declared = set()
     for step in rp.steps:
-        if step.target in declared:
+        if step.kind == "home" or step.target in declared:  # home is the jointtarget jHome
             continue
         declared.add(step.target)
         if step.kind == "approach":
@@ -126,14 +164,14 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add(f"WaitSyncTask syncStart, {TASK_LIST};", 2)
     for step in rp.steps:
         for name in step.interlocks:
-            add(f"WaitSyncTask \\InPos, {name}, {TASK_LIST};  ! interlock with the other robot", 2)
+            add(f"WaitSyncTask \\InPos, {name}, {TASK_LIST};  ! interlock: meets {meets.get(name, '?')}", 2)
         if step.kind == "home":
             add("MoveAbsJ jHome, vAir, fine, " + tool + ";", 2)
             continue
         if step.kind == "approach":
             add(f"! joint {step.joint_id}", 2)
         if step.kind == "weld" and spot:
-            add(f"SpotL {step.target}, {SPEEDS[step.speed]}, {proc.io['spotdata']}, {proc.io['gundata']}, "
+            add(f"SpotL {step.target}, {SPEEDS[step.speed]}, {gun.spotdata}, {gun.gundata}, "
                 f"{tool} \\WObj:={WOBJ};", 2)
             continue
         add(_move(step, tool), 2)
@@ -147,19 +185,18 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     if not spot:
         add()
         add(f"PROC {WELD_PROC}(num weldTime)")
-        add("! close the tong, hold for the weld time (s), open the tong", 2)
-        close, opened = proc.io.get("close_output"), proc.io.get("open_output")
-        if opened:
-            add(f"SetDO {opened}, 0;", 2)
-        if close:
-            add(f"SetDO {close}, 1;", 2)
-        if not close and not opened:
-            add("! no tong outputs configured (process.io): only the weld time is waited", 2)
+        add("! close the gun, hold for the weld time (s)" + (" once it is closed" if gun.closed_input else "")
+            + ", open the gun", 2)
+        wait = num(gun.feedback_time_s)
+        add(f"SetDO {gun.open_output}, 0;", 2)
+        add(f"SetDO {gun.close_output}, 1;", 2)
+        if gun.closed_input:
+            add(f"WaitDI {gun.closed_input}, 1 \\MaxTime:={wait};  ! stops with ERR_WAIT_MAXTIME: gun not closed", 2)
         add("WaitTime weldTime;", 2)
-        if close:
-            add(f"SetDO {close}, 0;", 2)
-        if opened:
-            add(f"SetDO {opened}, 1;", 2)
+        add(f"SetDO {gun.close_output}, 0;", 2)
+        add(f"SetDO {gun.open_output}, 1;", 2)
+        if gun.opened_input:
+            add(f"WaitDI {gun.opened_input}, 1 \\MaxTime:={wait};  ! stops with ERR_WAIT_MAXTIME: gun not open", 2)
         add("ENDPROC")
     lines.append("ENDMODULE")
     return "\n".join(lines) + "\n"
@@ -170,9 +207,33 @@ def write_pgf(modules: list[str]) -> str:
     return f'<?xml version="1.0" encoding="ISO-8859-1" ?>\n<Program>\n{body}</Program>\n'
 
 
+def eio_fragment(plan: Plan) -> str:
+    """The gun signals of every robot as an EIO configuration fragment (RobotWare 6
+    ``EIO.cfg`` syntax): load it into the controller's I/O configuration. Without
+    ``-Device`` the signals are simulated; the real I/O unit's ``-Device`` and
+    ``-DeviceMap`` are added at the cell. With SpotWare (SpotL drives the gun from its
+    own configuration) the fragment lists no signal."""
+    out = ["EIO:CFG_1.0:6:1::", "#", "EIO_SIGNAL:", ""]
+    if plan.cell.process.weld_routine != "spotware":
+        for rp in plan.robots:
+            gun = rp.robot.spec.gun_io
+            signals = [(gun.close_output, "DO"), (gun.open_output, "DO")]
+            signals += [(n, "DI") for n in (gun.closed_input, gun.opened_input) if n]
+            for name, kind in signals:
+                out += [f'      -Name "{name}" -SignalType "{kind}" -Access "Default"', ""]
+    return "\n".join(out) + "\n"
+
+
+EIO_FILE = "EIO_weldop.cfg"
+
+
 def write(plan: Plan, out_dir: Path) -> list[Path]:
-    """Write ``out_dir/<task>/<task>.pgf`` and ``out_dir/<task>/Weld_<task>.mod`` for every robot."""
-    written = []
+    """Write ``out_dir/<task>/<task>.pgf`` and ``out_dir/<task>/Weld_<task>.mod`` for every
+    robot, and the gun signals' I/O configuration fragment ``out_dir/EIO_weldop.cfg``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    eio = out_dir / EIO_FILE
+    eio.write_text(eio_fragment(plan), encoding="latin-1", newline="\n")
+    written = [eio]
     for rp in plan.robots:
         task_dir = out_dir / rp.task
         task_dir.mkdir(parents=True, exist_ok=True)

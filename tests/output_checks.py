@@ -27,15 +27,38 @@ def frame(d):
     return t
 
 
-def signals_of(cell):
-    io = cell.process.io or {}
-    return {v: "signaldo" for k, v in io.items() if k.endswith("_output")}
+def eio_signals(out_dir):
+    """The signals of the output's I/O configuration fragment (EIO syntax), name -> RAPID type."""
+    import re
+
+    text = (out_dir / "EIO_weldop.cfg").read_text()
+    assert text.startswith("EIO:CFG_1.0:") and "EIO_SIGNAL:" in text
+    kinds = {"DO": "signaldo", "DI": "signaldi"}
+    return {m[1]: kinds[m[2]] for m in re.finditer(r'-Name "([A-Za-z][A-Za-z0-9_]*)" -SignalType "(DO|DI)"', text)}
 
 
-def check_rows(out_dir, cell, robots, signals=None):
+def check_linkage(out_dir, cell, robots):
+    """Per task: every identifier is declared in the module or is a signal of the EIO
+    fragment (rapid_checker), tool and work object are TASK PERS, and the task writes only
+    its own robot's gun outputs."""
+    signals = eio_signals(out_dir)
+    for spec in cell.robots:
+        mod = check_module((out_dir / spec.task / f"Weld_{spec.task}.mod").read_text(), signals)
+        by_type = {d.type: d for d in mod.data}
+        for t in ("tooldata", "wobjdata"):
+            assert by_type[t].storage == "PERS" and by_type[t].task, (spec.task, t)
+        gun = spec.gun_io
+        own = {gun.close_output, gun.open_output}
+        written = {c.args[0].value.name for r in mod.routines for c in r.body if c.routine == "SetDO"}
+        assert written <= own, (spec.task, written - own)
+        if cell.process.weld_routine == "generic":
+            assert written == own
+
+
+def check_rows(out_dir, cell, robots):
     """Every row of every robot's sequence.csv against kinematics, RAPID and plan.json."""
     s = json.loads((out_dir / "plan.json").read_text())
-    signals = signals_of(cell) if signals is None else signals
+    signals = eio_signals(out_dir)
     for r_sum, robot in zip(s["robots"], robots):
         task = r_sum["task"]
         rows = read_csv(out_dir / task / "sequence.csv")

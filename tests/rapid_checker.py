@@ -44,6 +44,7 @@ INSTRUCTIONS = {
     "WaitSyncTask": (["syncident", "tasks"], {"InPos": None}),
     "WaitTime": ([NUM], {}),
     "SetDO": (["signaldo", NUM], {}),
+    "WaitDI": (["signaldi", NUM], {"MaxTime": NUM}),
 }
 
 

@@ -83,3 +83,24 @@ def test_bad_input(tmp_path):
     (b / "T_ROB1" / "Weld_T_ROB1.mod").write_text("MODULE broken\n    PROC main(\nENDMODULE\n")
     res = run_weldop("diff", SAMPLE_OUTPUT, b)
     assert res.returncode == 2 and "Weld_T_ROB1.mod" in res.stderr and "line" in res.stderr
+
+
+def test_gun_signal_rename_and_weld_routine_switch_are_reported(tmp_path):
+    a = plan(tmp_path, "a")
+
+    def rename(d):
+        d["robots"][0]["gun"]["close_output"] = "doGunA_Close"
+
+    b = plan(tmp_path, "b", rename)
+    res = run_weldop("diff", a, b)
+    assert res.returncode == 1
+    assert "SetDO doGunA_Close, 1" in res.stdout and 'signal added: EIO_weldop.cfg: -Name "doGunA_Close"' in res.stdout
+
+    def spot(d):
+        d["process"]["weld_routine"] = "spotware"
+        for k, r in enumerate(d["robots"]):
+            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}")
+
+    c = plan(tmp_path, "c", spot)
+    res = run_weldop("diff", a, c)
+    assert res.returncode == 1 and "SpotL" in res.stdout and "WeldSpot" in res.stdout

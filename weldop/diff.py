@@ -26,14 +26,14 @@ from weldop.rapid.syntax import Call, RapidSyntaxError, Ref, parse_module
 class TaskOutput:
     csv_rows: list[dict]
     data: dict  # name -> DataDecl across the task's modules
-    flow: list[str]  # statements of main, as text
+    flow: list[str]  # statements of every routine, as "routine: statement" text
 
 
 @dataclass
 class Output:
     summary: dict
     tasks: dict[str, TaskOutput]
-
+    signals: list[str]  # the I/O configuration fragment's signal lines
 
 def _read_output(folder: str | Path) -> Output:
     root = Path(folder)
@@ -60,11 +60,14 @@ def _read_output(folder: str | Path) -> Output:
             except RapidSyntaxError as exc:
                 raise InputError(str(mod_file), f"line {exc.line}", f"expected a RAPID module: {exc}") from None
             data.update({d.name: d for d in mod.data})
-            main = mod.routine("main")
-            if main is not None:
-                flow += [_statement_text(st) for st in main.body]
+            for routine in mod.routines:
+                flow += [f"{routine.name}: {_statement_text(st)}" for st in routine.body]
         tasks[task] = TaskOutput(rows, data, flow)
-    return Output(summary, tasks)
+    signals = []
+    for cfg in sorted(root.glob("*.cfg")):
+        signals += [f"{cfg.name}: {ln.strip()}" for ln in cfg.read_text(encoding="latin-1").splitlines()
+                    if ln.strip().startswith("-Name")]
+    return Output(summary, tasks, signals)
 
 
 def _value_text(v) -> str:
@@ -199,9 +202,15 @@ def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.0
     old, new = _read_output(old_dir), _read_output(new_dir)
     changes: list[tuple[str, str]] = []
     so, sn = old.summary, new.summary
-    for key in ("cell", "seed", "timing_model", "postprocessor"):
+    for key in ("cell", "seed", "timing_model", "postprocessor", "input_sha256"):
         if so.get(key) != sn.get(key):
             changes.append(("plan", f"{key}: {so.get(key)} -> {sn.get(key)}"))
+    a, b = so.get("robot_clearance_mm"), sn.get("robot_clearance_mm")
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) > tol_mm:
+        changes.append(("plan", f"robot_clearance_mm: {a:.1f} -> {b:.1f}"))
+    for ln in difflib.unified_diff(old.signals, new.signals, lineterm="", n=0):
+        if ln[:1] in "+-" and not ln.startswith(("+++", "---")):
+            changes.append(("I/O", f"signal {'added' if ln[0] == '+' else 'removed'}: {ln[1:]}"))
     for key in ("makespan_s", "paper_makespan_s"):
         a, b = so.get(key, 0.0), sn.get(key, 0.0)
         if abs(a - b) > tol_s:

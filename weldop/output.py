@@ -15,16 +15,18 @@ from weldop.errors import InputError
 
 
 def check_target(out_dir: Path, force: bool, inputs: list[Path] = ()) -> None:
-    """Refuse an output folder that replacing could destroy something: ``.``, ``""``, ``/``,
-    the home folder, or a folder that is or contains the folder of one of ``inputs`` (the
+    """Refuse an output folder that replacing could destroy something: ``""``, ``/``, a
+    folder that is or holds the current or the home folder (``.``, ``..``), or one that is
+    or contains the folder of one of ``inputs`` (the
     cell file, URDFs, meshes): replacing DIR removes everything in it. A DIR inside an input
     folder (``cells/my_cell/out``) is allowed: replacing it touches nothing else."""
     if str(out_dir).strip() == "":
         raise InputError("--out", "--out", "expected an output folder name, got an empty string")
     real = Path(os.path.realpath(out_dir))
-    if real == Path(os.path.realpath(os.getcwd())) or real == Path(real.anchor) or real == Path.home().resolve():
-        raise InputError(str(out_dir), "--out", "refusing to write over the current, home or root folder; "
-                         "expected a new folder of its own, e.g. --out out")
+    cwd, home = Path(os.path.realpath(os.getcwd())), Path.home().resolve()
+    if real == Path(real.anchor) or cwd.is_relative_to(real) or home.is_relative_to(real):
+        raise InputError(str(out_dir), "--out", "refusing to write over the root, the current or the home folder or "
+                         "one that holds them; expected a new folder of its own, e.g. --out out")
     for f in inputs:
         folder = Path(os.path.realpath(f)).parent
         if folder.is_relative_to(real):

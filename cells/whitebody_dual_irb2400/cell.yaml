@@ -15,8 +15,7 @@ process:
   clearance_margin_mm: 10       # whole arm and tool to part, fixtures, other robot
   grid_pitch_mm: 5
   obstacle_threshold_mm: 6
-  weld_routine: generic         # or spotware (then io.spotdata and io.gundata)
-  io: {close_output: doGunClose, open_output: doGunOpen}
+  weld_routine: generic         # or spotware (then robots[i].gun.spotdata and gundata)
 
 robots:
   - task: T_ROB1
@@ -31,6 +30,7 @@ robots:
       geometry:                                                  # in tool0, for collision checks
         - {cylinder: {radius_mm: 70, length_mm: 150}, pose: {xyz_mm: [0, 0, 75]}}
         - {box: {size_mm: [40, 40, 90]}, pose: {xyz_mm: [0, 0, 195]}}
+    gun: {close_output: doGun1Close, open_output: doGun1Open}    # this robot's own gun signals
     home_deg: [0, -30, 0, 0, 60, 0]
     accel_limits_deg_s2: [600, 600, 600, 1500, 1500, 2000]
     jerk_limits_deg_s3: [3000, 3000, 3000, 8000, 8000, 10000]
@@ -46,6 +46,7 @@ robots:
       geometry:
         - {cylinder: {radius_mm: 70, length_mm: 150}, pose: {xyz_mm: [0, 0, 75]}}
         - {box: {size_mm: [40, 40, 90]}, pose: {xyz_mm: [0, 0, 195]}}
+    gun: {close_output: doGun2Close, open_output: doGun2Open}
     home_deg: [0, -30, 0, 0, 60, 0]
     accel_limits_deg_s2: [600, 600, 600, 1500, 1500, 2000]
     jerk_limits_deg_s3: [3000, 3000, 3000, 8000, 8000, 10000]

@@ -86,7 +86,6 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["robots"][0].update(task="1ROB"), "robots[0].task", "RAPID identifier"),
         (lambda d: d["robots"][0]["base_frame"].update(quat_wxyz=[1, 0, 0, 0]), "robots[0].base_frame.quat_wxyz", "not both"),
         (lambda d: d["process"].update(weld_routine="laser"), "process.weld_routine", "generic, spotware"),
-        (lambda d: d["process"].update(weld_routine="spotware"), "process.io.spotdata", "missing key"),
         (lambda d: d["fixtures"][0].update(cylinder={"radius_mm": 5, "length_mm": 5}), "fixtures[0]", "exactly one of"),
         (lambda d: d["fixtures"][0]["box"].update(size_mm=[60, 0, 950]), "fixtures[0].box.size_mm[1]", "> 0"),
         (lambda d: d["robots"][0].update(joint_limits_deg=[None, [-120, 90], None, None, None, None]),
@@ -97,6 +96,22 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
         (lambda d: d.update(seed=-1), "seed", "non-negative"),
+        (lambda d: d["process"].update(io={"close_output": "doGunClose"}), "process.io", "per robot"),
+        (lambda d: d["robots"][1]["gun"].update(close_output="doGun1Close"), "robots[1].gun.close_output",
+         "same gun signal"),
+        (lambda d: d["robots"][1]["gun"].update(close_output="DOGUN1CLOSE"), "robots[1].gun.close_output",
+         "ignores case"),
+        (lambda d: d["robots"][1].update(task="t_rob1"), "robots[1].task", "ignores case"),
+        (lambda d: d["robots"][1]["tool"].update(name="TGUN1"), "robots[1].tool.name", "ignores case"),
+        (lambda d: d["robots"][0]["tool"].update(name="wobjPart"), "robots[0].tool.name", "declares itself"),
+        (lambda d: d["robots"][0]["gun"].update(open_output="taskList"), "robots[0].gun.open_output",
+         "declares itself"),
+        (lambda d: d["robots"][0]["gun"].update(open_output="pW012"), "robots[0].gun.open_output", "declares itself"),
+        (lambda d: d["robots"][0]["gun"].update(open_output="tGun1"), "robots[0].gun.open_output", "also used"),
+        (lambda d: d["robots"][0]["gun"].update(valve="x"), "robots[0].gun.valve", "unknown key"),
+        (lambda d: d["process"].update(weld_routine="spotware"), "robots[0].gun.spotdata", "missing key"),
+        (lambda d: d["robots"][1]["gun"].update(spotdata="doGun1Close"), "robots[1].gun.spotdata", "also used"),
+        (lambda d: d["robots"][0]["tool"].update(name="pA1000"), "robots[0].tool.name", "declares itself"),
     ],
 )
 def test_rejects_bad_values(tmp_path, mutate, key, expected):
@@ -194,3 +209,21 @@ def test_quaternion_pose(tmp_path):
 
 
 BASE_ROT_Z90 = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_tool_inertia_estimate_matches_the_solid_body_formulas():
+    from weldop.cell.model import Primitive, Tool
+
+    m, (a, b, c), d = 10.0, (0.1, 0.2, 0.3), 0.25
+    box = Primitive("box", np.eye(4), size=(a, b, c))
+    tool = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (box,))
+    assert tool.inertia() == pytest.approx((m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12))
+    shifted = np.eye(4)
+    shifted[2, 3] = d  # the same box 250 mm out along z: parallel-axis terms on x and y
+    tool = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (Primitive("box", shifted, size=(a, b, c)),))
+    ix, iy, iz = tool.inertia()
+    assert (ix, iy, iz) == pytest.approx((m * (b * b + c * c) / 12 + m * d * d, m * (a * a + c * c) / 12 + m * d * d,
+                                          m * (a * a + b * b) / 12))
+    cyl = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (Primitive("cylinder", np.eye(4), radius=0.07, length=0.15),))
+    assert cyl.inertia()[2] == pytest.approx(m * 0.07 ** 2 / 2)
+    assert Tool("t", np.eye(4), m, (0, 0, 0), (), (1.0, 2.0, 3.0)).inertia() == (1.0, 2.0, 3.0)

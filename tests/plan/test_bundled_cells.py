@@ -6,7 +6,7 @@ good as the best split an engineer would make by hand."""
 import pytest
 
 from conftest import ROOT
-from output_checks import check_motions, check_rows, replayed_clearances
+from output_checks import check_linkage, check_motions, check_rows, replayed_clearances
 
 CELLS = sorted(p.parent.name for p in (ROOT / "cells").glob("*/cell.yaml"))
 PLANNED = [c for c in CELLS if c != "whitebody_dual_irb2400"]  # the sample has its own tests
@@ -52,6 +52,7 @@ def planned(tmp_path_factory):
 def test_bundled_cell_plans_and_passes_the_re_checks(planned, name):
     cell, robots, plan, out = planned(name)
     check_rows(out, cell, robots)
+    check_linkage(out, cell, robots)
     check_motions(out, cell, robots)
     assert plan.robot_clearance >= cell.process.clearance_margin
     # robot-robot with either robot slowed down, the written rendezvous run as the controller does

@@ -190,7 +190,7 @@ def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept
     from weldop.plan.pipeline import plan_cell
 
     # 12 joints scattered near the centre line: the robots meet either way round
-    cell = load_cell(write_synthetic_cell(tmp_path, 12, 3))
+    cell = load_cell(write_synthetic_cell(tmp_path, 12, 1))
     plan = plan_cell(cell, [load_robot(r) for r in cell.robots])
     rec = [t for t in plan.assignment_trace if "directions coordinated" in t.get("rule", "")]
     assert len(rec) == 1

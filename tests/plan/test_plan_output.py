@@ -5,9 +5,8 @@ import json
 import pytest
 
 from conftest import SAMPLE_CELL, SAMPLE_OUTPUT, run_weldop, tree_bytes
-from output_checks import check_motions, check_rows, read_csv
+from output_checks import check_linkage, check_motions, check_rows, read_csv
 
-SIGNALS = {"doGunClose": "signaldo", "doGunOpen": "signaldo"}
 PLAN_KEYS = {"cell", "weldop_version", "seed", "makespan_s", "paper_makespan_s", "robots", "unreached"}
 ROBOT_KEYS = {"task", "joints", "path_length_mm", "end_time_s", "paper_time_s", "weld_time_s", "waits_s",
               "base_frame", "wobj_uframe", "tool_tcp"}
@@ -16,7 +15,7 @@ ROBOT_KEYS = {"task", "joints", "path_length_mm", "end_time_s", "paper_time_s", 
 def test_layout(sample_plan_dir):
     files = set(tree_bytes(sample_plan_dir))
     assert files == {
-        "plan.json",
+        "plan.json", "EIO_weldop.cfg",
         "T_ROB1/T_ROB1.pgf", "T_ROB1/Weld_T_ROB1.mod", "T_ROB1/sequence.csv",
         "T_ROB2/T_ROB2.pgf", "T_ROB2/Weld_T_ROB2.mod", "T_ROB2/sequence.csv",
     }
@@ -43,7 +42,8 @@ def test_plan_json_contract(sample_plan_dir, sample_cell):
 
 
 def test_csv_rows_match_rapid_and_kinematics(sample_plan_dir, sample_cell, sample_robots):
-    check_rows(sample_plan_dir, sample_cell, sample_robots, SIGNALS)
+    check_rows(sample_plan_dir, sample_cell, sample_robots)
+    check_linkage(sample_plan_dir, sample_cell, sample_robots)
 
 
 def test_rapid_shape(sample_plan_dir):
@@ -56,8 +56,8 @@ def test_rapid_shape(sample_plan_dir):
     assert "weldop 0." in header
     for needed in ("ConfJ \\On;", "ConfL \\On;", 'PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];',
                    "VAR syncident syncStart;", "WaitSyncTask syncStart, taskList;", "WaitSyncTask syncEnd, taskList;",
-                   "PERS tooldata tGun2 :=", "PERS wobjdata wobjPart :=", "CONST jointtarget jHome :=",
-                   "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGunClose, 1;", "WaitTime weldTime;"):
+                   "TASK PERS tooldata tGun2 :=", "TASK PERS wobjdata wobjPart :=", "CONST jointtarget jHome :=",
+                   "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGun2Close, 1;", "WaitTime weldTime;"):
         assert needed in text, needed
     assert all((len(ln) - len(ln.lstrip(" "))) % 4 == 0 for ln in lines)
 

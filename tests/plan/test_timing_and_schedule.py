@@ -68,7 +68,8 @@ def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, t
                                              dataclasses.replace(r2, steps=tuple(s2))), interlocks=("syncI1", "syncI2"))
     for rp in plan.robots:
         text = abb_rapid.write_module(plan, rp)
-        mod = check_module(text, {"doGunClose": "signaldo", "doGunOpen": "signaldo"})
+        gun = rp.robot.spec.gun_io
+        mod = check_module(text, {gun.close_output: "signaldo", gun.open_output: "signaldo"})
         assert "VAR syncident syncI1;" in text and "VAR syncident syncI2;" in text
         waits = [c for c in mod.routine("main").body if c.routine == "WaitSyncTask"]
         assert len(waits) == 4

@@ -16,31 +16,54 @@ def plan_variant(tmp_path, mutate):
     return out
 
 
-def test_generic_without_io_only_waits(tmp_path):
-    out = plan_variant(tmp_path, lambda d: d["process"].pop("io"))
+def test_default_gun_signals_are_each_robots_own(tmp_path):
+    def no_gun(d):
+        for r in d["robots"]:
+            r.pop("gun", None)
+
+    out = plan_variant(tmp_path, no_gun)
+    eio = (out / "EIO_weldop.cfg").read_text()
+    for task in ("T_ROB1", "T_ROB2"):
+        text = (out / task / f"Weld_{task}.mod").read_text()
+        check_module(text, {f"doGunClose_{task}": "signaldo", f"doGunOpen_{task}": "signaldo"})
+        assert f"SetDO doGunClose_{task}, 1;" in text and f'-Name "doGunClose_{task}" -SignalType "DO"' in eio
+        other = "T_ROB2" if task == "T_ROB1" else "T_ROB1"
+        assert other not in text.split("PROC WeldSpot")[1]
+
+
+def test_gun_feedback_inputs_are_waited_for(tmp_path):
+    def feedback(d):
+        d["robots"][0]["gun"].update(closed_input="diGun1Closed", opened_input="diGun1Opened", feedback_time_s=1.5)
+
+    out = plan_variant(tmp_path, feedback)
     text = (out / "T_ROB1" / "Weld_T_ROB1.mod").read_text()
-    check_module(text)  # no external signals needed
-    assert "SetDO" not in text and "WaitTime weldTime;" in text and "no tong outputs configured" in text
+    check_module(text, {"doGun1Close": "signaldo", "doGun1Open": "signaldo", "diGun1Closed": "signaldi",
+                        "diGun1Opened": "signaldi"})
+    weld = text.split("PROC WeldSpot")[1]
+    assert weld.index("SetDO doGun1Close, 1;") < weld.index("WaitDI diGun1Closed, 1 \\MaxTime:=1.5;") \
+        < weld.index("WaitTime weldTime;")  # the weld time starts once the gun is closed
+    assert '-Name "diGun1Closed" -SignalType "DI"' in (out / "EIO_weldop.cfg").read_text()
 
 
 def test_spotware_uses_spotl(tmp_path):
     def spot(d):
         d["process"]["weld_routine"] = "spotware"
-        d["process"]["io"] = {"spotdata": "spot1", "gundata": "gun1"}
+        for k, r in enumerate(d["robots"]):
+            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}")
 
     out = plan_variant(tmp_path, spot)
-    for task in ("T_ROB1", "T_ROB2"):
+    for k, task in enumerate(("T_ROB1", "T_ROB2")):
         text = (out / task / f"Weld_{task}.mod").read_text()
-        mod = check_module(text, {"spot1": "spotdata", "gun1": "gundata"})
+        mod = check_module(text, {f"spot{k + 1}": "spotdata", f"gun{k + 1}": "gundata"})
         calls = [c.routine for c in mod.routine("main").body]
         assert "SpotL" in calls and "WeldSpot" not in calls and mod.routine("WeldSpot") is None
-        assert "SpotL pW0" in text and "spot1, gun1" in text
+        assert "SpotL pW0" in text and f"spot{k + 1}, gun{k + 1}" in text
 
 
 def test_cell_free_text_never_lands_in_code(tmp_path):
     out = plan_variant(tmp_path, lambda d: d.update(name='body "A"\nENDMODULE\r\x07 ü'))
     text = (out / "T_ROB1" / "Weld_T_ROB1.mod").read_text(encoding="latin-1")
-    mod = check_module(text, {"doGunClose": "signaldo", "doGunOpen": "signaldo"})
+    mod = check_module(text, {"doGun1Close": "signaldo", "doGun1Open": "signaldo"})
     assert mod.name == "Weld_T_ROB1"
     header = text.splitlines()[1]
     assert header.startswith("    ! weldop") and 'body "A"?ENDMODULE' in header

@@ -26,7 +26,8 @@ Segment = Callable[[np.ndarray, np.ndarray], bool]
 @dataclass(frozen=True)
 class RRTOptions:
     max_iterations: int = 600  # extensions of either tree before giving up (successes here took < 260 checks)
-    step: float = math.radians(12.0)  # rad, longest extension (max over the joints)
+    step: float = math.radians(12.0)  # longest extension, max over the joints of |dq| * scale (rad for scale 1;
+    # the arm's planner scales by 1 / joint speed, so this is 0.21 s of the slowest joint at full speed)
     goal_bias: float = 0.1  # probability of sampling the other tree's root
     shortcut_passes: int = 3  # greedy shortcutting passes over the found path
 

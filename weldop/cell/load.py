@@ -14,16 +14,16 @@ from typing import Any
 import numpy as np
 import yaml
 
-from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, RobotSpec, Tool, WeldJoint, Workpiece
+from weldop.cell.model import (Cell, Fixture, Gun, Primitive, ProcessSettings, RobotSpec, Tool, WeldJoint, Workpiece,
+                               default_gun)
 from weldop.errors import InputError
 from weldop.geometry import quat_to_matrix, rpy_to_matrix, transform
-from weldop.rapid.names import identifier_problem
+from weldop.rapid.names import EMITTED_NAMES, EMITTED_PATTERN, identifier_problem
 
 MM = 1e-3
 DEG = math.pi / 180.0
 WELD_ROUTINES = ("generic", "spotware")
 TIME_MODELS = ("ruckig", "paper")  # what the sequencer and the assignment minimise
-IO_KEYS = ("close_output", "open_output", "spotdata", "gundata")
 
 
 class _Reader:
@@ -225,7 +225,7 @@ def load_cell(path: str | Path) -> Cell:
     if seed < 0:
         raise r.fail("seed", f"expected a non-negative integer, got {seed}")
     process = _process(r, top.get("process", {}))
-    robots = _robots(r, top["robots"])
+    robots = _robots(r, top["robots"], process.weld_routine)
     workpiece = _workpiece(r, top["workpiece"])
     fixtures = _fixtures(r, top.get("fixtures", []))
     joints = _joints(r, top["weld_joints"])
@@ -277,14 +277,10 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         counts[k] = r.integer(m.get(k, default), f"process.{k}")
         if counts[k] < 2:
             raise r.fail(f"process.{k}", f"expected an integer >= 2, got {counts[k]}")
-    io = {}
-    if "io" in m:
-        io_map = r.mapping(m["io"], "process.io", (), IO_KEYS)
-        io = {k: r.identifier(v, f"process.io.{k}") for k, v in io_map.items()}
-    if routine == "spotware":
-        for k in ("spotdata", "gundata"):
-            if k not in io:
-                raise r.fail(f"process.io.{k}", "missing key (weld_routine spotware needs the spotdata and gundata names)")
+    if "io" in m:  # cell-wide signals would have both robots switch each other's gun
+        raise r.fail("process.io", "gun I/O is per robot: give robots[i].gun {close_output, open_output, "
+                     "closed_input, opened_input, spotdata, gundata} (defaults: doGunClose_<task> ...) and remove "
+                     "process.io")
     return ProcessSettings(
         tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
         approach_speed=num("approach_speed_mm_s", d.approach_speed, MM),
@@ -303,11 +299,10 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         sequencer_population=counts["sequencer_population"],
         sequencer_iterations=counts["sequencer_iterations"],
         postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),
-        io=io,
     )
 
 
-def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
+def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[RobotSpec, ...]:
     if not isinstance(node, list) or not node:
         raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
     if len(node) != 2:  # robot-robot checks and interlocks are for two robots
@@ -322,12 +317,12 @@ def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
             item,
             key,
             ("task", "urdf", "base_frame", "tool", "home_deg", "accel_limits_deg_s2", "jerk_limits_deg_s3"),
-            ("flange_frame", "joint_limits_deg"),
+            ("flange_frame", "joint_limits_deg", "gun"),
         )
         task = r.identifier(m["task"], f"{key}.task")
-        if task in tasks:
-            raise r.fail(f"{key}.task", f"expected a unique task name, {task!r} is used twice")
-        tasks.add(task)
+        if task.lower() in tasks:
+            raise r.fail(f"{key}.task", f"expected a unique task name (RAPID ignores case), {task!r} is used twice")
+        tasks.add(task.lower())
         urdf = r.path(m["urdf"], f"{key}.urdf")
         flange = r.string(m.get("flange_frame", "tool0"), f"{key}.flange_frame")
         urdf_limits = _check_urdf(r, urdf, flange, key)
@@ -352,9 +347,11 @@ def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
                     )
                 overrides.append((float(lo), float(hi)))
         tool = _tool(r, m["tool"], f"{key}.tool")
-        if tool.name in tools:  # RAPID PERS data of the same name would be shared between tasks
-            raise r.fail(f"{key}.tool.name", f"expected a tool name unique among the robots, {tool.name!r} is used twice")
-        tools.add(tool.name)
+        if tool.name.lower() in tools:
+            raise r.fail(f"{key}.tool.name", f"expected a tool name unique among the robots (RAPID ignores case), "
+                         f"{tool.name!r} is used twice")
+        tools.add(tool.name.lower())
+        gun = _gun(r, m.get("gun", {}), f"{key}.gun", task, weld_routine)
         robots.append(
             RobotSpec(
                 task=task,
@@ -367,9 +364,79 @@ def _robots(r: _Reader, node: Any) -> tuple[RobotSpec, ...]:
                 jerk_limits=_positive_vector(r, m["jerk_limits_deg_s3"], f"{key}.jerk_limits_deg_s3") * DEG,
                 limit_overrides=tuple(overrides),
                 key=key,
+                gun=gun,
             )
         )
+    _check_names(r, robots)
     return tuple(robots)
+
+
+GUN_KEYS = ("close_output", "open_output", "closed_input", "opened_input", "feedback_time_s", "spotdata", "gundata")
+
+
+def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str) -> Gun:
+    m = r.mapping(node, key, (), GUN_KEYS)
+    if weld_routine == "spotware":  # SpotL needs SpotWare data that exist on the controller: no invented names
+        for k in ("spotdata", "gundata"):
+            if k not in m:
+                raise r.fail(f"{key}.{k}", "missing key (weld_routine spotware: the name of this robot's SpotWare "
+                             f"{k}, as configured on the controller)")
+    d = default_gun(task)
+    names = {}
+    for k in ("close_output", "open_output", "closed_input", "opened_input", "spotdata", "gundata"):
+        default = getattr(d, k)
+        if k in m:
+            names[k] = r.identifier(m[k], f"{key}.{k}")
+        elif default:
+            problem = identifier_problem(default)
+            if problem:
+                raise r.fail(f"{key}.{k}", f"the default name {default!r} derived from the task name {problem}; "
+                             "give the name")
+            names[k] = default
+        else:
+            names[k] = None
+    wait = r.number(m["feedback_time_s"], f"{key}.feedback_time_s", positive=True) if "feedback_time_s" in m \
+        else d.feedback_time_s
+    return Gun(feedback_time_s=wait, **names)
+
+
+def _check_names(r: _Reader, robots: list[RobotSpec]) -> None:
+    """Every user-given RAPID name is unique ignoring case, is none of the names the
+    post-processor emits, and no two robots share a signal; a robot's spot and gun data
+    (declared in its own task) differ from its other names and from every gun signal."""
+    emitted = {n.lower() for n in EMITTED_NAMES} | {f"Weld_{s.task}"[:32].lower() for s in robots}  # module names
+    seen: dict[str, str] = {}  # the station-wide names: tasks, tools, gun signals
+    data: list[tuple[RobotSpec, str, str]] = []
+    for spec in robots:
+        gun = spec.gun
+        names = [(f"{spec.key}.task", spec.task), (f"{spec.key}.tool.name", spec.tool.name)]
+        names += [(f"{spec.key}.gun.{k}", getattr(gun, k)) for k in ("close_output", "open_output", "closed_input",
+                                                                     "opened_input") if getattr(gun, k)]
+        data += [(spec, f"{spec.key}.gun.{k}", getattr(gun, k)) for k in ("spotdata", "gundata") if getattr(gun, k)]
+        for key, name in names:
+            _not_emitted(r, key, name, emitted)
+            clash = seen.get(name.lower())
+            if clash:
+                shared = ".gun." in key and ".gun." in clash
+                raise r.fail(key, f"{name!r} is also used at {clash} (RAPID ignores case); expected a name of its own"
+                             + (": two robots must not drive the same gun signal" if shared else ""))
+            seen[name.lower()] = key
+    local: dict[tuple[str, str], str] = {}
+    for spec, key, name in data:
+        _not_emitted(r, key, name, emitted)
+        clash = seen.get(name.lower()) or local.get((spec.key, name.lower()))
+        if clash:
+            raise r.fail(key, f"{name!r} is also used at {clash} (RAPID ignores case); expected a name of its own")
+        local[(spec.key, name.lower())] = key
+
+
+def _not_emitted(r: _Reader, key: str, name: str, emitted: set[str]) -> None:
+    if name.lower() in emitted or _target_like(name):
+        raise r.fail(key, f"{name!r} is a name weldop's RAPID output declares itself; expected another name")
+
+
+def _target_like(name: str) -> bool:
+    return bool(EMITTED_PATTERN.fullmatch(name))
 
 
 def _positive_vector(r: _Reader, node: Any, key: str) -> np.ndarray:
@@ -395,7 +462,7 @@ def _check_urdf(r: _Reader, urdf: Path, flange: str, key: str) -> list[tuple[flo
 
 
 def _tool(r: _Reader, node: Any, key: str) -> Tool:
-    m = r.mapping(node, key, ("name", "tcp", "mass_kg"), ("cog_mm", "geometry"))
+    m = r.mapping(node, key, ("name", "tcp", "mass_kg"), ("cog_mm", "geometry", "inertia_kgm2"))
     geometry = m.get("geometry", [])
     if not isinstance(geometry, list):
         raise r.fail(f"{key}.geometry", f"expected a list of primitives, got {_kind(geometry)}")
@@ -406,6 +473,9 @@ def _tool(r: _Reader, node: Any, key: str) -> Tool:
         mass_kg=r.number(m["mass_kg"], f"{key}.mass_kg", positive=True),
         cog=tuple(float(c) for c in cog),
         geometry=tuple(r.primitive(g, f"{key}.geometry[{i}]", with_pose=True) for i, g in enumerate(geometry)),
+        inertia_kgm2=tuple(float(r.number(float(x), f"{key}.inertia_kgm2[{i}]", non_negative=True))
+                           for i, x in enumerate(r.vector(m["inertia_kgm2"], f"{key}.inertia_kgm2", 3)))
+        if "inertia_kgm2" in m else None,
     )
 
 

@@ -39,6 +39,51 @@ class Tool:
     mass_kg: float
     cog: tuple[float, float, float]  # m, in the flange frame
     geometry: tuple[Primitive, ...] = ()
+    inertia_kgm2: tuple[float, float, float] | None = None  # about the cog, flange axes; None: estimated
+
+    def inertia(self) -> tuple[float, float, float]:
+        """Moments of inertia (kg m^2) about the cog along the flange axes: as given, or
+        estimated with the mass spread evenly over the collision primitives' volumes
+        (solid), or, without primitives, as a solid sphere of 100 mm radius."""
+        if self.inertia_kgm2 is not None:
+            return self.inertia_kgm2
+        if not self.geometry:
+            i = 0.4 * self.mass_kg * 0.1 ** 2
+            return (i, i, i)
+        vols = [float(np.prod(p.size)) if p.kind == "box" else np.pi * p.radius ** 2 * p.length for p in self.geometry]
+        total = np.zeros((3, 3))
+        cog = np.asarray(self.cog, dtype=float)
+        for p, v in zip(self.geometry, vols):
+            m = self.mass_kg * v / sum(vols)
+            if p.kind == "box":
+                a, b, c = p.size
+                local = np.diag([b * b + c * c, a * a + c * c, a * a + b * b]) * m / 12.0
+            else:
+                r, h = p.radius, p.length
+                side = m * (3 * r * r + h * h) / 12.0
+                local = np.diag([side, side, m * r * r / 2.0])
+            rot, d = p.pose[:3, :3], p.pose[:3, 3] - cog
+            total += rot @ local @ rot.T + m * (float(d @ d) * np.eye(3) - np.outer(d, d))
+        return tuple(float(x) for x in np.diag(total))
+
+
+@dataclass(frozen=True)
+class Gun:
+    """The welding gun's I/O and weld data names of one robot (RAPID identifiers): each
+    robot drives only its own signals."""
+
+    close_output: str
+    open_output: str
+    closed_input: str | None = None  # feedback: the gun is closed (WaitDI before the weld time)
+    opened_input: str | None = None  # feedback: the gun is open (WaitDI before moving on)
+    feedback_time_s: float = 2.0  # s, longest wait for a feedback input before the program stops
+    spotdata: str = ""  # SpotWare spot data name (weld_routine spotware)
+    gundata: str = ""  # SpotWare gun data name
+
+
+def default_gun(task: str) -> Gun:
+    """Signal and data names derived from the task name (e.g. doGunClose_T_ROB1)."""
+    return Gun(f"doGunClose_{task}", f"doGunOpen_{task}", spotdata=f"spot_{task}", gundata=f"gun_{task}")
 
 
 @dataclass(frozen=True)
@@ -55,6 +100,11 @@ class RobotSpec:
     jerk_limits: np.ndarray  # rad/s^3
     limit_overrides: tuple[tuple[float, float] | None, ...] = ()  # rad, per joint, None = URDF's
     key: str = ""  # key path in the cell file, e.g. "robots[0]", for messages
+    gun: Gun | None = None  # None: the names of default_gun(task)
+
+    @property
+    def gun_io(self) -> Gun:
+        return self.gun if self.gun is not None else default_gun(self.task)
 
 
 @dataclass(frozen=True)
@@ -120,7 +170,6 @@ class ProcessSettings:
     sequencer_iterations: int = 500
     weld_routine: str = "generic"  # "generic" | "spotware"
     postprocessor: str = "abb_rapid"
-    io: dict = field(default_factory=dict)  # RAPID signal / data names for the weld routine
 
 
 @dataclass(frozen=True)

@@ -241,8 +241,9 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
                                               [candidates[(robot.task, j)] for j in order], seed)
         if raws is None:
             return None, (failure, message)
+        corner_zones(raws, proc.air_zone, proc.clearance_margin)
         limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
-        flyby = [r.kind in ("via", "transition") for r in raws]
+        flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
 
         def check(qs):
             res = check_motion(arms[index], qs, proc.clearance_margin)
@@ -334,6 +335,20 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
     return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None)
 
 
+def corner_zones(raws: list, air_zone: float, margin: float) -> None:
+    """A via or transition point whose motions in and out keep less than the air zone
+    plus the margin gets a smaller zone (whole mm, "air5" = 5 mm), or ``fine`` (a stop)
+    under 1 mm: the controller cuts the corner by up to the zone radius, which the
+    clearance checks (of the programmed joint paths) do not see."""
+    for k, r in enumerate(raws[:-1]):
+        if r.kind not in ("via", "transition") or r.zone != "air":
+            continue
+        room = min(r.clearance, raws[k + 1].clearance) - margin  # m the corner may cut
+        if room < air_zone - 1e-9:
+            mm = math.floor(room * 1000.0 + 1e-9)
+            r.zone = "fine" if mm < 1 else f"air{mm}"
+
+
 def _trapped(cell: Cell, robots: list[Robot], history: list) -> tuple[str, str] | None:
     """(key, message) for failures that all leave (or all reach) the same joint of one
     robot: that joint's configuration is the trap, not the moves; None otherwise."""
@@ -416,7 +431,10 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     other = nearest_split(cell, robots, candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         progress("assign: the robots wait for each other; planning the nearest-robot split too")
-        alt = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, other, seed, progress)
+        try:
+            alt = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, other, seed, progress)
+        except PlanningError as exc:  # the split is only an alternative: its failure keeps the first plan
+            alt = Coordinated([], [], math.inf, [], [], math.inf, exc)
         keep = alt.end < run.end - 1e-9
         trace.append({"rule": f"coordinated: the balanced assignment ends at {run.end:.3f} s ({waits:.3f} s of "
                       f"waits), each movable joint with the nearer robot at {alt.end:.3f} s",

@@ -99,8 +99,11 @@ class AirMoveFailure:
     joints: tuple = (None, None)  # the move's two joint ids (None: home)
 
 
-def _describe(c) -> str:
-    return f"{c.robot_part} comes {c.distance * 1000:.1f} mm from {c.obstacle}"
+def _describe(ac: ArmCollision, c) -> str:
+    text = f"{c.robot_part} comes {c.distance * 1000:.1f} mm from {c.obstacle}"
+    if c.robot_part in ac.robot_names and ac.gmodel.geometryObjects[ac.robot_names.index(c.robot_part)].parentJoint == 1:
+        text += " (a part only axis 1 moves: the robot's column cannot swing past it; move the robot away)"
+    return text
 
 
 def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: Raw, b: Raw, seed: int,
@@ -149,7 +152,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
                 checked = _split_failing(cell, robot, ac, a, vias, b, margin)
                 if checked is not None:
                     return _named(checked, a, b), tried + [f"{name} ({air.method}): clear"]
-                tried.append(f"{name} ({air.method}): {_describe(_worst(ac, a, vias, b))}")
+                tried.append(f"{name} ({air.method}): {_describe(ac, _worst(ac, a, vias, b))}")
         if name == "TCP route":
             if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
                 routes.append(("route without transition point", ctx, False))
@@ -263,7 +266,7 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
     legs = {} if legs is None else legs
     failed = {} if failed is None else failed
     d = cell.process.approach_distance
-    home = Raw("home", "pHome", None, home_pose(cell, robot), robot.spec.home, "abs_joint", "air", "fine")
+    home = Raw("home", "jHome", None, home_pose(cell, robot), robot.spec.home, "abs_joint", "air", "fine")
     home.clearance = check_motion(ac, [robot.spec.home, robot.spec.home], -math.inf).worst.distance
     out = [home]
     prev = home
@@ -303,7 +306,7 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
         weld.clearance = ret.clearance = cand.clearance  # the straight approach, checked in reach
         out += [weld, ret]
         prev, prev_tong = ret, cand.tong_pose
-    end = Raw("home", "pHome", None, home.pose, robot.spec.home, "abs_joint", "air", "fine")
+    end = Raw("home", "jHome", None, home.pose, robot.spec.home, "abs_joint", "air", "fine")
     vias, failure = leg(len(order), prev, end, False)
     if failure is not None:
         return None, failure
@@ -332,7 +335,7 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
         if failure is None:
             return raws, None, ""
         failures.append(failure)
-        if sum(1 for f in failures if f.label == failure.label) > options.leg_retries:
+        if sum(1 for f in failures if f.label == failure.label) >= options.leg_retries:
             break
         k = failure.leg
         i = -1 if k == 0 else _index(layers[k - 1], chosen[k - 1])

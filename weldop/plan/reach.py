@@ -114,8 +114,8 @@ def joint_reach(cell: Cell, robot: Robot, arm: ArmCollision, joint: WeldJoint,
                 # where the air moves start and end with no allowance for the electrode
                 res = check_motion(arm, path[::-1], margin, tip_contact_allowed=True)
                 at_approach = clearance(arm, path[-1])
-                if res.ok and at_approach.distance < margin:
-                    res = MotionCheck(False, at_approach, res.samples)
+                if at_approach.distance < res.worst.distance:  # the motion's own start is part of it
+                    res = MotionCheck(res.ok and at_approach.distance >= margin, at_approach, res.samples)
                 seen[key] = res
             res = seen[key]
             if not res.ok:

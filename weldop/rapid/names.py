@@ -51,3 +51,13 @@ def identifier_problem(name: str) -> str | None:
     if name.lower() in {p.lower() for p in PREDEFINED}:
         return "is a predefined RAPID name"
     return None
+
+
+# Names weldop's RAPID output declares in every task (plus Weld_<task>, the module): a
+# user-given name (tool, signal, data) must be none of them, ignoring case.
+EMITTED_NAMES = frozenset(
+    ["main", "taskList", "syncStart", "syncEnd", "wobjPart", "vAir", "vApproach", "zAir", "zApproach", "jHome",
+     "WeldSpot", "weldTime", "GunOpen", "GunClose"]
+)
+# ... and its target, interlock and smaller-zone names: pA001, pW012, pR003, pV001_002_1, pT..., syncI3, zAir5
+EMITTED_PATTERN = re.compile(r"(p[AWRVT](\d{3,}|H)(_.*)?|syncI\d+|zAir\d+)", re.IGNORECASE)

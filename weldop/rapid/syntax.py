@@ -48,6 +48,7 @@ class DataDecl:
     value: object  # None, float, str, bool, Ref or list of those
     line: int
     local: bool = False
+    task: bool = False  # TASK PERS: one value per task, not shared between the tasks
 
 
 @dataclass(frozen=True)
@@ -156,13 +157,14 @@ class _Parser:
         while not self.is_kw("ENDMODULE"):
             if self.tok.kind == "eof":
                 raise RapidSyntaxError(self.tok.line, "missing ENDMODULE")
-            local = False
+            local = task = False
             if self.is_kw("LOCAL", "TASK"):
-                local = self.take().text.upper() == "LOCAL"
+                scope = self.take().text.upper()
+                local, task = scope == "LOCAL", scope == "TASK"
             if self.is_kw("CONST", "VAR", "PERS"):
                 if mod.routines:
                     raise RapidSyntaxError(self.tok.line, "data declaration after a routine")
-                mod.data.append(self.declaration(local))
+                mod.data.append(self.declaration(local, task))
             elif self.is_kw("PROC"):
                 mod.routines.append(self.proc())
             else:
@@ -172,7 +174,7 @@ class _Parser:
             raise RapidSyntaxError(self.tok.line, "text after ENDMODULE")
         return mod
 
-    def declaration(self, local: bool = False) -> DataDecl:
+    def declaration(self, local: bool = False, task: bool = False) -> DataDecl:
         storage = self.take()
         dtype = self.ident().text
         name = self.ident()
@@ -196,7 +198,7 @@ class _Parser:
         elif storage.text.upper() == "CONST":
             raise RapidSyntaxError(name.line, f"CONST {name.text} needs a value")
         self.expect(";")
-        return DataDecl(storage.text.upper(), dtype, name.text, tuple(dims), value, name.line, local)
+        return DataDecl(storage.text.upper(), dtype, name.text, tuple(dims), value, name.line, local, task)
 
     def value(self):
         tok = self.tok

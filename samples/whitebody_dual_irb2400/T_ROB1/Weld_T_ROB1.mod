@@ -1,21 +1,27 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
-    ! seed 1 - inputs sha256 c943c268f7f5f902e0a83ecf9783cd56f026dec3b03ccea16268c54e507669c5
+    ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
     ! timing model: ruckig; cycle time 26.563 s, interlock waits 0.000 s
     ! weld order: 28 27 26 25 24 23 22 21 20 19 29 30 31
+    ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
+    ! interlocks: none
+    ! gun I/O: doGun1Close, doGun1Open (EIO_weldop.cfg)
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
     VAR syncident syncStart;
     VAR syncident syncEnd;
-    PERS tooldata tGun1 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0,0,0]];
-    PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
+    TASK PERS tooldata tGun1 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0.049,0.049,0.02786]];
+    TASK PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
     CONST speeddata vAir := [2000,500,5000,1000];
     CONST speeddata vApproach := [500,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
+    CONST zonedata zAir9 := [FALSE,9,13.5,13.5,1.35,13.5,1.35];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir17 := [FALSE,17,25.5,25.5,2.55,25.5,2.55];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir18 := [FALSE,18,27,27,2.7,27,2.7];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pHome := [[0.000,-776.032,852.461],[0.353553,-0.612372,0.612372,0.353553],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pVH_028_1 := [[175.000,-570.516,456.231],[0.426512,-0.563992,0.563992,0.426512],[-1,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pVH_028_2 := [[350.000,-365.000,60.000],[0.492934,-0.506968,0.506968,0.492934],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 28, tong pose 1
@@ -83,8 +89,8 @@ MODULE Weld_T_ROB1
         ConfL \On;
         WaitSyncTask syncStart, taskList;
         MoveAbsJ jHome, vAir, fine, tGun1;
-        MoveJ pVH_028_1, vAir, zAir, tGun1 \WObj:=wobjPart;
-        MoveJ pVH_028_2, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pVH_028_1, vAir, zAir11, tGun1 \WObj:=wobjPart;
+        MoveJ pVH_028_2, vAir, zAir11, tGun1 \WObj:=wobjPart;
         ! joint 28
         MoveJ pA028, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW028, vApproach, fine, tGun1 \WObj:=wobjPart;
@@ -105,8 +111,8 @@ MODULE Weld_T_ROB1
         MoveL pW025, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR025, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV025_024_1, vAir, zAir, tGun1 \WObj:=wobjPart;
-        MoveJ pV025_024_2, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pV025_024_1, vAir, zAir9, tGun1 \WObj:=wobjPart;
+        MoveJ pV025_024_2, vAir, zAir9, tGun1 \WObj:=wobjPart;
         MoveJ pV025_024_3, vAir, zAir, tGun1 \WObj:=wobjPart;
         MoveJ pV025_024_4, vAir, zAir, tGun1 \WObj:=wobjPart;
         ! joint 24
@@ -140,7 +146,7 @@ MODULE Weld_T_ROB1
         WeldSpot 0.5;
         MoveL pR019, vApproach, zApproach, tGun1 \WObj:=wobjPart;
         MoveJ pV019_029_1, vAir, zAir, tGun1 \WObj:=wobjPart;
-        MoveJ pV019_029_2, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pV019_029_2, vAir, zAir17, tGun1 \WObj:=wobjPart;
         ! joint 29
         MoveJ pA029, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW029, vApproach, fine, tGun1 \WObj:=wobjPart;
@@ -156,17 +162,17 @@ MODULE Weld_T_ROB1
         MoveL pW031, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR031, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV031_H_1, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pV031_H_1, vAir, zAir18, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
         WaitSyncTask syncEnd, taskList;
     ENDPROC
 
     PROC WeldSpot(num weldTime)
-        ! close the tong, hold for the weld time (s), open the tong
-        SetDO doGunOpen, 0;
-        SetDO doGunClose, 1;
+        ! close the gun, hold for the weld time (s), open the gun
+        SetDO doGun1Open, 0;
+        SetDO doGun1Close, 1;
         WaitTime weldTime;
-        SetDO doGunClose, 0;
-        SetDO doGunOpen, 1;
+        SetDO doGun1Close, 0;
+        SetDO doGun1Open, 1;
     ENDPROC
 ENDMODULE

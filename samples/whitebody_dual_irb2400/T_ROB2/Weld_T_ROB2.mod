@@ -1,21 +1,27 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
-    ! seed 1 - inputs sha256 c943c268f7f5f902e0a83ecf9783cd56f026dec3b03ccea16268c54e507669c5
+    ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
     ! timing model: ruckig; cycle time 34.739 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 11 12
+    ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
+    ! interlocks: none
+    ! gun I/O: doGun2Close, doGun2Open (EIO_weldop.cfg)
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
     VAR syncident syncStart;
     VAR syncident syncEnd;
-    PERS tooldata tGun2 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0,0,0]];
-    PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
+    TASK PERS tooldata tGun2 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0.049,0.049,0.02786]];
+    TASK PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
     CONST speeddata vAir := [2000,500,5000,1000];
     CONST speeddata vApproach := [500,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
+    CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir8 := [FALSE,8,12,12,1.2,12,1.2];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir12 := [FALSE,12,18,18,1.8,18,1.8];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir16 := [FALSE,16,24,24,2.4,24,2.4];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pHome := [[0.000,776.032,852.461],[0.353553,0.612372,0.612372,-0.353553],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 5, tong pose -1
     CONST robtarget pA005 := [[-100.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW005 := [[-100.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -131,7 +137,7 @@ MODULE Weld_T_ROB2
         WeldSpot 0.5;
         MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
         MoveJ pV001_006_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV001_006_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_2, vAir, zAir16, tGun2 \WObj:=wobjPart;
         ! joint 6
         MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -162,7 +168,7 @@ MODULE Weld_T_ROB2
         MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV018_015_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV018_015_1, vAir, zAir16, tGun2 \WObj:=wobjPart;
         MoveJ pV018_015_2, vAir, zAir, tGun2 \WObj:=wobjPart;
         ! joint 15
         MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
@@ -182,7 +188,7 @@ MODULE Weld_T_ROB2
         MoveJ pT013_009_1, vAir, zAir, tGun2 \WObj:=wobjPart;
         MoveJ pV013_009_2, vAir, zAir, tGun2 \WObj:=wobjPart;
         MoveJ pV013_009_3, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV013_009_4, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_4, vAir, zAir12, tGun2 \WObj:=wobjPart;
         ! joint 9
         MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -193,7 +199,7 @@ MODULE Weld_T_ROB2
         MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pT010_011_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pT010_011_1, vAir, zAir8, tGun2 \WObj:=wobjPart;
         ! joint 11
         MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -204,18 +210,18 @@ MODULE Weld_T_ROB2
         MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV012_H_1, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV012_H_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV012_H_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
+        MoveJ pV012_H_2, vAir, zAir5, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         WaitSyncTask syncEnd, taskList;
     ENDPROC
 
     PROC WeldSpot(num weldTime)
-        ! close the tong, hold for the weld time (s), open the tong
-        SetDO doGunOpen, 0;
-        SetDO doGunClose, 1;
+        ! close the gun, hold for the weld time (s), open the gun
+        SetDO doGun2Open, 0;
+        SetDO doGun2Close, 1;
         WaitTime weldTime;
-        SetDO doGunClose, 0;
-        SetDO doGunOpen, 1;
+        SetDO doGun2Close, 0;
+        SetDO doGun2Open, 1;
     ENDPROC
 ENDMODULE
