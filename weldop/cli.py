@@ -189,9 +189,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM, turned into an exception so that the staged output is removed."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+
     parser = build_parser()
     args = parser.parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return int(args.func(args))
     except InputError as exc:
@@ -203,6 +214,20 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("weldop: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("weldop: terminated", file=sys.stderr)
+        return 143
+    except SystemError as exc:  # a signal that lands inside compiled (numba) code arrives wrapped
+        cause = exc.__cause__ or exc.__context__
+        if isinstance(cause, Terminated):
+            print("weldop: terminated", file=sys.stderr)
+            return 143
+        if isinstance(cause, KeyboardInterrupt):
+            print("weldop: interrupted", file=sys.stderr)
+            return 130
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import os
+import signal
 from typing import Callable
 
 _JOB: Callable | None = None
@@ -11,6 +12,12 @@ _JOB: Callable | None = None
 
 def _run_job(index: int):
     return _JOB(index)
+
+
+def _worker_signals() -> None:
+    """The worker leaves Ctrl-C and SIGTERM to the parent, which cleans up and ends it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def side_by_side(job: Callable[[int], object], n: int) -> list:
@@ -24,7 +31,7 @@ def side_by_side(job: Callable[[int], object], n: int) -> list:
         return [job(i) for i in range(n)]
     _JOB = job
     try:
-        with mp.get_context("fork").Pool(1) as pool:
+        with mp.get_context("fork").Pool(1, initializer=_worker_signals) as pool:
             first = pool.apply_async(_run_job, (0,))
             rest = [job(i) for i in range(1, n)]
             return [first.get()] + rest

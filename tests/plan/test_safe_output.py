@@ -67,3 +67,24 @@ def test_out_that_would_delete_inputs_is_refused(tmp_path, small_cell, where, mo
     assert cli.main(["plan", str(small_cell), "--out", str(out), "--quiet", "--force"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert tree_bytes(tmp_path) == before  # cell.yaml and part.stl still there, nothing added
+
+
+def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_cell):
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "run" / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "weldop", "plan", str(small_cell), "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seen = []
+    for line in proc.stderr:  # progress lines: terminate once planning is under way
+        seen.append(line)
+        if "assign:" in line:
+            proc.send_signal(signal.SIGTERM)
+            break
+    rest = proc.stderr.read()
+    proc.wait(timeout=60)
+    assert proc.returncode == 143, "".join(seen) + rest
+    assert [ln for ln in rest.splitlines() if not ln.startswith("[")] == ["weldop: terminated"]
+    assert not out.exists() and (not out.parent.exists() or list(out.parent.iterdir()) == [])
