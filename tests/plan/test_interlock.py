@@ -220,3 +220,14 @@ def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots
     monkeypatch.setattr(interlock, "SWEEP_TCP_STEP", 100.0)
     with pytest.raises(InputError):  # never a plan whose clock comes closer than the margin
         plan()
+
+
+def test_robot_clearance_is_the_exact_minimum_on_the_clock(pair, sample_robots):
+    from weldop.plan.schedule import DT, clock_minimum
+
+    (a, _), (b, _) = program(sample_robots[0], [NEAR, AWAY]), program(sample_robots[1], [AWAY, NEAR])
+    got = clock_minimum(a, b, pair)
+    horizon = max(a.end(), b.end())
+    brute = min(pair.distance(a.state(k * DT)[0], b.state(k * DT)[0], math.inf)[0]
+                for k in range(int(horizon / DT) + 2))  # every pair exact at every 10 ms
+    assert got == pytest.approx(brute, abs=1e-5)

@@ -29,7 +29,7 @@ from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan
 from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
-from weldop.plan.schedule import PairDistance, crowding, joint_windows, time_program, tool_reach
+from weldop.plan.schedule import PairDistance, clock_minimum, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 
@@ -327,8 +327,8 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
         robot, _, curve, ac, _ = programs[1]
         programs[1] = (robot, order, curve, ac, raws)
         timelines[1] = timeline
-        robot_clear = results[best][2]
         interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
+        robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
         end = results[best][1]
     else:
         end = max(t.times()[-1][1] for t in timelines)

@@ -209,6 +209,21 @@ def clock_clearance(a: Timeline, b: Timeline, pair: PairDistance, margin: float)
     return worst
 
 
+def clock_minimum(a: Timeline, b: Timeline, pair: PairDistance) -> float:
+    """The robots' smallest distance (m) on the common clock, from exact distance
+    queries: every sample's pairs that may be nearer than the smallest distance found so
+    far are computed with coal, the rest bounded by their spheres; samples advance no
+    faster than the gap above that smallest distance allows (RELATIVE_SPEED), at most
+    DT apart near it. The figure is the distance of an actual sampled configuration pair."""
+    best, t, horizon = math.inf, 0.0, max(a.end(), b.end())
+    while t <= horizon + DT:
+        d = pair.distance(a.state(t)[0], b.state(t)[0], best)[0]
+        best = min(best, d)
+        bound = min(d, getattr(pair, "last_bound", d))
+        t += max(DT, DT * math.floor((bound - best) / RELATIVE_SPEED / DT)) if math.isfinite(best) else DT
+    return best
+
+
 def tool_reach(tool) -> float:
     """Radius (m) of the sphere around the TCP that holds the tool's collision geometry."""
     pts = [p.to_mesh().vertices for p in tool.geometry]
