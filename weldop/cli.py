@@ -38,6 +38,7 @@ def _progress(quiet: bool, stages: list | None = None):
     start = time.perf_counter()
 
     def report(message: str) -> None:
+        _raise_if_signalled()
         now = time.perf_counter() - start
         if stages is not None:
             stages.append((now, message))
@@ -90,6 +91,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             except ImportError:
                 print("weldop: note: pictures skipped: matplotlib is not installed "
                       "(pip install 'weldop[plots]', or use --no-report)", file=sys.stderr)
+        _raise_if_signalled()  # last chance before the output replaces DIR
     progress(f"done: {out_dir} (makespan {plan.makespan:.3f} s, {plan.timing_model} timing)")
     if args.profile:
         _print_profile(stages)
@@ -193,8 +195,19 @@ class Terminated(BaseException):
     """SIGTERM, turned into an exception so that the staged output is removed."""
 
 
+_SIGNALLED: list = []  # non-empty once SIGTERM arrived
+
+
 def _terminate(signum, frame):
+    _SIGNALLED.append(signum)
     raise Terminated()
+
+
+def _raise_if_signalled() -> None:
+    """A SIGTERM whose exception was swallowed (raised inside an at-fork hook or a
+    destructor, where Python only prints it) ends the run at the next stage."""
+    if _SIGNALLED:
+        raise Terminated()
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -18,6 +18,7 @@ def _worker_signals() -> None:
     """The worker leaves Ctrl-C and SIGTERM to the parent, which cleans up and ends it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})
 
 
 def side_by_side(job: Callable[[int], object], n: int) -> list:
@@ -31,7 +32,13 @@ def side_by_side(job: Callable[[int], object], n: int) -> list:
         return [job(i) for i in range(n)]
     _JOB = job
     try:
-        with mp.get_context("fork").Pool(1, initializer=_worker_signals) as pool:
+        # SIGTERM waits while the worker is forked: raised inside fork's hooks it would be lost
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+        try:
+            pool = mp.get_context("fork").Pool(1, initializer=_worker_signals)
+        finally:
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})
+        with pool:
             first = pool.apply_async(_run_job, (0,))
             rest = [job(i) for i in range(1, n)]
             return [first.get()] + rest

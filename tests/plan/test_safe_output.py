@@ -69,7 +69,8 @@ def test_out_that_would_delete_inputs_is_refused(tmp_path, small_cell, where, mo
     assert tree_bytes(tmp_path) == before  # cell.yaml and part.stl still there, nothing added
 
 
-def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_cell):
+@pytest.mark.parametrize("stage", ["avoid:", "assign:", "sequence T_ROB2", "program T_ROB2", "write "])
+def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_cell, stage):
     import signal
     import subprocess
     import sys
@@ -80,7 +81,7 @@ def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_
     seen = []
     for line in proc.stderr:  # progress lines: terminate once planning is under way
         seen.append(line)
-        if "assign:" in line:
+        if stage in line:
             proc.send_signal(signal.SIGTERM)
             break
     rest = proc.stderr.read()

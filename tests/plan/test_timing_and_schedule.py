@@ -153,3 +153,19 @@ def test_syncs_are_rendezvous_as_the_controller_runs_them():
     # a sync one past a's last segment is a's end: b's segment 2 waits for it
     apply_syncs(a, b, [(5, 2)])
     assert b.move_start(2) == pytest.approx(a.end()) == pytest.approx(6.5) and sum(a.waits) == 0.0
+
+
+def test_a_rendezvous_wait_counts_to_the_target_the_robot_waits_at():
+    from weldop.plan.schedule import Timeline
+
+    class Still:  # a move of fixed duration
+        def __init__(self, duration):
+            self.duration, self.qa, self.qb = duration, np.zeros(6), np.zeros(6)
+
+        def at(self, t):
+            return self.qb
+
+    tl = Timeline([Still(0.0), Still(1.0), Still(2.0)], [0.0, 0.5, 0.0], [0.0, 0.0, 3.0])
+    (a0, l0), (a1, l1), (a2, l2) = tl.times()
+    assert (a1, l1) == (1.0, 4.5)  # arrives at 1.0, dwells 0.5, waits 3.0 s before the next move
+    assert (a2, l2) == (6.5, 6.5)

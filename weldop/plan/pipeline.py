@@ -250,9 +250,7 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
             return res.worst.distance if res.ok else None
 
         timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
-        for k, d in timeline.clearance.items():
-            raws[k].clearance = d
-        return raws, timeline
+        return raws, timeline  # the rows keep the programmed (joint-interpolated) path's clearance
 
     def programs_of(index: int):  # the worker also builds the second robot's other direction
         out = [program(index, orders[index][0])]

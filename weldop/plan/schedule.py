@@ -48,8 +48,11 @@ class Timeline:
         return self._cache
 
     def times(self) -> list[tuple[float, float]]:
-        _, arrivals, leaves = self._table()
-        return list(zip(arrivals.tolist(), leaves.tolist()))
+        """(arrival, departure) per step: the robot leaves a target when it starts the next
+        move, so a rendezvous wait before that move counts to the target it waits at."""
+        starts, arrivals, leaves = self._table()
+        departs = np.append(starts[1:], leaves[-1:]) if len(starts) else leaves
+        return list(zip(arrivals.tolist(), np.maximum(departs, leaves).tolist()))
 
     def end(self) -> float:
         return float(self._table()[2][-1])
