@@ -59,7 +59,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     import postprocessors
-    from weldop.output import check_target, staged_output
+    from weldop.output import check_target, recover_leftovers, staged_output
     from weldop.plan.pipeline import plan_cell
     from weldop.report import write_reports
 
@@ -67,6 +67,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.seed is not None and args.seed < 0:
         raise InputError("--seed", "--seed", f"expected a non-negative integer, got {args.seed}")
     check_target(out_dir, args.force)  # refuse before any work
+    recover_leftovers(out_dir, lambda message: print(f"weldop: note: {message}", file=sys.stderr))
+    check_target(out_dir, args.force)  # a restored backup is an existing DIR
     stages: list = []
     progress = _progress(args.quiet, stages)
     progress(f"load {args.cell}")

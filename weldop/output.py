@@ -32,10 +32,43 @@ def check_target(out_dir: Path, force: bool, inputs: list[Path] = ()) -> None:
         if folder.is_relative_to(real):
             raise InputError(str(out_dir), "--out", f"the output folder is or contains the folder of the input file "
                              f"{f}, which replacing it would delete; expected a folder of its own, e.g. --out out")
+    probe_writable(out_dir)
     if out_dir.exists() and not force:
         raise InputError(str(out_dir), "--out", "output folder exists; expected a new folder, or --force to replace it")
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(str(out_dir), "--out", "expected a folder, found a file")
+
+
+def probe_writable(out_dir: Path) -> None:
+    """Refuse, before any planning, a destination that cannot be written: the nearest
+    existing folder of DIR's parent gets a probe folder made and removed."""
+    here = Path(os.path.realpath(out_dir)).parent
+    while not here.exists() and here != here.parent:
+        here = here.parent
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".weldop-probe-", dir=here))
+    except OSError as exc:
+        raise InputError(str(out_dir), "--out", f"cannot write into {here}: {exc.strerror or exc}; expected a "
+                         "writable folder") from None
+
+
+def recover_leftovers(out_dir: Path, note=lambda message: None) -> None:
+    """A run that was killed may have left its temporary folder or the previous output's
+    backup beside DIR: a backup is moved back when DIR is missing (the kill came between
+    the two renames), otherwise removed, and so is a temporary folder; each is noted."""
+    parent = Path(os.path.realpath(out_dir)).parent
+    if not parent.is_dir():
+        return
+    for old in sorted(parent.glob(f".{out_dir.name}.old-*")):
+        if not out_dir.exists():
+            os.replace(old, out_dir)
+            note(f"restored the previous output {out_dir} from {old.name} (an earlier run was interrupted)")
+        else:
+            shutil.rmtree(old, ignore_errors=True)
+            note(f"removed {old.name}, a backup an interrupted run left beside {out_dir}")
+    for tmp in sorted(parent.glob(f".{out_dir.name}.tmp-*")):
+        shutil.rmtree(tmp, ignore_errors=True)
+        note(f"removed {tmp.name}, a temporary folder an interrupted run left beside {out_dir}")
 
 
 @contextmanager

@@ -227,3 +227,24 @@ def test_tool_inertia_estimate_matches_the_solid_body_formulas():
     cyl = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (Primitive("cylinder", np.eye(4), radius=0.07, length=0.15),))
     assert cyl.inertia()[2] == pytest.approx(m * 0.07 ** 2 / 2)
     assert Tool("t", np.eye(4), m, (0, 0, 0), (), (1.0, 2.0, 3.0)).inertia() == (1.0, 2.0, 3.0)
+
+
+def test_urdf_with_a_missing_collision_mesh_is_refused_in_one_line(tmp_path):
+    text = IRB2400_URDF.read_text()
+    a = text.index("<collision>", text.index('<link name="link_2"'))
+    b = text.index("</collision>", a) + len("</collision>")
+    broken = text[:a] + '<collision><geometry><mesh filename="meshes/link_2.stl"/></geometry></collision>' + text[b:]
+    (tmp_path / "robot.urdf").write_text(broken)
+    path = write_cell(tmp_path)
+    path.write_text(path.read_text().replace(str(IRB2400_URDF), "robot.urdf", 1))
+    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert "robots[0].urdf" in res.stderr and "link_2" in res.stderr and "not found" in res.stderr
+
+
+def test_urdf_parse_error_is_one_line_on_stderr(tmp_path):
+    (tmp_path / "bad.urdf").write_text("<robot name='x'><link name='a'><joint oops")
+    path = write_cell(tmp_path)
+    path.write_text(path.read_text().replace(str(IRB2400_URDF), "bad.urdf", 1))
+    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr

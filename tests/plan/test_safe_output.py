@@ -89,3 +89,36 @@ def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_
     assert proc.returncode == 143, "".join(seen) + rest
     assert [ln for ln in rest.splitlines() if not ln.startswith("[")] == ["weldop: terminated"]
     assert not out.exists() and (not out.parent.exists() or list(out.parent.iterdir()) == [])
+
+
+def test_leftovers_of_a_killed_run_are_restored_or_removed_and_noted(tmp_path, small_cell, capsys):
+    run = tmp_path / "run"
+    (run / ".out.old-abc").mkdir(parents=True)
+    (run / ".out.old-abc" / "plan.json").write_text("{}")  # killed between the renames: out missing
+    (run / ".out.tmp-xyz").mkdir()
+    from weldop.output import recover_leftovers
+
+    notes = []
+    recover_leftovers(run / "out", notes.append)
+    assert (run / "out" / "plan.json").read_text() == "{}" and sorted(p.name for p in run.iterdir()) == ["out"]
+    assert len(notes) == 2 and "restored" in notes[0] and "removed" in notes[1]
+
+
+def test_unwritable_destination_is_refused_before_planning(tmp_path, small_cell, capsys):
+    import os
+
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    locked.chmod(0o500)
+    try:
+        if os.access(locked, os.W_OK) and os.geteuid() == 0:
+            # root ignores the mode bits: a file where the parent folder should be instead
+            (tmp_path / "afile").write_text("x")
+            target = tmp_path / "afile" / "out"
+        else:
+            target = locked / "out"
+        assert cli.main(["plan", str(small_cell), "--out", str(target), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert "cannot write into" in err and len(err.strip().splitlines()) == 1
+    finally:
+        locked.chmod(0o700)

@@ -8,6 +8,7 @@ and exit 2. Paths in the file are relative to the file.
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -325,6 +326,7 @@ def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[Robot
         tasks.add(task.lower())
         urdf = r.path(m["urdf"], f"{key}.urdf")
         flange = r.string(m.get("flange_frame", "tool0"), f"{key}.flange_frame")
+        meshes = _urdf_meshes(r, urdf, key)
         urdf_limits = _check_urdf(r, urdf, flange, key)
         overrides: list[tuple[float, float] | None] = []
         if "joint_limits_deg" in m:
@@ -365,6 +367,7 @@ def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[Robot
                 limit_overrides=tuple(overrides),
                 key=key,
                 gun=gun,
+                urdf_meshes=meshes,
             )
         )
     _check_names(r, robots)
@@ -446,15 +449,75 @@ def _positive_vector(r: _Reader, node: Any, key: str) -> np.ndarray:
     return v
 
 
+@contextmanager
+def _captured_stderr():
+    """Collect what C libraries write on file descriptor 2 (into the yielded list's first item)."""
+    import os
+    import sys
+    import tempfile
+
+    out = [""]
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+b") as tmp:
+        os.dup2(tmp.fileno(), 2)
+        try:
+            yield out
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            tmp.seek(0)
+            out[0] = tmp.read().decode("utf-8", "replace")
+
+
+def _urdf_meshes(r: _Reader, urdf: Path, key: str) -> tuple[Path, ...]:
+    """Parse the URDF with yourdfpy (before Pinocchio, whose URDF parser prints to stderr
+    on bad XML) and check that every collision mesh it names exists; returns those files."""
+    import logging
+
+    import yourdfpy
+
+    log = logging.getLogger("yourdfpy")
+    level = log.level
+    log.setLevel(logging.CRITICAL)
+    try:
+        model = yourdfpy.URDF.load(str(urdf), build_scene_graph=False, load_meshes=False,
+                                   load_collision_meshes=False)
+    except Exception as exc:  # lxml and yourdfpy raise many types for bad files
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise r.fail(f"{key}.urdf", f"cannot read URDF {urdf}: {first}") from None
+    finally:
+        log.setLevel(level)
+    files = []
+    for link in model.robot.links:
+        for col in link.collisions:
+            mesh = col.geometry.mesh if col.geometry is not None else None
+            if mesh is None:
+                continue
+            name = mesh.filename
+            if name.startswith("package://"):
+                raise r.fail(f"{key}.urdf", f"link {link.name}: collision mesh {name!r} uses package://; expected a "
+                             "path relative to the URDF file")
+            path = Path(name[len("file://"):] if name.startswith("file://") else name)
+            path = path if path.is_absolute() else urdf.parent / path
+            if not path.is_file():
+                raise r.fail(f"{key}.urdf", f"link {link.name}: collision mesh {path} not found")
+            files.append(path)
+    return tuple(files)
+
+
 def _check_urdf(r: _Reader, urdf: Path, flange: str, key: str) -> list[tuple[float, float]]:
     """Parse the URDF, check the flange frame; return the joint limits (rad) for override checks."""
     import pinocchio as pin
 
-    try:
-        model = pin.buildModelFromUrdf(str(urdf))
-    except Exception as exc:  # Pinocchio raises ValueError/RuntimeError for bad XML
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise r.fail(f"{key}.urdf", f"cannot read URDF {urdf}: {first}") from None
+    with _captured_stderr() as said:  # urdfdom prints its parse errors on the C stderr
+        try:
+            model = pin.buildModelFromUrdf(str(urdf))
+        except Exception as exc:  # Pinocchio raises ValueError/RuntimeError for bad XML
+            model, error = None, exc
+    if model is None:
+        text = (said[0].strip().splitlines() or [""])[0].strip() or str(error).strip() or type(error).__name__
+        raise r.fail(f"{key}.urdf", f"cannot read URDF {urdf}: {' '.join(text.split())}") from None
     if not model.existFrame(flange):
         frames = ", ".join(f.name for f in model.frames if f.name != "universe")
         raise r.fail(f"{key}.flange_frame", f"expected a frame of {urdf.name}, {flange!r} is not one (frames: {frames})")

@@ -101,6 +101,7 @@ class RobotSpec:
     limit_overrides: tuple[tuple[float, float] | None, ...] = ()  # rad, per joint, None = URDF's
     key: str = ""  # key path in the cell file, e.g. "robots[0]", for messages
     gun: Gun | None = None  # None: the names of default_gun(task)
+    urdf_meshes: tuple[Path, ...] = ()  # the collision meshes the URDF names
 
     @property
     def gun_io(self) -> Gun:
@@ -185,7 +186,7 @@ class Cell:
 
     def input_files(self) -> list[Path]:
         """Every file the plan reads: the cell file, the URDFs and the meshes."""
-        files = [self.path] + [r.urdf for r in self.robots] + [self.workpiece.mesh_path]
+        files = [self.path] + [f for r in self.robots for f in (r.urdf, *r.urdf_meshes)] + [self.workpiece.mesh_path]
         return files + [f.mesh_path for f in self.fixtures if f.mesh_path is not None]
 
     def joint(self, joint_id: int) -> WeldJoint:
