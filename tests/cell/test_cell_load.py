@@ -96,7 +96,6 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
         (lambda d: d.update(seed=-1), "seed", "non-negative"),
-        (lambda d: d["process"].update(io={"close_output": "doGunClose"}), "process.io", "per robot"),
         (lambda d: d["robots"][1]["gun"].update(close_output="doGun1Close"), "robots[1].gun.close_output",
          "same gun signal"),
         (lambda d: d["robots"][1]["gun"].update(close_output="DOGUN1CLOSE"), "robots[1].gun.close_output",
@@ -248,3 +247,14 @@ def test_urdf_parse_error_is_one_line_on_stderr(tmp_path):
     path.write_text(path.read_text().replace(str(IRB2400_URDF), "bad.urdf", 1))
     res = subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
+
+
+def test_older_cells_process_io_becomes_each_robots_own_signals(tmp_path):
+    doc = copy.deepcopy(BASE)
+    for r in doc["robots"]:
+        r.pop("gun")
+    doc["process"]["io"] = {"close_output": "doGunClose", "open_output": "doGunOpen"}
+    cell = load_cell(write_cell(tmp_path, doc))
+    guns = [s.gun_io for s in cell.robots]
+    assert [g.close_output for g in guns] == ["doGunClose_T_ROB1", "doGunClose_T_ROB2"]
+    assert [g.open_output for g in guns] == ["doGunOpen_T_ROB1", "doGunOpen_T_ROB2"]

@@ -226,7 +226,7 @@ def load_cell(path: str | Path) -> Cell:
     if seed < 0:
         raise r.fail("seed", f"expected a non-negative integer, got {seed}")
     process = _process(r, top.get("process", {}))
-    robots = _robots(r, top["robots"], process.weld_routine)
+    robots = _robots(r, top["robots"], process.weld_routine, process.io)
     workpiece = _workpiece(r, top["workpiece"])
     fixtures = _fixtures(r, top.get("fixtures", []))
     joints = _joints(r, top["weld_joints"])
@@ -278,10 +278,10 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         counts[k] = r.integer(m.get(k, default), f"process.{k}")
         if counts[k] < 2:
             raise r.fail(f"process.{k}", f"expected an integer >= 2, got {counts[k]}")
-    if "io" in m:  # cell-wide signals would have both robots switch each other's gun
-        raise r.fail("process.io", "gun I/O is per robot: give robots[i].gun {close_output, open_output, "
-                     "closed_input, opened_input, spotdata, gundata} (defaults: doGunClose_<task> ...) and remove "
-                     "process.io")
+    io: dict[str, str] = {}
+    if "io" in m:  # older cells: name stems, made each robot's own below (robots[i].gun)
+        io_map = r.mapping(m["io"], "process.io", (), ("close_output", "open_output", "spotdata", "gundata"))
+        io = {k: r.identifier(v, f"process.io.{k}") for k, v in io_map.items()}
     return ProcessSettings(
         tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
         approach_speed=num("approach_speed_mm_s", d.approach_speed, MM),
@@ -300,10 +300,11 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         sequencer_population=counts["sequencer_population"],
         sequencer_iterations=counts["sequencer_iterations"],
         postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),
+        io=io,
     )
 
 
-def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[RobotSpec, ...]:
+def _robots(r: _Reader, node: Any, weld_routine: str = "generic", io: dict | None = None) -> tuple[RobotSpec, ...]:
     if not isinstance(node, list) or not node:
         raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
     if len(node) != 2:  # robot-robot checks and interlocks are for two robots
@@ -353,7 +354,7 @@ def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[Robot
             raise r.fail(f"{key}.tool.name", f"expected a tool name unique among the robots (RAPID ignores case), "
                          f"{tool.name!r} is used twice")
         tools.add(tool.name.lower())
-        gun = _gun(r, m.get("gun", {}), f"{key}.gun", task, weld_routine)
+        gun = _gun(r, m.get("gun", {}), f"{key}.gun", task, weld_routine, io or {})
         robots.append(
             RobotSpec(
                 task=task,
@@ -377,25 +378,30 @@ def _robots(r: _Reader, node: Any, weld_routine: str = "generic") -> tuple[Robot
 GUN_KEYS = ("close_output", "open_output", "closed_input", "opened_input", "feedback_time_s", "spotdata", "gundata")
 
 
-def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str) -> Gun:
+def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str, io: dict) -> Gun:
+    """The robot's gun names: as given, else from the cell's ``process.io`` (signal names
+    with _<task> appended, so each robot still drives its own; data names as they are),
+    else derived from the task name."""
     m = r.mapping(node, key, (), GUN_KEYS)
+    d = default_gun(task)
+    fallback = {k: getattr(d, k) for k in ("close_output", "open_output", "closed_input", "opened_input")}
+    fallback.update({k: f"{io[k]}_{task}" for k in ("close_output", "open_output") if k in io})
+    fallback.update({k: io.get(k) for k in ("spotdata", "gundata")})
     if weld_routine == "spotware":  # SpotL needs SpotWare data that exist on the controller: no invented names
         for k in ("spotdata", "gundata"):
-            if k not in m:
+            if k not in m and not fallback[k]:
                 raise r.fail(f"{key}.{k}", "missing key (weld_routine spotware: the name of this robot's SpotWare "
                              f"{k}, as configured on the controller)")
-    d = default_gun(task)
     names = {}
     for k in ("close_output", "open_output", "closed_input", "opened_input", "spotdata", "gundata"):
-        default = getattr(d, k)
         if k in m:
             names[k] = r.identifier(m[k], f"{key}.{k}")
-        elif default:
-            problem = identifier_problem(default)
+        elif fallback[k]:
+            problem = identifier_problem(fallback[k])
             if problem:
-                raise r.fail(f"{key}.{k}", f"the default name {default!r} derived from the task name {problem}; "
-                             "give the name")
-            names[k] = default
+                source = f"process.io.{k}" if k in io else f"{key}.task"
+                raise r.fail(f"{key}.{k}", f"the name {fallback[k]!r} derived from {source} {problem}; give the name")
+            names[k] = fallback[k]
         else:
             names[k] = None
     wait = r.number(m["feedback_time_s"], f"{key}.feedback_time_s", positive=True) if "feedback_time_s" in m \

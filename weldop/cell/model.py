@@ -171,6 +171,7 @@ class ProcessSettings:
     sequencer_iterations: int = 500
     weld_routine: str = "generic"  # "generic" | "spotware"
     postprocessor: str = "abb_rapid"
+    io: dict = field(default_factory=dict)  # older cells' cell-wide gun names (robots[i].gun is derived from it)
 
 
 @dataclass(frozen=True)

@@ -424,7 +424,10 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         robot_time.full[robot.task], memos[robot.task] = full, memo
         ctx.cache.update(routes)
     assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
-    run = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, assignment, seed, progress)
+    try:
+        run = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, assignment, seed, progress)
+    except PlanningError as exc:  # e.g. an air move no attempt can make: the nearest-robot split may avoid it
+        run = Coordinated([], [], math.inf, [], [], math.inf, exc)
     waits = sum(sum(t.waits) for t in run.timelines)
     other = nearest_split(cell, robots, candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
@@ -434,8 +437,10 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         except PlanningError as exc:  # the split is only an alternative: its failure keeps the first plan
             alt = Coordinated([], [], math.inf, [], [], math.inf, exc)
         keep = alt.end < run.end - 1e-9
-        trace.append({"rule": f"coordinated: the balanced assignment ends at {run.end:.3f} s ({waits:.3f} s of "
-                      f"waits), each movable joint with the nearer robot at {alt.end:.3f} s",
+        first = f"ends at {run.end:.3f} s ({waits:.3f} s of waits)" if run.error is None else "has no plan"
+        second = f"at {alt.end:.3f} s" if alt.error is None else "no plan"
+        trace.append({"rule": f"coordinated: the balanced assignment {first}, each movable joint with the nearer "
+                      f"robot {second}",
                       "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
         if keep:
             run, assignment = alt, other

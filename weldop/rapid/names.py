@@ -57,7 +57,7 @@ def identifier_problem(name: str) -> str | None:
 # user-given name (tool, signal, data) must be none of them, ignoring case.
 EMITTED_NAMES = frozenset(
     ["main", "taskList", "syncStart", "syncEnd", "wobjPart", "vAir", "vApproach", "zAir", "zApproach", "jHome",
-     "WeldSpot", "weldTime", "GunOpen", "GunClose"]
+     "WeldSpot", "weldTime"]
 )
 # ... and its target, interlock and smaller-zone names: pA001, pW012, pR003, pV001_002_1, pT..., syncI3, zAir5
 EMITTED_PATTERN = re.compile(r"(p[AWRVT](\d{3,}|H)(_.*)?|syncI\d+|zAir\d+)", re.IGNORECASE)
