@@ -96,6 +96,13 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
         (lambda d: d.update(seed=-1), "seed", "non-negative"),
+        (lambda d: d["process"].update(grid_pitch_mm=0.01), "process.grid_pitch_mm", "cubes"),
+        (lambda d: d["process"].update(sequencer_population=5000, sequencer_iterations=5000),
+         "process.sequencer_iterations", "limit"),
+        (lambda d: d["process"].update(approach_distance_mm=5000), "process.approach_distance_mm", "at most"),
+        (lambda d: d["weld_joints"][3].update(weld_time_s=1e6), "weld_joints[3].weld_time_s", "at most"),
+        (lambda d: d["robots"][0]["jerk_limits_deg_s3"].__setitem__(2, 1e-9), "robots[0].jerk_limits_deg_s3[2]",
+         "at least 1"),
         (lambda d: d["robots"][1]["gun"].update(close_output="doGun1Close"), "robots[1].gun.close_output",
          "same gun signal"),
         (lambda d: d["robots"][1]["gun"].update(close_output="DOGUN1CLOSE"), "robots[1].gun.close_output",
@@ -258,3 +265,13 @@ def test_older_cells_process_io_becomes_each_robots_own_signals(tmp_path):
     guns = [s.gun_io for s in cell.robots]
     assert [g.close_output for g in guns] == ["doGunClose_T_ROB1", "doGunClose_T_ROB2"]
     assert [g.open_output for g in guns] == ["doGunOpen_T_ROB1", "doGunOpen_T_ROB2"]
+
+
+def test_urdf_joint_without_velocity_is_refused(tmp_path):
+    text = IRB2400_URDF.read_text()
+    a = text.index('velocity="', text.index('<joint name="joint_2"')) + len('velocity="')
+    (tmp_path / "slow.urdf").write_text(text[:a] + "0" + text[text.index('"', a):])
+    path = write_cell(tmp_path)
+    path.write_text(path.read_text().replace(str(IRB2400_URDF), "slow.urdf", 1))
+    err = rejected(tmp_path, text=path.read_text())
+    assert err.key == "robots[0].urdf" and "joint(s) 2" in err.expected and "velocity" in err.expected

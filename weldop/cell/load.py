@@ -230,7 +230,41 @@ def load_cell(path: str | Path) -> Cell:
     workpiece = _workpiece(r, top["workpiece"])
     fixtures = _fixtures(r, top.get("fixtures", []))
     joints = _joints(r, top["weld_joints"])
+    _check_bounds(r, process, workpiece, joints)
     return Cell(name, file, seed, process, robots, workpiece, fixtures, joints)
+
+
+MAX_GRID_CELLS = 3e8  # the part's obstacle grid and free-space mask (bytes each)
+MAX_SWARM_WORK = 2e6  # sequencer population x iterations
+MAX_JOINTS = 2000
+MAX_APPROACH = 0.5  # m
+MAX_WELD_TIME = 60.0  # s
+
+
+def _check_bounds(r: _Reader, process: ProcessSettings, workpiece: Workpiece, joints) -> None:
+    """Resource limits checked up front, with the figure and the limit, instead of a
+    MemoryError or an hour-long run later."""
+    from weldop.avoid.route import REGION_MARGIN
+
+    ext = workpiece.mesh.bounds[1] - workpiece.mesh.bounds[0] + 2 * REGION_MARGIN
+    cells = float(np.prod(np.ceil(ext / process.grid_pitch)))
+    if cells > MAX_GRID_CELLS:
+        size = " x ".join(f"{e * 1000:.0f}" for e in ext)
+        raise r.fail("process.grid_pitch_mm", f"the part's grid ({size} mm with the margin) would have {cells:.3g} "
+                     f"cubes of {process.grid_pitch * 1000:g} mm (limit {MAX_GRID_CELLS:.0e}); expected a coarser "
+                     "pitch, or check workpiece.mesh_units")
+    work = process.sequencer_population * process.sequencer_iterations
+    if work > MAX_SWARM_WORK:
+        raise r.fail("process.sequencer_iterations", f"population x iterations is {work} (limit {MAX_SWARM_WORK:.0e}); "
+                     "expected fewer")
+    if process.approach_distance > MAX_APPROACH:
+        raise r.fail("process.approach_distance_mm", f"expected at most {MAX_APPROACH * 1000:.0f} mm, got "
+                     f"{process.approach_distance * 1000:g}")
+    if len(joints) > MAX_JOINTS:
+        raise r.fail("weld_joints", f"{len(joints)} joints (limit {MAX_JOINTS}); expected fewer per cell")
+    for j in joints:
+        if j.weld_time_s > MAX_WELD_TIME:
+            raise r.fail(f"{j.key}.weld_time_s", f"expected at most {MAX_WELD_TIME:g} s, got {j.weld_time_s:g}")
 
 
 def _process(r: _Reader, node: Any) -> ProcessSettings:
@@ -449,9 +483,11 @@ def _target_like(name: str) -> bool:
 
 
 def _positive_vector(r: _Reader, node: Any, key: str) -> np.ndarray:
+    """Six acceleration or jerk limits (deg): at least 1 each, below which timing is meaningless."""
     v = r.vector(node, key, 6)
     for i, x in enumerate(v):
-        r.number(float(x), f"{key}[{i}]", positive=True)
+        if not r.number(float(x), f"{key}[{i}]", positive=True) >= 1.0:
+            raise r.fail(f"{key}[{i}]", f"expected at least 1, got {x:g}")
     return v
 
 
@@ -524,6 +560,10 @@ def _check_urdf(r: _Reader, urdf: Path, flange: str, key: str) -> list[tuple[flo
     if model is None:
         text = (said[0].strip().splitlines() or [""])[0].strip() or str(error).strip() or type(error).__name__
         raise r.fail(f"{key}.urdf", f"cannot read URDF {urdf}: {' '.join(text.split())}") from None
+    slow = [k + 1 for k, v in enumerate(model.velocityLimit) if not v > 1e-6]
+    if slow:
+        raise r.fail(f"{key}.urdf", f"joint(s) {', '.join(map(str, slow))} of {urdf.name} have no velocity limit "
+                     "(<limit velocity> 0 or missing): expected a positive velocity, timing needs it")
     if not model.existFrame(flange):
         frames = ", ".join(f.name for f in model.frames if f.name != "universe")
         raise r.fail(f"{key}.flange_frame", f"expected a frame of {urdf.name}, {flange!r} is not one (frames: {frames})")
