@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 from pathlib import Path
 
 from weldop import __version__
@@ -15,8 +16,16 @@ from weldop.units import deg, mm, quat
 CSV_COLUMNS = [
     "step", "kind", "joint_id", "target", "x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz",
     "q1_deg", "q2_deg", "q3_deg", "q4_deg", "q5_deg", "q6_deg", "cf1", "cf4", "cf6", "cfx",
-    "pose", "t_start_s", "t_end_s", "clearance_mm",
+    "pose", "t_start_s", "t_end_s", "clearance_mm", "quadrant_boundary",
 ]
+BOUNDARY = math.radians(0.01)  # an axis 1/4/6 this close to a multiple of 90 deg: its confdata digit may flip
+
+
+def quadrant_boundary(q) -> str:
+    """Axes 1, 4 and 6 whose value lies within 0.01 deg of a multiple of 90 deg (e.g. "4"):
+    the controller's own IK may land in the neighbouring quadrant, so ConfJ/ConfL could stop."""
+    near = [k + 1 for k in (0, 3, 5) if abs(q[k] - round(q[k] / (math.pi / 2)) * (math.pi / 2)) < BOUNDARY]
+    return " ".join(map(str, near))
 
 
 def sequence_csv(rp: RobotPlan) -> str:
@@ -33,7 +42,7 @@ def sequence_csv(rp: RobotPlan) -> str:
             + [deg(v) for v in s.q]
             + list(s.conf)
             + ["" if s.tong_pose is None else s.tong_pose, f"{s.t_start:.3f}", f"{s.t_end:.3f}",
-               f"{s.clearance * 1000.0:.1f}"]
+               f"{s.clearance * 1000.0:.1f}", "" if s.kind == "home" else quadrant_boundary(s.q)]
         )
     return buf.getvalue()
 
