@@ -3,6 +3,11 @@
 from __future__ import annotations
 
 
+def printable(text: str) -> str:
+    """Non-printable characters escaped (a newline in a key or a path must not split the one line)."""
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in text)
+
+
 class InputError(Exception):
     """Bad input: names the file, the key path and what was expected.
 
@@ -15,7 +20,7 @@ class InputError(Exception):
         self.key = key
         self.expected = expected
         where = f"{self.file}: {key}" if key else self.file
-        super().__init__(f"{where}: {expected}")
+        super().__init__(printable(f"{where}: {expected}"))
 
     def __reduce__(self):  # raised in a worker process, re-raised in the parent
         return (InputError, (self.file, self.key, self.expected))

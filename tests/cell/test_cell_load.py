@@ -275,3 +275,13 @@ def test_urdf_joint_without_velocity_is_refused(tmp_path):
     path.write_text(path.read_text().replace(str(IRB2400_URDF), "slow.urdf", 1))
     err = rejected(tmp_path, text=path.read_text())
     assert err.key == "robots[0].urdf" and "joint(s) 2" in err.expected and "velocity" in err.expected
+
+
+def test_non_printable_characters_in_a_key_stay_on_one_line(tmp_path, capsys):
+    from weldop import cli
+
+    doc = copy.deepcopy(BASE)
+    doc["process"]["bad\nkey\x07"] = 1
+    code = cli.main(["check", str(write_cell(tmp_path, doc))])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "bad\\nkey\\x07" in err
