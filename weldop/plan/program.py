@@ -110,14 +110,16 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
              tong_change: bool, options: ProgramOptions = ProgramOptions(),
              joint_space: bool = True) -> tuple[list[Raw] | None, list[str]]:
     """Via/transition targets between a and b (not including them), with checked motions,
-    or None; and what each attempt measured (the last says "clear" on success). Attempts, in order: the TCP route (straight,
-    else a fixture transition point, else the ant colony's), each MoveJ that fails the
+    or None; and what each attempt measured (the last says "clear" on success). Attempts,
+    in order: the TCP route (straight, else a fixture transition point, else the ant
+    colony's), each MoveJ that fails the
     whole-arm check split along the TCP line; the ant-colony route instead of a
     transition point the arm cannot follow; the route with the fixtures kept at the gun
     body's clearance; the whole-arm joint-space planner (RRT-Connect), if ``joint_space``."""
     margin = cell.process.clearance_margin
     wobj = cell.workpiece.pose
     tried: list[str] = []
+    b_clearance = b.clearance  # each attempt measures b's motion afresh (a failed one leaves partial minima)
 
     def build(points, kinds):
         out, q = [], a.q
@@ -145,6 +147,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             tried.append(f"{name}: no collision-free TCP path on the grid")
         elif (key := tuple(tuple(np.round(p, 9)) for p in air.points)) not in seen:
             seen.add(key)
+            b.clearance = b_clearance
             vias, missing = build(list(air.points), list(air.kinds))
             if vias is None:
                 tried.append(f"{name} ({air.method}): no IK solution near the arm's configuration at its {missing}")
@@ -157,10 +160,12 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
                 routes.append(("route without transition point", ctx, False))
             routes.append(("route with the gun body's clearance to fixtures", wide_context(ctx), True))
+    b.clearance = b_clearance
     if not joint_space:
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
+    b.clearance = b_clearance
     vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
