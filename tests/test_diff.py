@@ -104,3 +104,32 @@ def test_gun_signal_rename_and_weld_routine_switch_are_reported(tmp_path):
     c = plan(tmp_path, "c", spot)
     res = run_weldop("diff", a, c)
     assert res.returncode == 1 and "SpotL" in res.stdout and "WeldSpot" in res.stdout
+
+
+def test_malformed_outputs_end_in_one_line_not_a_traceback(tmp_path, sample_plan_dir):
+    cases = {
+        "extra_field": lambda d: (d / "T_ROB1" / "Weld_T_ROB1.mod").write_text(_extra_field(
+            (d / "T_ROB1" / "Weld_T_ROB1.mod").read_text())),
+        "nested": lambda d: (d / "T_ROB1" / "Weld_T_ROB1.mod").write_text(
+            "MODULE X\n    CONST num a := " + "[" * 5000 + "1" + "]" * 5000 + ";\nENDMODULE\n"),
+        "folder_module": lambda d: (d / "T_ROB1" / "Extra.mod").mkdir(),
+        "latin1_csv": lambda d: (d / "T_ROB1" / "sequence.csv").write_bytes(b"step,target\n0,\xff\xfe\n"),
+        "missing_columns": lambda d: (d / "T_ROB1" / "sequence.csv").write_text("step,kind\n0,home\n"),
+    }
+    for name, mutate in cases.items():
+        bad = tmp_path / name
+        shutil.copytree(sample_plan_dir, bad)
+        mutate(bad)
+        res = run_weldop("diff", sample_plan_dir, bad)
+        assert res.returncode in ((0, 1, 2) if name == "folder_module" else (1, 2)), (name, res.stdout, res.stderr)
+        assert "Traceback" not in res.stderr, (name, res.stderr)
+        assert len(res.stderr.strip().splitlines()) <= 1, (name, res.stderr)
+    res = run_weldop("diff", sample_plan_dir, sample_plan_dir, "--tol-mm", "nan")
+    assert res.returncode == 2 and "finite" in res.stderr
+
+
+def _extra_field(text):
+    """The first robtarget with a fifth field."""
+    a = text.index("CONST robtarget")
+    b = text.index("];", a)
+    return text[:b] + ",[1]" + text[b:]

@@ -103,7 +103,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_diff(args: argparse.Namespace) -> int:
     from weldop.diff import diff_outputs, format_diff
 
-    changes = diff_outputs(args.old, args.new, tol_mm=args.tol_mm, tol_deg=args.tol_deg, tol_s=args.tol_s)
+    for name in ("tol_mm", "tol_deg", "tol_s"):
+        value = getattr(args, name)
+        if not (value >= 0.0 and value != float("inf")):
+            raise InputError(f"--{name.replace('_', '-')}", "", f"expected a finite tolerance >= 0, got {value}")
+    try:
+        changes = diff_outputs(args.old, args.new, tol_mm=args.tol_mm, tol_deg=args.tol_deg, tol_s=args.tol_s)
+    except (ValueError, TypeError, IndexError, KeyError, AttributeError) as exc:  # data of an unexpected shape
+        raise InputError(f"{args.old} / {args.new}", "", f"expected two weldop plan output folders; found data of "
+                         f"another shape ({type(exc).__name__}: {exc})") from None
     print(format_diff(args.old, args.new, changes))
     return 1 if changes else 0
 

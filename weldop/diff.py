@@ -42,7 +42,7 @@ def _read_output(folder: str | Path) -> Output:
         raise InputError(str(root), "plan.json", "expected a weldop plan output folder (plan.json not found)")
     try:
         summary = json.loads(plan_file.read_text(encoding="utf-8"))
-        task_names = [r["task"] for r in summary["robots"]]
+        task_names = [str(r["task"]) for r in summary["robots"]]
     except (ValueError, KeyError, TypeError) as exc:
         raise InputError(str(plan_file), "robots", f"expected the plan.json of weldop plan ({exc})") from None
     tasks = {}
@@ -51,14 +51,23 @@ def _read_output(folder: str | Path) -> Output:
         csv_file = tdir / "sequence.csv"
         if not csv_file.is_file():
             raise InputError(str(csv_file), "", "expected the task's sequence.csv")
-        with csv_file.open(newline="", encoding="utf-8") as fh:
-            rows = list(csv.DictReader(fh))
+        try:
+            with csv_file.open(newline="", encoding="utf-8") as fh:
+                rows = list(csv.DictReader(fh))
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise InputError(str(csv_file), "", f"expected a UTF-8 CSV sequence report: {exc}") from None
+        need = {"target", *(f"q{i}_deg" for i in range(1, 7))}
+        if rows and not need <= set(rows[0]):
+            raise InputError(str(csv_file), "", "expected the sequence.csv columns, missing "
+                             + ", ".join(sorted(need - set(rows[0]))))
         data, flow = {}, []
-        for mod_file in sorted(tdir.glob("*.mod")):
+        for mod_file in sorted(p for p in tdir.glob("*.mod") if p.is_file()):
             try:
                 mod = parse_module(mod_file.read_text(encoding="latin-1"))
             except RapidSyntaxError as exc:
                 raise InputError(str(mod_file), f"line {exc.line}", f"expected a RAPID module: {exc}") from None
+            except RecursionError:
+                raise InputError(str(mod_file), "", "expected a RAPID module (brackets nested too deeply)") from None
             data.update({d.name: d for d in mod.data})
             for routine in mod.routines:
                 flow += [f"{routine.name}: {_statement_text(st)}" for st in routine.body]
@@ -164,6 +173,11 @@ def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, to
         out.append("targets removed: " + " ".join(removed))
     for name in sorted(set(old_t) & set(new_t)):
         a, b = old_t[name].value, new_t[name].value
+        if not (isinstance(a, list) and isinstance(b, list) and len(a) == len(b) == 4):
+            out.append(f"target {name}: value {_value_text(a)} -> {_value_text(b)}")
+            continue
+        if a[3] != b[3]:
+            out.append(f"target {name} external axes {_value_text(a[3])} -> {_value_text(b[3])}")
         dp, da = _frame_delta(a, b)
         if dp > tol_mm or da > tol_deg:
             out.append(f"target {name} moved {dp:.3f} mm, turned {da:.3f} deg")
