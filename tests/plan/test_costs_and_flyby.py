@@ -146,3 +146,25 @@ def test_side_by_side_runs_both_and_passes_errors_back():
     with pytest.raises(InputError) as err:
         side_by_side(job, 2)
     assert (err.value.file, err.value.key) == ("cell.yaml", "robots[0]") and "collides" in err.value.expected
+
+
+def test_a_route_found_the_other_way_costs_the_same_both_ways(sample_cell, sample_robots):
+    """A route stored under (b, a) is walked a -> b when it prices a -> b (it was priced in
+    b -> a order: sample T_ROB1 24 -> 25 cost 1.648 s against 1.530 s for 25 -> 24)."""
+    from weldop.avoid.route import air_path, make_context
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.costs import approach_point, cost_problem
+    from weldop.plan.pipeline import candidates_of, reach
+    from weldop.plan.program import seed_for
+
+    robot = sample_robots[0]
+    candidates = candidates_of(reach(sample_cell, [robot], [build_arm_collision(sample_cell, robot)]))
+    ctx = make_context(sample_cell)
+    ids = [24, 25, 28]
+    routed = {}
+    for a, b in ((25, 24), (28, 25)):  # only one direction of each pair is known
+        routed[(a, b)] = air_path(ctx, approach_point(sample_cell, a), approach_point(sample_cell, b),
+                                  seed_for(1, a, b))
+    assert any(r.points for r in routed.values())  # at least one is a real detour
+    p = cost_problem(sample_cell, robot, ctx, ids, routed, candidates)
+    assert np.allclose(p.cost, p.cost.T, atol=1e-9)

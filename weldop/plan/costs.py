@@ -103,7 +103,12 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     memo = {} if memo is None else memo
 
     def leg(a, b, pa, pb):
-        air = exact.get((a, b)) or exact.get((b, a)) or air_path(ctx, pa, pb, None)
+        air = exact.get((a, b))
+        if air is None and (b, a) in exact:  # the route found the other way, walked a -> b
+            rev = exact[(b, a)]
+            air = AirPath(rev.points[::-1], rev.kinds[::-1], rev.length, rev.method)
+        if air is None:
+            air = air_path(ctx, pa, pb, None)
         key = (model, a, b, air.method, round(air.length, 9))
         if key not in memo:
             memo[key] = leg_time(a, b, pa, pb, air)
