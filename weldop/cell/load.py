@@ -27,6 +27,9 @@ WELD_ROUTINES = ("generic", "spotware")
 TIME_MODELS = ("ruckig", "paper")  # what the sequencer and the assignment minimise
 
 
+MAX_NUMBER = 1e9  # largest magnitude read from a cell file (mm, deg, s, kg)
+
+
 class _Reader:
     """Typed access to the parsed YAML with key paths in every message."""
 
@@ -55,6 +58,8 @@ class _Reader:
         value = float(node)
         if not math.isfinite(value):
             raise self.fail(key, f"expected a finite number, got {node}")
+        if abs(value) > MAX_NUMBER:  # beyond any cell in mm, deg or s, and beyond what RAPID's num writes
+            raise self.fail(key, f"expected a number of magnitude at most {MAX_NUMBER:.0e}, got {value:.3g}")
         if positive and value <= 0.0:
             raise self.fail(key, f"expected a number > 0, got {node}")
         if non_negative and value < 0.0:
