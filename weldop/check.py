@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from weldop.cell.model import Cell, WeldJoint
-from weldop.collision.arm import build_arm_collision
+from weldop.collision.arm import ArmCollision, build_arm_collision
 from weldop.collision.scene import fixture_obstacles, point_distance
 from weldop.kinematics import Robot
 from weldop.plan.reach import PoseReach, joint_reach, limit_margin
@@ -32,10 +32,10 @@ class JointReport:
         return any(p.reachable for p in self.poses)
 
 
-def check_cell(cell: Cell, robots: list[Robot]) -> list[JointReport]:
+def check_cell(cell: Cell, robots: list[Robot], arms: list[ArmCollision] | None = None) -> list[JointReport]:
     """The planner's own reach (``weldop.plan.reach.joint_reach``) of every joint."""
     obstacles = fixture_obstacles(cell)
-    arms = [build_arm_collision(cell, robot) for robot in robots]
+    arms = arms or [build_arm_collision(cell, robot) for robot in robots]
     wobj = cell.workpiece.pose
     reports = []
     for joint in cell.joints:
@@ -46,10 +46,13 @@ def check_cell(cell: Cell, robots: list[Robot]) -> list[JointReport]:
     return reports
 
 
-def format_report(cell: Cell, robots: list[Robot], reports: list[JointReport]) -> str:
+def format_report(cell: Cell, robots: list[Robot], reports: list[JointReport],
+                  arms: list[ArmCollision] | None = None) -> str:
+    """The report as text; ``arms`` (as given to ``check_cell``) give the mounting contacts."""
     lines = [f"cell {cell.name}: {len(cell.joints)} weld joints, robots {', '.join(r.task for r in cell.robots)}"]
-    for robot in robots:
-        for part, obstacle, d in build_arm_collision(cell, robot).mounting:
+    arms = arms or [build_arm_collision(cell, robot) for robot in robots]
+    for robot, ac in zip(robots, arms):
+        for part, obstacle, d in ac.mounting:
             lines.append(f"{robot.task}: {part} (fixed to the base) is {d * 1000:.1f} mm from {obstacle}: "
                          "mounting contact, not checked in motions")
     safety = cell.process.safety_distance

@@ -25,9 +25,12 @@ def _load(path: str):
 def cmd_check(args: argparse.Namespace) -> int:
     from weldop.check import check_cell, format_report
 
+    from weldop.collision.arm import build_arm_collision
+
     cell, robots = _load(args.cell)
-    reports = check_cell(cell, robots)
-    print(format_report(cell, robots, reports))
+    arms = [build_arm_collision(cell, robot) for robot in robots]  # built once for the reach and the report
+    reports = check_cell(cell, robots, arms)
+    print(format_report(cell, robots, reports, arms))
     return 0 if all(r.reachable for r in reports) else 1
 
 
@@ -59,7 +62,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     import postprocessors
-    from weldop.output import check_target, recover_leftovers, staged_output
+    from weldop.output import check_inputs, check_target, recover_leftovers, staged_output
     from weldop.plan.pipeline import plan_cell
     from weldop.report import write_reports
 
@@ -67,13 +70,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.seed is not None and args.seed < 0:
         raise InputError("--seed", "--seed", f"expected a non-negative integer, got {args.seed}")
     check_target(out_dir, args.force)  # refuse before any work
-    recover_leftovers(out_dir, lambda message: print(f"weldop: note: {message}", file=sys.stderr))
-    check_target(out_dir, args.force)  # a restored backup is an existing DIR
+    if recover_leftovers(out_dir, lambda message: print(f"weldop: note: {message}", file=sys.stderr)):
+        check_target(out_dir, args.force)  # a restored backup is an existing DIR
     stages: list = []
     progress = _progress(args.quiet, stages)
     progress(f"load {args.cell}")
     cell, robots = _load(args.cell)
-    check_target(out_dir, args.force, cell.input_files())  # never over the cell's own files
+    check_inputs(out_dir, cell.input_files())  # never over the cell's own files
     if args.postprocessor:
         name, post = args.postprocessor, postprocessors.get(args.postprocessor)
     else:
@@ -234,18 +237,13 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # e.g. `weldop diff A B | head`
         sys.stdout = open(os.devnull, "w")
         return 0
-    except KeyboardInterrupt:
-        print("weldop: interrupted", file=sys.stderr)
-        return 130
-    except Terminated:
-        print("weldop: terminated", file=sys.stderr)
-        return 143
-    except SystemError as exc:  # a signal that lands inside compiled (numba) code arrives wrapped
-        cause = exc.__cause__ or exc.__context__
-        if isinstance(cause, Terminated):
+    except (KeyboardInterrupt, Terminated, SystemError) as exc:
+        # a signal that lands inside compiled (numba) code arrives wrapped in a SystemError
+        stop = (exc.__cause__ or exc.__context__) if isinstance(exc, SystemError) else exc
+        if isinstance(stop, Terminated):
             print("weldop: terminated", file=sys.stderr)
             return 143
-        if isinstance(cause, KeyboardInterrupt):
+        if isinstance(stop, KeyboardInterrupt):
             print("weldop: interrupted", file=sys.stderr)
             return 130
         raise

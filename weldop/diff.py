@@ -162,6 +162,12 @@ def _compare_data(name: str, old, new, tol_mm: float, tol_deg: float) -> list[st
     return out
 
 
+def _changed_lines(old: list[str], new: list[str]) -> list[str]:
+    """The lines removed ("-...") and added ("+...") between two line lists."""
+    return [ln for ln in difflib.unified_diff(old, new, lineterm="", n=0)
+            if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
+
+
 def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, tol_deg: float) -> list[str]:
     out = []
     old_t = {n: d for n, d in old.data.items() if d.type == "robtarget"}
@@ -201,8 +207,7 @@ def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, to
             continue
         out += _compare_data(f"{a.type} {name}", a, b, tol_mm, tol_deg)
     if old.flow != new.flow:
-        delta = [ln for ln in difflib.unified_diff(old.flow, new.flow, lineterm="", n=0)
-                 if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
+        delta = _changed_lines(old.flow, new.flow)
         out.append(f"program flow: {len(delta)} statement lines differ")
         out += ["  " + ln for ln in delta[:12]]
         if len(delta) > 12:
@@ -222,9 +227,8 @@ def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.0
     a, b = so.get("robot_clearance_mm"), sn.get("robot_clearance_mm")
     if isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) > tol_mm:
         changes.append(("plan", f"robot_clearance_mm: {a:.1f} -> {b:.1f}"))
-    for ln in difflib.unified_diff(old.signals, new.signals, lineterm="", n=0):
-        if ln[:1] in "+-" and not ln.startswith(("+++", "---")):
-            changes.append(("I/O", f"signal {'added' if ln[0] == '+' else 'removed'}: {ln[1:]}"))
+    for ln in _changed_lines(old.signals, new.signals):
+        changes.append(("I/O", f"signal {'added' if ln[0] == '+' else 'removed'}: {ln[1:]}"))
     for key in ("makespan_s", "paper_makespan_s"):
         a, b = so.get(key, 0.0), sn.get(key, 0.0)
         if abs(a - b) > tol_s:

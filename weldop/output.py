@@ -14,12 +14,10 @@ from typing import Iterator
 from weldop.errors import InputError
 
 
-def check_target(out_dir: Path, force: bool, inputs: list[Path] = ()) -> None:
-    """Refuse an output folder that replacing could destroy something: ``""``, ``/``, a
-    folder that is or holds the current or the home folder (``.``, ``..``), or one that is
-    or contains the folder of one of ``inputs`` (the
-    cell file, URDFs, meshes): replacing DIR removes everything in it. A DIR inside an input
-    folder (``cells/my_cell/out``) is allowed: replacing it touches nothing else."""
+def check_target(out_dir: Path, force: bool) -> None:
+    """Refuse an output folder that replacing could destroy something (``""``, ``/``, a
+    folder that is or holds the current or the home folder: ``.``, ``..``), one that
+    cannot be written, or an existing one without ``force``."""
     if str(out_dir).strip() == "":
         raise InputError("--out", "--out", "expected an output folder name, got an empty string")
     real = Path(os.path.realpath(out_dir))
@@ -27,16 +25,22 @@ def check_target(out_dir: Path, force: bool, inputs: list[Path] = ()) -> None:
     if real == Path(real.anchor) or cwd.is_relative_to(real) or home.is_relative_to(real):
         raise InputError(str(out_dir), "--out", "refusing to write over the root, the current or the home folder or "
                          "one that holds them; expected a new folder of its own, e.g. --out out")
-    for f in inputs:
-        folder = Path(os.path.realpath(f)).parent
-        if folder.is_relative_to(real):
-            raise InputError(str(out_dir), "--out", f"the output folder is or contains the folder of the input file "
-                             f"{f}, which replacing it would delete; expected a folder of its own, e.g. --out out")
     probe_writable(out_dir)
     if out_dir.exists() and not force:
         raise InputError(str(out_dir), "--out", "output folder exists; expected a new folder, or --force to replace it")
     if out_dir.exists() and not out_dir.is_dir():
         raise InputError(str(out_dir), "--out", "expected a folder, found a file")
+
+
+def check_inputs(out_dir: Path, inputs: list[Path]) -> None:
+    """Refuse an output folder that is or contains the folder of one of ``inputs`` (the
+    cell file, URDFs, meshes): replacing DIR removes everything in it. A DIR inside an
+    input folder (``cells/my_cell/out``) is allowed: replacing it touches nothing else."""
+    real = Path(os.path.realpath(out_dir))
+    for f in inputs:
+        if Path(os.path.realpath(f)).parent.is_relative_to(real):
+            raise InputError(str(out_dir), "--out", f"the output folder is or contains the folder of the input file "
+                             f"{f}, which replacing it would delete; expected a folder of its own, e.g. --out out")
 
 
 def probe_writable(out_dir: Path) -> None:
@@ -52,16 +56,19 @@ def probe_writable(out_dir: Path) -> None:
                          "writable folder") from None
 
 
-def recover_leftovers(out_dir: Path, note=lambda message: None) -> None:
+def recover_leftovers(out_dir: Path, note=lambda message: None) -> bool:
     """A run that was killed may have left its temporary folder or the previous output's
     backup beside DIR: a backup is moved back when DIR is missing (the kill came between
-    the two renames), otherwise removed, and so is a temporary folder; each is noted."""
+    the two renames), otherwise removed, and so is a temporary folder; each is noted.
+    True if DIR was restored."""
     parent = Path(os.path.realpath(out_dir)).parent
+    restored = False
     if not parent.is_dir():
-        return
+        return restored
     for old in sorted(parent.glob(f".{out_dir.name}.old-*")):
         if not out_dir.exists():
             os.replace(old, out_dir)
+            restored = True
             note(f"restored the previous output {out_dir} from {old.name} (an earlier run was interrupted)")
         else:
             shutil.rmtree(old, ignore_errors=True)
@@ -69,6 +76,7 @@ def recover_leftovers(out_dir: Path, note=lambda message: None) -> None:
     for tmp in sorted(parent.glob(f".{out_dir.name}.tmp-*")):
         shutil.rmtree(tmp, ignore_errors=True)
         note(f"removed {tmp.name}, a temporary folder an interrupted run left beside {out_dir}")
+    return restored
 
 
 @contextmanager

@@ -479,12 +479,8 @@ def _check_names(r: _Reader, robots: list[RobotSpec]) -> None:
 
 
 def _not_emitted(r: _Reader, key: str, name: str, emitted: set[str]) -> None:
-    if name.lower() in emitted or _target_like(name):
+    if name.lower() in emitted or EMITTED_PATTERN.fullmatch(name):
         raise r.fail(key, f"{name!r} is a name weldop's RAPID output declares itself; expected another name")
-
-
-def _target_like(name: str) -> bool:
-    return bool(EMITTED_PATTERN.fullmatch(name))
 
 
 def _positive_vector(r: _Reader, node: Any, key: str) -> np.ndarray:

@@ -130,6 +130,10 @@ class Clearance:
     obstacle: str
     tip_distance: float  # m, tool tip to workpiece (a lower bound where it is known to exceed ``below``)
 
+    def text(self) -> str:
+        """"link_4_0 comes 6.0 mm from workpiece", as refusals say it."""
+        return f"{self.robot_part} comes {self.distance * 1000:.1f} mm from {self.obstacle}"
+
 
 def _bounds_data(ac: ArmCollision):
     """Per robot part its bounding sphere (centre in its frame, radius) and per obstacle its

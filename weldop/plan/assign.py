@@ -56,25 +56,28 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
     fixed = [(j.id, reach[j.id][0]) for j in cell.joints if len(reach[j.id]) == 1]
     pending = [j for j in cell.joints if len(reach[j.id]) > 1]
     groups = [pose for pose in (1, -1) if any(j.pose == pose for j in pending)]
+    def nearer(j) -> str:
+        return min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))
+
+    def start_for(mapping: dict | None) -> dict[str, list[int]]:
+        """The single-robot joints, each pose group to its mapped robot (None: every
+        pending joint to the nearer robot), either-pose joints to the nearer robot."""
+        start = {t: [] for t in tasks}
+        for jid, t in fixed:
+            start[t].append(jid)
+        for j in pending:
+            start[mapping[j.pose] if mapping is not None and j.pose != 0 else nearer(j)].append(j.id)
+        return start
+
     starts = []  # every mapping of the pose groups to robots that reach all their joints
-    for mapping in itertools.product(tasks, repeat=len(groups)):
-        if any(t not in reach[j.id] for pose, t in zip(groups, mapping) for j in pending if j.pose == pose):
+    for tasks_of in itertools.product(tasks, repeat=len(groups)):
+        mapping = dict(zip(groups, tasks_of))
+        if any(mapping[j.pose] not in reach[j.id] for j in pending if j.pose != 0):
             continue
-        start = {t: [] for t in tasks}
-        for jid, t in fixed:
-            start[t].append(jid)
-        for j in pending:
-            t = mapping[groups.index(j.pose)] if j.pose != 0 else min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))
-            start[t].append(j.id)
-        times = {t: robot_time(t, start[t]) for t in tasks}
-        starts.append((_objective(times), len(starts), dict(zip(groups, mapping)), start))
+        start = start_for(mapping)
+        starts.append((_objective({t: robot_time(t, start[t]) for t in tasks}), len(starts), mapping, start))
     if not starts:  # no robot reaches a whole group: each joint of it to the nearer robot
-        start = {t: [] for t in tasks}
-        for jid, t in fixed:
-            start[t].append(jid)
-        for j in pending:
-            start[min(reach[j.id], key=lambda t: _distance(cell, specs[t], j))].append(j.id)
-        starts.append(((0.0, 0.0), 0, {}, start))
+        starts.append(((0.0, 0.0), 0, {}, start_for(None)))
     starts.sort(key=lambda s: (s[0], s[1]))
     for jid, t in fixed:
         trace.append({"step": len(trace), "joint": jid, "to": t, "rule": "only this robot reaches it"})

@@ -401,9 +401,9 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         at_home = clearance(ac, robot.spec.home)
         if at_home.distance < cell.process.clearance_margin:
             raise InputError(str(cell.path), f"{robot.spec.key}.home_deg",
-                             f"{robot.task} at home: {at_home.robot_part} comes {at_home.distance * 1000:.1f} mm from "
-                             f"{at_home.obstacle} (margin {cell.process.clearance_margin * 1000:.0f} mm); expected a "
-                             "home position clear of the part and the fixtures")
+                             f"{robot.task} at home: {at_home.text()} (margin "
+                             f"{cell.process.clearance_margin * 1000:.0f} mm); expected a home position clear of the "
+                             "part and the fixtures")
     reports = reach(cell, robots, arms)
     candidates = candidates_of(reports)
     unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
@@ -424,18 +424,19 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         robot_time.full[robot.task], memos[robot.task] = full, memo
         ctx.cache.update(routes)
     assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
-    try:
-        run = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, assignment, seed, progress)
-    except PlanningError as exc:  # e.g. an air move no attempt can make: the nearest-robot split may avoid it
-        run = Coordinated([], [], math.inf, [], [], math.inf, exc)
+
+    def attempt(split: dict[str, list[int]]) -> Coordinated:  # a failure is kept as the result, not raised yet
+        try:
+            return coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, split, seed, progress)
+        except PlanningError as exc:  # e.g. an air move no attempt can make: the other split may avoid it
+            return Coordinated([], [], math.inf, [], [], math.inf, exc)
+
+    run = attempt(assignment)
     waits = sum(sum(t.waits) for t in run.timelines)
     other = nearest_split(cell, robots, candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         progress("assign: the robots wait for each other; planning the nearest-robot split too")
-        try:
-            alt = coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, other, seed, progress)
-        except PlanningError as exc:  # the split is only an alternative: its failure keeps the first plan
-            alt = Coordinated([], [], math.inf, [], [], math.inf, exc)
+        alt = attempt(other)  # only an alternative: its failure keeps the first plan
         keep = alt.end < run.end - 1e-9
         first = f"ends at {run.end:.3f} s ({waits:.3f} s of waits)" if run.error is None else "has no plan"
         second = f"at {alt.end:.3f} s" if alt.error is None else "no plan"

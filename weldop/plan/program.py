@@ -100,7 +100,7 @@ class AirMoveFailure:
 
 
 def _describe(ac: ArmCollision, c) -> str:
-    text = f"{c.robot_part} comes {c.distance * 1000:.1f} mm from {c.obstacle}"
+    text = c.text()
     if c.robot_part in ac.robot_names and ac.gmodel.geometryObjects[ac.robot_names.index(c.robot_part)].parentJoint == 1:
         text += " (a part only axis 1 moves: the robot's column cannot swing past it; move the robot away)"
     return text
@@ -330,8 +330,8 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
     with the failing move and a one-line account of what was tried."""
     blocked: set = set()
     legs: dict = {}
-    failed: dict = {}
-    failures: list[AirMoveFailure] = []
+    failed: dict = {}  # failed configuration pairs per move (its joint ids), counted by build_program
+    last = None
     for _ in range(options.config_retries + 1):
         chosen = choose_configurations(robot, robot.spec.home, layers, frozenset(blocked))
         if chosen is None:
@@ -339,15 +339,14 @@ def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, 
         raws, failure = build_program(cell, robot, ac, ctx, order, chosen, seed, options, legs, failed)
         if failure is None:
             return raws, None, ""
-        failures.append(failure)
-        if sum(1 for f in failures if f.label == failure.label) >= options.leg_retries:
+        last = failure
+        if failed[failure.joints] >= options.leg_retries:
             break
         k = failure.leg
         i = -1 if k == 0 else _index(layers[k - 1], chosen[k - 1])
         j = -1 if k == len(order) else _index(layers[k], chosen[k])
         blocked.add((k, i, j))
-    last = failures[-1]
-    pairs = sum(1 for f in failures if f.label == last.label)
+    pairs = failed[last.joints]
     return None, last, (f"{robot.task}: no collision-free air move {last.label} (margin "
                         f"{cell.process.clearance_margin * 1000:.0f} mm) for {pairs} configuration pair(s) tried; "
                         "tried: " + "; ".join(last.tried) + ". Run weldop check; move the joint's approach, the "

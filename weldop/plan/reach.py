@@ -134,9 +134,8 @@ def joint_reach(cell: Cell, robot: Robot, arm: ArmCollision, joint: WeldJoint,
                          f"{d * 1000:.0f} mm (no IK solution within {math.degrees(options.max_joint_step):.0f} deg " \
                          "of the last step: a singularity or a joint limit on the line)"
             else:
-                what = "touches the part" if worst.distance <= 0 and worst.obstacle == "workpiece" else \
-                    f"comes {worst.distance * 1000:.1f} mm from {worst.obstacle}"
-                reason = f"at the weld or along the straight approach, {worst.robot_part} {what} " \
-                         f"(margin {margin * 1000:.0f} mm)"
+                what = f"{worst.robot_part} touches the part" if worst.distance <= 0 and \
+                    worst.obstacle == "workpiece" else worst.text()
+                reason = f"at the weld or along the straight approach, {what} (margin {margin * 1000:.0f} mm)"
         out.append(PoseReach(robot.task, tong, tuple(layers[0]), tuple(cands), reason))
     return out

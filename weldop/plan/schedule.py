@@ -204,12 +204,7 @@ def apply_syncs(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> None:
 def clock_clearance(a: Timeline, b: Timeline, pair: PairDistance, margin: float) -> float:
     """Smallest robot-robot distance (m) along the common clock, sampled with conservative
     advancement (no point closes the gap faster than RELATIVE_SPEED); exact below ``margin``."""
-    worst, t, horizon = math.inf, 0.0, max(a.end(), b.end())
-    while t <= horizon + DT:
-        d = pair.distance(a.state(t)[0], b.state(t)[0], margin)[0]
-        worst = min(worst, d)
-        t += _advance(min(d, getattr(pair, "last_bound", d)), margin)
-    return worst
+    return _clock_walk(a, b, pair, margin)
 
 
 def clock_minimum(a: Timeline, b: Timeline, pair: PairDistance) -> float:
@@ -218,13 +213,19 @@ def clock_minimum(a: Timeline, b: Timeline, pair: PairDistance) -> float:
     far are computed with coal, the rest bounded by their spheres; samples advance no
     faster than the gap above that smallest distance allows (RELATIVE_SPEED), at most
     DT apart near it. The figure is the distance of an actual sampled configuration pair."""
-    best, t, horizon = math.inf, 0.0, max(a.end(), b.end())
+    return _clock_walk(a, b, pair, None)
+
+
+def _clock_walk(a: Timeline, b: Timeline, pair: PairDistance, margin: float | None) -> float:
+    """Conservative advancement along the common clock towards ``margin``, or (None)
+    towards the smallest distance found so far; the smallest sampled distance (m)."""
+    worst, t, horizon = math.inf, 0.0, max(a.end(), b.end())
     while t <= horizon + DT:
-        d = pair.distance(a.state(t)[0], b.state(t)[0], best)[0]
-        best = min(best, d)
-        bound = min(d, getattr(pair, "last_bound", d))
-        t += max(DT, DT * math.floor((bound - best) / RELATIVE_SPEED / DT)) if math.isfinite(best) else DT
-    return best
+        floor = worst if margin is None else margin
+        d = pair.distance(a.state(t)[0], b.state(t)[0], floor)[0]
+        worst = min(worst, d)
+        t += _advance(min(d, getattr(pair, "last_bound", d)), worst if margin is None else margin)
+    return worst
 
 
 def tool_reach(tool) -> float:
