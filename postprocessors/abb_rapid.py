@@ -12,6 +12,7 @@ planner's interlocks assume it is there, not still in the corner zone).
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -58,14 +59,14 @@ def jointtarget(q: np.ndarray) -> str:
 
 
 def tooldata(plan: Plan, rp: RobotPlan) -> str:
-    tool = rp.robot.spec.tool
+    tool = rp.tool
     cog = ",".join(mm(c) for c in tool.cog)
-    ix, iy, iz = tool.inertia()
+    ix, iy, iz = tool.inertia
     return f"[TRUE,{pose_fields(tool.tcp)},[{num(tool.mass_kg)},[{cog}],[1,0,0,0],{num(ix, 5)},{num(iy, 5)},{num(iz, 5)}]]"
 
 
 def wobjdata(plan: Plan) -> str:
-    return f'[FALSE,TRUE,"",{pose_fields(plan.cell.workpiece.pose)},[[0,0,0],[1,0,0,0]]]'
+    return f'[FALSE,TRUE,"",{pose_fields(plan.wobj)},[[0,0,0],[1,0,0,0]]]'
 
 
 def speeddata(tcp_speed: float) -> str:
@@ -104,20 +105,43 @@ def partners(plan: Plan, rp: RobotPlan) -> dict[str, str]:
     return out
 
 
+def schedules(plan: Plan) -> dict[float, int]:
+    """SpotWare weld schedules: each distinct weld time of the plan (s) -> its number, 1 up
+    in order of time, the same in every task."""
+    times = sorted({s.weld_time for rp in plan.robots for s in rp.steps if s.kind == "weld"})
+    return {t: k + 1 for k, t in enumerate(times)}
+
+
+def spotdata_name(gun, schedule: int) -> str:
+    return f"{gun.spotdata}_{schedule}"
+
+
+def home_check(rp: RobotPlan) -> list[str]:
+    """FUNC AtHome: every axis within homeTolerance (deg) of jHome."""
+    axes = [f"Abs(jNow.robax.rax_{k} - jHome.robax.rax_{k}) <= homeTolerance" for k in range(1, 7)]
+    return (["FUNC bool AtHome()", INDENT + "VAR jointtarget jNow;", INDENT + "jNow := CJointT();",
+             INDENT + "RETURN " + axes[0] + " AND"]
+            + [INDENT * 2 + a + (" AND" if k < 5 else ";") for k, a in enumerate(axes[1:], start=1)]
+            + ["ENDFUNC"])
+
+
 def write_module(plan: Plan, rp: RobotPlan) -> str:
     """The program module of one robot task, as text."""
-    cell = plan.cell
-    proc = cell.process
-    tool = rp.robot.spec.tool.name
-    gun = rp.robot.spec.gun_io
+    proc = plan.process
+    tool = rp.tool.name
+    gun = rp.gun
     tasks = [r.task for r in plan.robots]
     multimove = len(tasks) > 1
+    leader = rp is plan.robots[0]  # runs the cell's cycle handshake, if any
     spot = proc.weld_routine == "spotware"
     meets = partners(plan, rp)
     mine = [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
+    numbers = schedules(plan)
+    used = sorted({numbers[s.weld_time] for s in rp.steps if s.kind == "weld"})
+    timeout = num(proc.sync_timeout_s)
     lines = [f"MODULE {module_name(rp.task)}"]
     add = lambda text="", level=1: lines.append(INDENT * level + text if text else "")  # noqa: E731
-    add(f"! weldop {__version__} - cell {comment(cell.name)} - task {rp.task}")
+    add(f"! weldop {__version__} - cell {comment(plan.cell_name)} - task {rp.task}")
     add(f"! seed {plan.seed} - inputs sha256 {plan.input_hash}")
     add(f"! timing model: {plan.timing_model}; cycle time {rp.end_time:.3f} s, interlock waits {rp.waits:.3f} s")
     add("! weld order: " + (" ".join(str(j) for j in rp.joints) if rp.joints else "none"))
@@ -125,11 +149,17 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         "between two joints (H: home)")
     add("! interlocks: " + (", ".join(f"{n} ({meets.get(n, '?')})" for n in mine) if mine else "none"))
     if spot:
-        add(f"! gun: SpotWare spotdata {gun.spotdata}, gundata {gun.gundata}")
+        add(f"! gun: SpotWare gundata {gun.gundata}; spotdata {gun.spotdata}_<schedule>, the schedule (weld timer "
+            "program) per weld time: " + ", ".join(f"{k}: {num(t)} s" for t, k in numbers.items()))
     else:
         add(f"! gun I/O: {gun.close_output}, {gun.open_output}" + "".join(f", {n}" for n in (gun.closed_input,
                                                                                         gun.opened_input) if n)
             + f" ({EIO_FILE})")
+    add(f"! start: not within {num(math.degrees(proc.home_tolerance))} deg of jHome on every axis: message and "
+        f"stop; then home at {num(proc.home_speed * 1000.0)} mm/s")
+    if multimove:
+        add(f"! a partner task missing at an interlock or at the end for {timeout} s: message and stop; "
+            "start again to wait once more")
     add("! generated: change the cell file and plan again rather than editing this module")
     add()
     if multimove:
@@ -138,16 +168,24 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add("VAR syncident syncEnd;")
         for name in plan.interlocks:
             add(f"VAR syncident {name};")
+        add(f"CONST num syncTimeout := {timeout};")
+        add('VAR string syncPoint := "";')
     add(f"TASK PERS tooldata {tool} := {tooldata(plan, rp)};")
     add(f"TASK PERS wobjdata {WOBJ} := {wobjdata(plan)};")
+    if spot:
+        add(f"TASK PERS gundata {gun.gundata} := {gun.gundata_value};")
+        for k in used:
+            add(f"TASK PERS spotdata {spotdata_name(gun, k)} := {gun.spotdata_value.replace('{schedule}', str(k))};")
     add(f"CONST speeddata vAir := {speeddata(proc.tcp_speed)};")
     add(f"CONST speeddata vApproach := {speeddata(proc.approach_speed)};")
+    add(f"CONST speeddata vHome := {speeddata(proc.home_speed)};")
     add(f"CONST zonedata zAir := {zonedata(proc.air_zone)};")
     add(f"CONST zonedata zApproach := {zonedata(proc.approach_zone)};")
     for zone in sorted({s.zone for s in rp.steps if s.zone.startswith("air") and s.zone != "air"},
                        key=lambda z: int(z[3:])):
         add(f"CONST zonedata {zone_name(zone)} := {zonedata(int(zone[3:]) / 1000.0)};  ! air zone cut: clearance less the margin")
-    add(f"CONST jointtarget jHome := {jointtarget(rp.robot.spec.home)};")
+    add(f"CONST jointtarget jHome := {jointtarget(rp.home)};")
+    add(f"CONST num homeTolerance := {num(math.degrees(proc.home_tolerance), 4)};")
     declared = set()
     for step in rp.steps:
         if step.kind == "home" or step.target in declared:  # home is the jointtarget jHome
@@ -157,31 +195,66 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
             add(f"! joint {step.joint_id}, tong pose {step.tong_pose}")
         add(f"CONST robtarget {step.target} := {robtarget(step)};")
     add()
+
+    def meet(name: str, where: str, inpos: bool = True) -> None:
+        if multimove:
+            add(f'syncPoint := "{comment(where)[:80]}";', 2)
+            switch = "\\InPos, " if inpos else ""
+            add(f"WaitSyncTask {switch}{name}, {TASK_LIST} \\TimeOut:=syncTimeout;", 2)
+
+    first, rest = rp.steps[0], rp.steps[1:]
+    assert first.kind == "home" and not first.interlocks, "a program starts at home"
     add("PROC main()")
     add("ConfJ \\On;", 2)
     add("ConfL \\On;", 2)
+    if leader and proc.cycle_done_output:
+        add(f"SetDO {proc.cycle_done_output}, 0;", 2)
+    add("IF NOT AtHome() THEN", 2)
+    add(f'ErrWrite "weldop: not at home", "{rp.task}: an axis is off jHome by > homeTolerance" '
+        '\\RL2:="start again to move home at reduced speed (vHome)";', 3)
+    add("Stop;", 3)
+    add("ENDIF", 2)
+    add(f"MoveAbsJ jHome, vHome, fine, {tool};", 2)
+    if leader and proc.part_present_input:
+        add(f"WaitDI {proc.part_present_input}, 1;", 2)
+    if leader and proc.cycle_start_input:
+        add(f"WaitDI {proc.cycle_start_input}, 1;", 2)
     if multimove:
         add(f"WaitSyncTask syncStart, {TASK_LIST};", 2)
-    for step in rp.steps:
+    for step in rest:
         for name in step.interlocks:
-            add(f"WaitSyncTask \\InPos, {name}, {TASK_LIST};  ! interlock: meets {meets.get(name, '?')}", 2)
+            add(f"! interlock: meets {meets.get(name, '?')}", 2)
+            meet(name, f"{name}: {meets.get(name, '?')}")
         if step.kind == "home":
             add("MoveAbsJ jHome, vAir, fine, " + tool + ";", 2)
             continue
         if step.kind == "approach":
             add(f"! joint {step.joint_id}", 2)
         if step.kind == "weld" and spot:
-            add(f"SpotL {step.target}, {SPEEDS[step.speed]}, {gun.spotdata}, {gun.gundata}, "
-                f"{tool} \\WObj:={WOBJ};", 2)
+            add(f"SpotL {step.target}, {SPEEDS[step.speed]}, {spotdata_name(gun, numbers[step.weld_time])}, "
+                f"{gun.gundata}, {tool} \\WObj:={WOBJ};", 2)
             continue
         add(_move(step, tool), 2)
         if step.kind == "weld":
             add(f"{WELD_PROC} {num(step.weld_time)};", 2)
     for name in rp.end_interlocks:
-        add(f"WaitSyncTask \\InPos, {name}, {TASK_LIST};  ! interlock: the other robot waits for this task's end", 2)
+        add("! interlock: the other robot waits for this task's end", 2)
+        meet(name, f"{name}: the end of {rp.task}")
     if multimove:
-        add(f"WaitSyncTask syncEnd, {TASK_LIST};", 2)
+        meet("syncEnd", "syncEnd: every task at home", inpos=False)
+    if leader and proc.cycle_done_output:
+        add(f"SetDO {proc.cycle_done_output}, 1;", 2)
+    if multimove:
+        add("ERROR", 1)
+        add("IF ERRNO = ERR_WAITSYNCTASK THEN", 2)
+        add(f'ErrWrite "weldop: interlock timeout", "{rp.task}: no partner task for {timeout} s at" '
+            "\\RL2:=syncPoint;", 3)
+        add("Stop;", 3)
+        add("RETRY;", 3)
+        add("ENDIF", 2)
     add("ENDPROC")
+    add()
+    lines += [INDENT + ln for ln in home_check(rp)]
     if not spot:
         add()
         add(f"PROC {WELD_PROC}(num weldTime)")
@@ -214,13 +287,18 @@ def eio_fragment(plan: Plan) -> str:
     ``-DeviceMap`` are added at the cell. With SpotWare (SpotL drives the gun from its
     own configuration) the fragment lists no signal."""
     out = ["EIO:CFG_1.0:6:1::", "#", "EIO_SIGNAL:", ""]
-    if plan.cell.process.weld_routine != "spotware":
+    if plan.process.weld_routine != "spotware":
         for rp in plan.robots:
-            gun = rp.robot.spec.gun_io
+            gun = rp.gun
             signals = [(gun.close_output, "DO"), (gun.open_output, "DO")]
             signals += [(n, "DI") for n in (gun.closed_input, gun.opened_input) if n]
             for name, kind in signals:
                 out += [f'      -Name "{name}" -SignalType "{kind}" -Access "Default"', ""]
+    proc = plan.process
+    cycle = [(proc.part_present_input, "DI"), (proc.cycle_start_input, "DI"), (proc.cycle_done_output, "DO")]
+    for name, kind in cycle:
+        if name:
+            out += [f'      -Name "{name}" -SignalType "{kind}" -Access "Default"', ""]
     return "\n".join(out) + "\n"
 
 

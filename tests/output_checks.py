@@ -15,6 +15,13 @@ from weldop.kinematics import confdata, fk_flange, ik_all
 from weldop.report import CSV_COLUMNS
 
 
+def calls(routine):
+    """The instruction calls of a routine in program order, those in IF branches included."""
+    from weldop.rapid.syntax import Call, statements
+
+    return [st for st in statements(routine.body) if isinstance(st, Call)]
+
+
 def read_csv(path):
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))
@@ -49,7 +56,9 @@ def check_linkage(out_dir, cell, robots):
             assert by_type[t].storage == "PERS" and by_type[t].task, (spec.task, t)
         gun = spec.gun_io
         own = {gun.close_output, gun.open_output}
-        written = {c.args[0].value.name for r in mod.routines for c in r.body if c.routine == "SetDO"}
+        written = {c.args[0].value.name for r in mod.routines for c in calls(r) if c.routine == "SetDO"}
+        if spec is cell.robots[0] and cell.process.cycle_done_output:  # the first task runs the cycle handshake
+            written.discard(cell.process.cycle_done_output)
         assert written <= own, (spec.task, written - own)
         if cell.process.weld_routine == "generic":
             assert written == own
@@ -67,7 +76,7 @@ def check_rows(out_dir, cell, robots):
         mod = check_module((out_dir / task / f"Weld_{task}.mod").read_text(), signals)
         robtargets = {d.name: d.value for d in mod.data if d.type == "robtarget"}
         main = mod.routine("main")
-        moved = [c.args[0].value.name for c in main.body if c.routine in ("MoveJ", "MoveL", "MoveAbsJ")]
+        moved = [c.args[0].value.name for c in calls(main) if c.routine in ("MoveJ", "MoveL", "MoveAbsJ", "SpotL")]
         assert moved == ["jHome" if row["kind"] == "home" else row["target"] for row in rows]
         assert rows[0]["kind"] == rows[-1]["kind"] == "home"
         base, wobj, tcp = frame(r_sum["base_frame"]), frame(r_sum["wobj_uframe"]), frame(r_sum["tool_tcp"])
@@ -174,5 +183,5 @@ def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5))
             segs += [LinearMove(a.q, b.q, f * (b.t_start - a.t_end)) for a, b in zip(steps[:-1], steps[1:])]
             tls.append(Timeline(segs, [f * (s.t_end - s.t_start) for s in steps], [0.0] * len(steps)))
         apply_syncs(tls[0], tls[1], syncs if rendezvous else [])
-        out.append(clock_clearance(tls[0], tls[1], pair, plan.cell.process.clearance_margin))
+        out.append(clock_clearance(tls[0], tls[1], pair, plan.process.clearance_margin))
     return out

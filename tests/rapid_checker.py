@@ -7,7 +7,9 @@ semantically, the way the controller would refuse to load or run it.
 - data values have the field structure of their type (robtarget, jointtarget,
   tooldata, wobjdata, speeddata, zonedata, tasks), quaternions are normalised,
   confdata are integers, tool mass > 0;
-- instruction calls have the right number and types of arguments.
+- instruction calls have the right number and types of arguments, in every branch of
+  an IF and in ERROR handlers; expressions read only declared names and FUNCs return
+  their declared type.
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ from __future__ import annotations
 import math
 
 from weldop.rapid.names import PREDEFINED_DATA, identifier_problem
-from weldop.rapid.syntax import Call, Module, RapidSyntaxError, Ref, parse_module
+from weldop.rapid.syntax import (Assign, Call, Expr, Field, If, Module, RapidSyntaxError, Ref, Return, names_in,
+                                 parse_module, statements)
 
 NUM, BOOL, STR = "num", "bool", "string"
 POS = [NUM] * 3
@@ -32,6 +35,7 @@ SHAPES = {
     "string": STR,
 }
 NO_VALUE_TYPES = {"syncident"}
+FREE_SHAPE = {"spotdata", "gundata"}  # their fields are the SpotWare version's (the cell gives the values)
 
 # positional argument types and optional arguments of the instructions weldop uses
 INSTRUCTIONS = {
@@ -41,11 +45,22 @@ INSTRUCTIONS = {
     "SpotL": (["robtarget", "speeddata", "spotdata", "gundata", "tooldata"], {"WObj": "wobjdata"}),
     "ConfJ": ([], {"On": None, "Off": None}),
     "ConfL": ([], {"On": None, "Off": None}),
-    "WaitSyncTask": (["syncident", "tasks"], {"InPos": None}),
+    "WaitSyncTask": (["syncident", "tasks"], {"InPos": None, "TimeOut": NUM}),
+    "ErrWrite": ([STR, STR], {"W": None, "I": None, "RL2": STR, "RL3": STR, "RL4": STR}),
+    "Stop": ([], {"NoRegain": None, "AllMoveTasks": None}),
+    "RETRY": ([], {}),
     "WaitTime": ([NUM], {}),
     "SetDO": (["signaldo", NUM], {}),
     "WaitDI": (["signaldi", NUM], {"MaxTime": NUM}),
 }
+
+
+# built-in functions weldop uses: argument types, return type
+FUNCTIONS = {"CJointT": ([], "jointtarget"), "Abs": ([NUM], NUM)}
+# record components: type -> component -> type
+COMPONENTS = {"jointtarget": {"robax": "robjoint", "extax": "extjoint"},
+              "robjoint": {f"rax_{i}": NUM for i in range(1, 7)},
+              "extjoint": {f"eax_{c}": NUM for c in "abcdef"}}
 
 
 class RapidCheckError(Exception):
@@ -120,12 +135,28 @@ def check_module(text: str, externals: dict[str, str] | None = None) -> Module:
             local[p.name.lower()] = p.type
         for d in r.data:
             local[d.name.lower()] = d.type
-        for st in r.body:
+        for st in [*statements(r.body), *statements(r.error)]:
             if isinstance(st, Call):
                 errors += _call_errors(st, local, routines)
-            else:
-                if st.target.lower() not in local:
+                values = [a.value for a in st.args]
+            elif isinstance(st, Assign):
+                if st.target.split(".")[0].lower() not in local:
                     errors.append(f"line {st.line}: assignment to undeclared {st.target!r}")
+                values = [st.value]
+            elif isinstance(st, If):
+                if _arg_type(st.cond, local, routines) != BOOL:
+                    errors.append(f"line {st.line}: IF condition is not a bool")
+                values = [st.cond]
+            elif isinstance(st, Return):
+                got = None if st.value is None else _arg_type(st.value, local, routines)
+                if got != (r.returns or None):
+                    errors.append(f"line {st.line}: RETURN of {got} in {r.name} (returns {r.returns or 'nothing'})")
+                values = [st.value]
+            for ref in names_in(values):
+                if ref.name.lower() not in local:
+                    errors.append(f"line {ref.line}: {ref.name!r} is not declared")
+            errors += [f"line {e.line}: undeclared function {e.name!r}" for v in values for e in _calls(v)
+                       if e.name not in FUNCTIONS and e.name.lower() not in routines]
     if errors:
         raise RapidCheckError("\n".join(errors))
     return mod
@@ -139,6 +170,8 @@ def _value_errors(d, types) -> list[str]:
         if not d.dims or not isinstance(d.value, list) or len(d.value) != d.dims[0]:
             return [f"{where}: expected {d.dims[0] if d.dims else '?'} task entries"]
         return [f"{where}: each task is [\"name\"]" for v in d.value if not (isinstance(v, list) and len(v) == 1 and isinstance(v[0], str))][:1]
+    if d.type in FREE_SHAPE:
+        return [] if isinstance(d.value, list) else [f"{where}: expected an aggregate value"]
     if d.type not in SHAPES:
         return [f"{where}: unknown data type"]
     if d.value is None:
@@ -149,7 +182,30 @@ def _value_errors(d, types) -> list[str]:
     return _shape_errors(d.value, SHAPES[d.type], where)
 
 
-def _arg_type(value, types) -> str | None:
+def _calls(value) -> list[Expr]:
+    if isinstance(value, Expr):
+        return ([value] if value.op == "call" else []) + [c for a in value.args for c in _calls(a)]
+    if isinstance(value, list):
+        return [c for v in value for c in _calls(v)]
+    return []
+
+
+def _arg_type(value, types, routines=None) -> str | None:
+    if isinstance(value, Field):
+        t = types.get(value.base.name.lower())
+        for part in value.path:
+            t = COMPONENTS.get(t, {}).get(part)
+        return t
+    if isinstance(value, Expr):
+        if value.op == "call":
+            if value.name in FUNCTIONS:
+                return FUNCTIONS[value.name][1]
+            r = (routines or {}).get(value.name.lower())
+            return r.returns if r is not None and r.returns else None
+        if value.op in ("=", "<>", "<", ">", "<=", ">=", "AND", "OR", "XOR", "NOT"):
+            return BOOL
+        kinds = {_arg_type(a, types, routines) for a in value.args}
+        return STR if value.op == "+" and kinds == {STR} else NUM if kinds == {NUM} else None
     if isinstance(value, float):
         return NUM
     if isinstance(value, bool):
@@ -176,9 +232,11 @@ def _call_errors(call: Call, types, routines) -> list[str]:
     if len(pos) != len(positional):
         errors.append(f"{where}: expected {len(positional)} arguments, got {len(pos)}")
     for i, (a, want) in enumerate(zip(pos, positional)):
-        got = _arg_type(a.value, types)
-        if got is None:
+        got = _arg_type(a.value, types, routines)
+        if got is None and isinstance(a.value, Ref):
             errors.append(f"{where}: argument {i + 1} {a.value.name!r} is not declared")
+        elif got is None:
+            errors.append(f"{where}: argument {i + 1} has no type")
         elif got != want:
             errors.append(f"{where}: argument {i + 1} is {got}, expected {want}")
     for a in opts:
@@ -189,7 +247,7 @@ def _call_errors(call: Call, types, routines) -> list[str]:
         if want is None and a.value is not None:
             errors.append(f"{where}: \\{a.name} is a switch and takes no value")
         elif want is not None:
-            got = _arg_type(a.value, types)
+            got = _arg_type(a.value, types, routines)
             if got != want:
                 errors.append(f"{where}: \\{a.name} is {got}, expected {want}")
     if call.routine in ("ConfJ", "ConfL") and len(opts) != 1:

@@ -2,6 +2,8 @@
 
 import shutil
 
+import pytest
+
 from conftest import SAMPLE_OUTPUT, run_weldop, small_doc, write_cell
 
 
@@ -99,7 +101,8 @@ def test_gun_signal_rename_and_weld_routine_switch_are_reported(tmp_path):
     def spot(d):
         d["process"]["weld_routine"] = "spotware"
         for k, r in enumerate(d["robots"]):
-            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}")
+            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}", spotdata_value="[{schedule},3500,1,1]",
+                            gundata_value='["gun",0.05,0.05,0,1000,0,10,2]')
 
     c = plan(tmp_path, "c", spot)
     res = run_weldop("diff", a, c)
@@ -133,3 +136,89 @@ def _extra_field(text):
     a = text.index("CONST robtarget")
     b = text.index("];", a)
     return text[:b] + ",[1]" + text[b:]
+
+
+def _edit(path, old, new, count=1):
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, count))
+
+
+def _edit_csv(path, row, column, value):
+    import csv
+
+    with path.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    col = rows[0].index(column)
+    rows[row + 1][col] = value(rows[row + 1][col]) if callable(value) else value
+    with path.open("w", newline="") as fh:
+        csv.writer(fh, lineterminator="\n").writerows(rows)
+
+
+def _edit_json(path, change):
+    import json
+
+    data = json.loads(path.read_text())
+    change(data)
+    path.write_text(json.dumps(data))
+
+
+T1 = "T_ROB1/Weld_T_ROB1.mod"
+MUTATIONS = {  # name: (mutation of a copy of the golden output, what the diff must say)
+    "weld target moved": (lambda d: _edit(d / T1, "pW027 := [[150.000,", "pW027 := [[155.000,"),
+                          ["joint 27: target pW027 moved 5.000 mm (dx +5.000 dy +0.000 dz +0.000)"]),
+    "confdata": (lambda d: _edit(d / T1, "pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],"
+                                 "[-1,-1,0,1]", "pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,"
+                                 "0.500000],[-1,-1,0,0]"), ["joint 27: target pR027 confdata [-1,-1,0,1] -> [-1,-1,0,0]"]),
+    "wrist flip": (lambda d: (_edit_csv(d / "T_ROB1/sequence.csv", 5, "q4_deg", lambda v: f"{float(v) + 180:.4f}"),
+                              _edit_csv(d / "T_ROB1/sequence.csv", 5, "q6_deg", lambda v: f"{float(v) - 180:.4f}")),
+                   ["joint 28: wrist flip at pR028"]),
+    "interlock added": (lambda d: (_edit(d / T1, "VAR syncident syncEnd;", "VAR syncident syncEnd;\n    VAR syncident syncI9;"),
+                                   _edit(d / T1, "        MoveJ pA027,", "        WaitSyncTask \\InPos, syncI9, taskList;\n"
+                                         "        MoveJ pA027,")),
+                        ["interlock syncI9: added, waits before pA027", "syncident syncI9 added"]),
+    "gun signal renamed": (lambda d: _edit(d / "EIO_weldop.cfg", '"doGun1Open"', '"doGun1Opens"'),
+                           ['signal removed: EIO_weldop.cfg: -Name "doGun1Open"', "signal added"]),
+    "csv emptied": (lambda d: (d / "T_ROB1/sequence.csv").write_text((d / "T_ROB1/sequence.csv").read_text()
+                                                                    .splitlines()[0] + "\n"), ["rows"]),
+    "csv nan": (lambda d: _edit_csv(d / "T_ROB2/sequence.csv", 3, "z_mm", "nan"), ["z_mm: 'nan' is not a number"]),
+    "csv row moved": (lambda d: _edit_csv(d / "T_ROB2/sequence.csv", 3, "y_mm", lambda v: f"{float(v) + 5:.3f}"),
+                      ["position moved 5.000 mm"]),
+    "csv time": (lambda d: _edit_csv(d / "T_ROB2/sequence.csv", 3, "t_end_s", lambda v: f"{float(v) + 0.5:.3f}"),
+                 ["t_end_s"]),
+    "input hash": (lambda d: _edit_json(d / "plan.json", lambda j: j.update(input_sha256="0" * 64)), ["input_sha256"]),
+    "robot clearance": (lambda d: _edit_json(d / "plan.json", lambda j: j.update(robot_clearance_mm=12.5)),
+                        ["robot_clearance_mm: 360.6 -> 12.5"]),
+    "error handler": (lambda d: _edit(d / T1, "            RETRY;", "            EXIT;"),
+                      ["-main ERROR:   RETRY", "+main ERROR:   EXIT"]),
+    "home check": (lambda d: _edit(d / T1, "CONST num homeTolerance := 2;", "CONST num homeTolerance := 20;"),
+                   ["num homeTolerance: 2 -> 20"]),
+}
+
+
+@pytest.mark.parametrize("name", MUTATIONS)
+def test_every_kind_of_change_is_reported(tmp_path, name):
+    """Mutation tests on the golden output: each change shows up in the report."""
+    from weldop.diff import diff_outputs, format_diff
+
+    mutate, expected = MUTATIONS[name]
+    changed = tmp_path / "changed"
+    shutil.copytree(SAMPLE_OUTPUT, changed)
+    mutate(changed)
+    changes = diff_outputs(SAMPLE_OUTPUT, changed)
+    text = format_diff(SAMPLE_OUTPUT, changed, changes)
+    assert changes, name
+    for want in expected:
+        assert want in text, (name, want, text)
+
+
+def test_full_prints_every_changed_statement(tmp_path):
+    from weldop.diff import diff_outputs, format_diff
+
+    changed = tmp_path / "changed"
+    shutil.copytree(SAMPLE_OUTPUT, changed)
+    _edit(changed / T1, "WeldSpot 0.5;", "WeldSpot 0.7;", count=-1)
+    short = format_diff(SAMPLE_OUTPUT, changed, diff_outputs(SAMPLE_OUTPUT, changed))
+    full = format_diff(SAMPLE_OUTPUT, changed, diff_outputs(SAMPLE_OUTPUT, changed, full=True))
+    assert "(--full shows them)" in short and "--full" not in full
+    assert full.count("+main: WeldSpot 0.7") == 13 and short.count("+main: WeldSpot 0.7") < 13

@@ -92,7 +92,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             try:
                 from weldop.pictures import write_pictures
 
-                write_pictures(plan, tmp)
+                write_pictures(plan, cell, robots, tmp)
             except ImportError:
                 print("weldop: note: pictures skipped: matplotlib is not installed "
                       "(pip install 'weldop[plots]', or use --no-report)", file=sys.stderr)
@@ -111,7 +111,8 @@ def cmd_diff(args: argparse.Namespace) -> int:
         if not (value >= 0.0 and value != float("inf")):
             raise InputError(f"--{name.replace('_', '-')}", "", f"expected a finite tolerance >= 0, got {value}")
     try:
-        changes = diff_outputs(args.old, args.new, tol_mm=args.tol_mm, tol_deg=args.tol_deg, tol_s=args.tol_s)
+        changes = diff_outputs(args.old, args.new, tol_mm=args.tol_mm, tol_deg=args.tol_deg, tol_s=args.tol_s,
+                               full=args.full)
     except (ValueError, TypeError, IndexError, KeyError, AttributeError) as exc:  # data of an unexpected shape
         raise InputError(f"{args.old} / {args.new}", "", f"expected two weldop plan output folders; found data of "
                          f"another shape ({type(exc).__name__}: {exc})") from None
@@ -170,6 +171,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tol-mm", type=float, default=0.01, help="target position tolerance (mm)")
     p.add_argument("--tol-deg", type=float, default=0.01, help="target orientation and joint tolerance (deg)")
     p.add_argument("--tol-s", type=float, default=0.001, help="cycle time tolerance (s)")
+    p.add_argument("--full", action="store_true", help="every changed statement line, not the first 12")
     p.set_defaults(func=cmd_diff)
 
     bench = sub.add_parser("bench", help="benchmarks that print figures")

@@ -1,9 +1,12 @@
 """``weldop diff OLD NEW``: what a change of cell or planner did to the programs.
 
 Compares two output folders of ``weldop plan`` semantically, per task: weld order,
-added/removed targets, target moves beyond the tolerances, confdata and joint
-solution changes, tool, work object, speed/zone and home data, program flow and
-cycle times. Reads plan.json, every task's sequence.csv and its RAPID modules.
+then per weld joint in program order its targets' moves (dx/dy/dz), confdata,
+joint solution and wrist flips; air-move targets; interlocks added, removed or
+moved; tool, work object, speed/zone, spot and home data; every routine's
+statements; the sequence report's rows (times, clearances, numbers that are not);
+cycle times, clearances and the input hash. Reads plan.json, every task's
+sequence.csv and its RAPID modules.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import numpy as np
 
 from weldop.errors import InputError
 from weldop.geometry import quat_to_matrix, rotation_error
-from weldop.rapid.syntax import Call, RapidSyntaxError, Ref, parse_module
+from weldop.rapid.syntax import Assign, Call, Expr, Field, If, RapidSyntaxError, Ref, Return, parse_module
 
 
 @dataclass
@@ -27,6 +30,7 @@ class TaskOutput:
     csv_rows: list[dict]
     data: dict  # name -> DataDecl across the task's modules
     flow: list[str]  # statements of every routine, as "routine: statement" text
+    meets: dict[str, str]  # interlock name -> where this task waits for it ("before pA012")
 
 
 @dataclass
@@ -60,7 +64,7 @@ def _read_output(folder: str | Path) -> Output:
         if rows and not need <= set(rows[0]):
             raise InputError(str(csv_file), "", "expected the sequence.csv columns, missing "
                              + ", ".join(sorted(need - set(rows[0]))))
-        data, flow = {}, []
+        data, flow, meets = {}, [], {}
         for mod_file in sorted(p for p in tdir.glob("*.mod") if p.is_file()):
             try:
                 mod = parse_module(mod_file.read_text(encoding="latin-1"))
@@ -70,8 +74,12 @@ def _read_output(folder: str | Path) -> Output:
                 raise InputError(str(mod_file), "", "expected a RAPID module (brackets nested too deeply)") from None
             data.update({d.name: d for d in mod.data})
             for routine in mod.routines:
-                flow += [f"{routine.name}: {_statement_text(st)}" for st in routine.body]
-        tasks[task] = TaskOutput(rows, data, flow)
+                flow += [f"{routine.name}: {text}" for st in routine.body for text in _statement_lines(st)]
+                flow += [f"{routine.name} ERROR: {text}" for st in routine.error for text in _statement_lines(st)]
+            main = mod.routine("main")
+            if main is not None:
+                meets.update(_meeting_points(main.body))
+        tasks[task] = TaskOutput(rows, data, flow, meets)
     signals = []
     for cfg in sorted(root.glob("*.cfg")):
         signals += [f"{cfg.name}: {ln.strip()}" for ln in cfg.read_text(encoding="latin-1").splitlines()
@@ -91,16 +99,61 @@ def _value_text(v) -> str:
     return f'"{v}"'
 
 
-def _statement_text(st) -> str:
-    if isinstance(st, Call):
-        parts = []
-        for a in st.args:
-            if a.name is None:
-                parts.append(_value_text(a.value))
-            else:
-                parts.append(f"\\{a.name}" + ("" if a.value is None else ":=" + _value_text(a.value)))
-        return f"{st.routine} " + ", ".join(parts)
-    return f"{st.target} := {_value_text(st.value)}"
+def _expr_text(v) -> str:
+    if isinstance(v, Field):
+        return ".".join((v.base.name, *v.path))
+    if isinstance(v, Expr):
+        if v.op == "call":
+            return f"{v.name}(" + ", ".join(_expr_text(a) for a in v.args) + ")"
+        if v.op == "NOT":
+            return f"NOT {_expr_text(v.args[0])}"
+        if v.op == "neg":
+            return f"-{_expr_text(v.args[0])}"
+        return f"({_expr_text(v.args[0])} {v.op} {_expr_text(v.args[1])})"
+    if isinstance(v, list):
+        return "[" + ",".join(_expr_text(x) for x in v) + "]"
+    return _value_text(v)
+
+
+def _statement_lines(st, depth: int = 0) -> list[str]:
+    """One text line per statement, the branches of an IF indented under it."""
+    pad = "  " * depth
+    if isinstance(st, If):
+        lines = [f"{pad}IF {_expr_text(st.cond)}"] + [t for x in st.then for t in _statement_lines(x, depth + 1)]
+        if st.otherwise:
+            lines += [f"{pad}ELSE"] + [t for x in st.otherwise for t in _statement_lines(x, depth + 1)]
+        return lines + [f"{pad}ENDIF"]
+    if isinstance(st, Return):
+        return [f"{pad}RETURN" + ("" if st.value is None else " " + _expr_text(st.value))]
+    if isinstance(st, Assign):
+        return [f"{pad}{st.target} := {_expr_text(st.value)}"]
+    parts = []
+    for a in st.args:
+        if a.name is None:
+            parts.append(_expr_text(a.value))
+        else:
+            parts.append(f"\\{a.name}" + ("" if a.value is None else ":=" + _expr_text(a.value)))
+    return [f"{pad}{st.routine}" + (" " + ", ".join(parts) if parts else "")]
+
+
+MOVES = ("MoveJ", "MoveL", "MoveAbsJ", "SpotL", "SpotJ")
+
+
+def _meeting_points(body: list) -> dict[str, str]:
+    """Interlock name -> the target the task moves to next after it ("before pA012")."""
+    out, pending = {}, []
+    for st in body:
+        if not isinstance(st, Call):
+            continue
+        if st.routine == "WaitSyncTask":
+            names = [a.value.name for a in st.args if a.name is None and isinstance(a.value, Ref)]
+            if names and names[0] not in ("syncStart", "syncEnd"):
+                pending.append(names[0])
+        elif st.routine in MOVES and st.args and isinstance(st.args[0].value, Ref):
+            out.update({n: f"before {st.args[0].value.name}" for n in pending})
+            pending = []
+    out.update({n: "at the end" for n in pending})
+    return out
 
 
 def _frame_delta(a, b) -> tuple[float, float]:
@@ -168,35 +221,128 @@ def _changed_lines(old: list[str], new: list[str]) -> list[str]:
             if ln[:1] in "+-" and not ln.startswith(("+++", "---"))]
 
 
-def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, tol_deg: float) -> list[str]:
-    out = []
+def _keyed(rows: list[dict]) -> dict[tuple[str, int], dict]:
+    """Rows by (target, how many times the target came before): home is visited twice."""
+    seen: dict[str, int] = {}
+    out = {}
+    for r in rows:
+        name = r.get("target")
+        out[(name, seen.get(name, 0))] = r
+        seen[name] = seen.get(name, 0) + 1
+    return out
+
+
+def _number(row: dict, key: str) -> float | None:
+    try:
+        return float(row.get(key, ""))
+    except ValueError:
+        return None
+
+
+def _target_changes(old: TaskOutput, new: TaskOutput, tol_mm: float, tol_deg: float) -> dict[str, list[str]]:
+    """Per target present in both: what changed (move with dx/dy/dz, confdata, joint
+    solution, wrist flip)."""
+    out: dict[str, list[str]] = {}
     old_t = {n: d for n, d in old.data.items() if d.type == "robtarget"}
     new_t = {n: d for n, d in new.data.items() if d.type == "robtarget"}
-    added, removed = sorted(set(new_t) - set(old_t)), sorted(set(old_t) - set(new_t))
+    old_q = {r["target"]: r for r in old.csv_rows}
+    new_q = {r["target"]: r for r in new.csv_rows}
+    for name in sorted(set(old_t) & set(new_t)):
+        a, b = old_t[name].value, new_t[name].value
+        notes = out.setdefault(name, [])
+        if not (isinstance(a, list) and isinstance(b, list) and len(a) == len(b) == 4):
+            notes.append(f"value {_value_text(a)} -> {_value_text(b)}")
+            continue
+        if a[3] != b[3]:
+            notes.append(f"external axes {_value_text(a[3])} -> {_value_text(b[3])}")
+        dp, da = _frame_delta(a, b)
+        if dp > tol_mm or da > tol_deg:
+            d = np.subtract(b[0], a[0])
+            notes.append(f"moved {dp:.3f} mm (dx {d[0]:+.3f} dy {d[1]:+.3f} dz {d[2]:+.3f}), turned {da:.3f} deg")
+        if a[2] != b[2]:
+            fmt = lambda c: "[" + ",".join(str(int(x)) for x in c) + "]"  # noqa: E731
+            notes.append(f"confdata {fmt(a[2])} -> {fmt(b[2])}")
+    cols = [f"q{i}_deg" for i in range(1, 7)]
+    for name in sorted(set(old_q) & set(new_q)):
+        qa = [_number(old_q[name], c) for c in cols]
+        qb = [_number(new_q[name], c) for c in cols]
+        if None in qa or None in qb:
+            continue  # reported with the rows
+        dq = np.abs(np.subtract(qb, qa))
+        if dq.max() > tol_deg:
+            notes = out.setdefault(name, [])
+            notes.append(f"joint solution changed by up to {dq.max():.3f} deg")
+            if dq[3] > 90.0 and dq[5] > 90.0:
+                notes.append(f"wrist flip (axis 4 {qa[3]:.1f} -> {qb[3]:.1f}, axis 6 {qa[5]:.1f} -> {qb[5]:.1f} deg)")
+    return {k: v for k, v in out.items() if v}
+
+
+def _row_changes(old: TaskOutput, new: TaskOutput, tol_s: float, tol_mm: float) -> list[str]:
+    """The sequence report against the other one, row by row where the targets match."""
+    out = []
+    bad = [f"row {r.get('step', k)} {key}: {r.get(key)!r} is not a number" for k, r in enumerate(new.csv_rows)
+           for key in ("x_mm", "y_mm", "z_mm", "t_start_s", "t_end_s", "clearance_mm", *(f"q{i}_deg" for i in
+                                                                                     range(1, 7)))
+           if key in r and r[key] not in ("", "inf") and (_number(r, key) is None or not math.isfinite(_number(r, key)))]
+    out += ["sequence.csv " + b for b in bad]
+    if len(old.csv_rows) != len(new.csv_rows):
+        out.append(f"sequence.csv: {len(old.csv_rows)} -> {len(new.csv_rows)} rows")
+    old_rows = _keyed(old.csv_rows)
+    for key_, r in _keyed(new.csv_rows).items():
+        a = old_rows.get(key_)
+        if a is None:
+            continue
+        notes = []
+        xyz = [(_number(a, k), _number(r, k)) for k in ("x_mm", "y_mm", "z_mm")]
+        if all(x is not None and y is not None for x, y in xyz):
+            d = [y - x for x, y in xyz]
+            if math.hypot(*d) > tol_mm:
+                notes.append(f"position moved {math.hypot(*d):.3f} mm")
+        for key in ("t_start_s", "t_end_s"):
+            x, y = _number(a, key), _number(r, key)
+            if x is not None and y is not None and abs(y - x) > tol_s:
+                notes.append(f"{key} {x:.3f} -> {y:.3f}")
+        x, y = _number(a, "clearance_mm"), _number(r, "clearance_mm")
+        if x is not None and y is not None and abs(y - x) > max(tol_mm, 0.05):
+            notes.append(f"clearance {x:.1f} -> {y:.1f} mm")
+        for key in ("kind", "joint_id", "pose", "quadrant_boundary"):
+            if a.get(key) != r.get(key):
+                notes.append(f"{key} {a.get(key)!r} -> {r.get(key)!r}")
+        if notes:
+            out.append(f"row {r.get('step')} {r.get('target')}: " + ", ".join(notes))
+    return out
+
+
+def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, tol_deg: float,
+                  tol_s: float = 0.001, full: bool = False) -> list[str]:
+    out = []
+    old_t = {n for n, d in old.data.items() if d.type == "robtarget"}
+    new_t = {n for n, d in new.data.items() if d.type == "robtarget"}
+    added, removed = sorted(new_t - old_t), sorted(old_t - new_t)
     if added:
         out.append("targets added: " + " ".join(added))
     if removed:
         out.append("targets removed: " + " ".join(removed))
-    for name in sorted(set(old_t) & set(new_t)):
-        a, b = old_t[name].value, new_t[name].value
-        if not (isinstance(a, list) and isinstance(b, list) and len(a) == len(b) == 4):
-            out.append(f"target {name}: value {_value_text(a)} -> {_value_text(b)}")
-            continue
-        if a[3] != b[3]:
-            out.append(f"target {name} external axes {_value_text(a[3])} -> {_value_text(b[3])}")
-        dp, da = _frame_delta(a, b)
-        if dp > tol_mm or da > tol_deg:
-            out.append(f"target {name} moved {dp:.3f} mm, turned {da:.3f} deg")
-        if a[2] != b[2]:
-            fmt = lambda c: "[" + ",".join(str(int(x)) for x in c) + "]"  # noqa: E731
-            out.append(f"target {name} confdata {fmt(a[2])} -> {fmt(b[2])}")
-    old_q = {r["target"]: r for r in old.csv_rows}
-    new_q = {r["target"]: r for r in new.csv_rows}
-    cols = [f"q{i}_deg" for i in range(1, 7)]
-    for name in sorted(set(old_q) & set(new_q)):
-        dq = max(abs(float(old_q[name][c]) - float(new_q[name][c])) for c in cols)
-        if dq > tol_deg:
-            out.append(f"target {name} joint solution changed by up to {dq:.3f} deg")
+    changed = _target_changes(old, new, tol_mm, tol_deg)
+    # per weld joint in the new program order, then the air-move targets in program order
+    order, joint_of = [], {}
+    for r in new.csv_rows:
+        if r.get("target") in changed and r["target"] not in joint_of:
+            joint_of[r["target"]] = r.get("joint_id") or ""
+            order.append(r["target"])
+    order += sorted(set(changed) - set(order))
+    by_joint: dict[str, list[str]] = {}
+    for name in order:
+        by_joint.setdefault(joint_of.get(name, ""), []).append(name)
+    for joint, names in by_joint.items():
+        if joint:
+            flips = [n for n in names if any(m.startswith("wrist flip") for m in changed[n])]
+            lines = [f"target {n} {m}" for n in names for m in changed[n] if not m.startswith("wrist flip")]
+            out.append(f"joint {joint}: " + "; ".join(lines))
+            if flips:
+                out.append(f"joint {joint}: wrist flip at " + " ".join(flips))
+        else:
+            out += [f"target {n} {m}" for n in names for m in changed[n]]
     for name in sorted(set(old.data) | set(new.data)):
         a, b = old.data.get(name), new.data.get(name)
         if (a is not None and a.type == "robtarget") or (b is not None and b.type == "robtarget"):
@@ -206,17 +352,24 @@ def _compare_task(task: str, old: TaskOutput, new: TaskOutput, tol_mm: float, to
             out.append(f"{d.type} {name} {'added' if a is None else 'removed'}")
             continue
         out += _compare_data(f"{a.type} {name}", a, b, tol_mm, tol_deg)
+    for name in sorted(set(old.meets) | set(new.meets)):
+        a, b = old.meets.get(name), new.meets.get(name)
+        if a != b:
+            out.append(f"interlock {name}: " + (f"added, waits {b}" if a is None else f"removed (waited {a})"
+                                                if b is None else f"moved: waits {a} -> {b}"))
+    out += _row_changes(old, new, tol_s, tol_mm)
     if old.flow != new.flow:
         delta = _changed_lines(old.flow, new.flow)
         out.append(f"program flow: {len(delta)} statement lines differ")
-        out += ["  " + ln for ln in delta[:12]]
-        if len(delta) > 12:
-            out.append(f"  ... {len(delta) - 12} more")
+        shown = delta if full else delta[:12]
+        out += ["  " + ln for ln in shown]
+        if len(delta) > len(shown):
+            out.append(f"  ... {len(delta) - len(shown)} more (--full shows them)")
     return out
 
 
 def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.01,
-                 tol_s: float = 0.001) -> list[tuple[str, str]]:
+                 tol_s: float = 0.001, full: bool = False) -> list[tuple[str, str]]:
     """Differences as (section, message); empty when equal within the tolerances."""
     old, new = _read_output(old_dir), _read_output(new_dir)
     changes: list[tuple[str, str]] = []
@@ -261,7 +414,8 @@ def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.0
                 dp, da = _frame_delta([fa["xyz_mm"], fa["quat_wxyz"]], [fb["xyz_mm"], fb["quat_wxyz"]])
                 if dp > tol_mm or da > tol_deg:
                     changes.append((task, f"{key} moved {dp:.3f} mm, turned {da:.3f} deg"))
-        changes += [(task, m) for m in _compare_task(task, old.tasks[task], new.tasks[task], tol_mm, tol_deg)]
+        changes += [(task, m) for m in _compare_task(task, old.tasks[task], new.tasks[task], tol_mm, tol_deg,
+                                                     tol_s, full)]
     return changes
 
 

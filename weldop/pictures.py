@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
+from weldop.cell.model import Cell
+from weldop.kinematics.robot import Robot
 from weldop.plan.model import Plan
 
 COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
@@ -28,16 +30,15 @@ def _rgba(hex_colour: str, alpha: int = 255) -> list[int]:
 
 
 def _world_points(plan: Plan, rp) -> np.ndarray:
-    wobj = plan.cell.workpiece.pose
+    wobj = plan.wobj
     return np.array([(wobj @ s.pose)[:3, 3] for s in rp.steps])
 
 
-def cell_scene(plan: Plan) -> trimesh.Scene:
+def cell_scene(plan: Plan, cell: Cell, robots: list[Robot]) -> trimesh.Scene:
     import pinocchio as pin
 
     from weldop.collision.arm import build_arm_collision
 
-    cell = plan.cell
     scene = trimesh.Scene()
     part = cell.workpiece.mesh.copy()
     part.apply_transform(cell.workpiece.pose)
@@ -47,8 +48,7 @@ def cell_scene(plan: Plan) -> trimesh.Scene:
         m = f.world_mesh()
         m.visual.face_colors = [90, 110, 90, 255]
         scene.add_geometry(m, geom_name=f"fixture_{f.name}")
-    for k, rp in enumerate(plan.robots):
-        robot = rp.robot
+    for k, (rp, robot) in enumerate(zip(plan.robots, robots)):
         ac = build_arm_collision(cell, robot)
         pin.updateGeometryPlacements(robot.model, robot.data, ac.gmodel, ac.gdata, robot.spec.home)
         for i, name in enumerate(ac.robot_names):
@@ -81,7 +81,7 @@ def cell_scene(plan: Plan) -> trimesh.Scene:
     return scene
 
 
-def write_pictures(plan: Plan, out_dir: Path) -> list[Path]:
+def write_pictures(plan: Plan, cell: Cell, robots: list[Robot], out_dir: Path) -> list[Path]:
     """Write DIR/report/*; returns the files. Raises ImportError without matplotlib."""
     import matplotlib  # noqa: F401  (ImportError here: the caller skips the pictures)
 
@@ -92,8 +92,8 @@ def write_pictures(plan: Plan, out_dir: Path) -> list[Path]:
 
     def job(index: int) -> list[Path]:  # the paths picture (the slowest) beside the others
         if index == 0:
-            return [_paths_png(plan, report / "paths.png")]
-        cell_scene(plan).export(report / "cell.glb")
+            return [_paths_png(plan, cell, report / "paths.png")]
+        cell_scene(plan, cell, robots).export(report / "cell.glb")
         return [report / "cell.glb", _timeline_png(plan, report / "timeline.png"),
                 _convergence_png(plan, report / "convergence.png")]
 
@@ -101,19 +101,19 @@ def write_pictures(plan: Plan, out_dir: Path) -> list[Path]:
     return rest[:1] + paths + rest[1:]
 
 
-def _part_outline(ax, plan: Plan, dims: tuple[int, int]) -> None:
+def _part_outline(ax, cell: Cell, dims: tuple[int, int]) -> None:
     from matplotlib.collections import LineCollection
 
-    part = plan.cell.workpiece.mesh.copy()
-    part.apply_transform(plan.cell.workpiece.pose)
-    meshes = [(part, "#b0b0b0", 0.6)] + [(f.world_mesh(), "#5a7a5a", 0.8) for f in plan.cell.fixtures]
+    part = cell.workpiece.mesh.copy()
+    part.apply_transform(cell.workpiece.pose)
+    meshes = [(part, "#b0b0b0", 0.6)] + [(f.world_mesh(), "#5a7a5a", 0.8) for f in cell.fixtures]
     for mesh, colour, width in meshes:  # every edge, one artist per mesh
         segs = (mesh.vertices[mesh.edges_unique] * 1000.0)[:, :, list(dims)]
         ax.add_collection(LineCollection(segs, colors=colour, linewidths=width, zorder=1))
     ax.autoscale_view()
 
 
-def _paths_png(plan: Plan, path: Path) -> Path:
+def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
     from matplotlib.figure import Figure
 
     fig = Figure(layout="constrained", figsize=(12, 11))
@@ -121,7 +121,7 @@ def _paths_png(plan: Plan, path: Path) -> Path:
     views = [((0, 1), "top view (x-y)", "y [mm]"), ((0, 2), "side view (x-z)", "z [mm]")]
     for ax, (dims, title, ylabel) in zip(axes, views):
         placed: list[tuple[float, float]] = []
-        _part_outline(ax, plan, dims)
+        _part_outline(ax, cell, dims)
         for k, rp in enumerate(plan.robots):
             pts = _world_points(plan, rp) * 1000.0
             colour = COLOURS[k % len(COLOURS)]
@@ -150,7 +150,7 @@ def _paths_png(plan: Plan, path: Path) -> Path:
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.25)
         ax.legend(loc="upper right", fontsize=8)
-    fig.suptitle(f"{plan.cell.name}: TCP paths (dots: welds, numbers: joint ids)")
+    fig.suptitle(f"{plan.cell_name}: TCP paths (dots: welds, numbers: joint ids)")
     fig.savefig(path, dpi=100)
     return path
 
@@ -198,7 +198,7 @@ def _convergence_png(plan: Plan, path: Path) -> Path:
             ax.plot(np.arange(1, len(rp.curve) + 1), rp.curve, color=COLOURS[k % len(COLOURS)], label=rp.task)
     ax.set_xlabel("iteration")
     ax.set_ylabel("best cost [s] (paper's time model)")
-    ax.set_title(f"sequencer convergence ({plan.cell.process.sequencer})")
+    ax.set_title(f"sequencer convergence ({plan.process.sequencer})")
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.savefig(path, dpi=100)

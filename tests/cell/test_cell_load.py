@@ -118,6 +118,18 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(weld_routine="spotware"), "robots[0].gun.spotdata", "missing key"),
         (lambda d: d["robots"][1]["gun"].update(spotdata="doGun1Close"), "robots[1].gun.spotdata", "also used"),
         (lambda d: d["robots"][0]["tool"].update(name="pA1000"), "robots[0].tool.name", "declares itself"),
+        (lambda d: d["robots"][0]["gun"].update(open_output="syncPoint"), "robots[0].gun.open_output",
+         "declares itself"),
+        (lambda d: d["process"].update(cycle={"done_output": "doGun2Open"}), "robots[1].gun.open_output",
+         "also used at process.cycle.done_output"),
+        (lambda d: d["process"].update(cycle={"start_input": "AtHome"}), "process.cycle.start_input",
+         "declares itself"),
+        (lambda d: d["process"].update(cycle={"start": "diStart"}), "process.cycle.start", "unknown key"),
+        (lambda d: d["process"].update(sync_timeout_s=0), "process.sync_timeout_s", "> 0"),
+        (lambda d: d["process"].update(home_speed_mm_s=-1), "process.home_speed_mm_s", "> 0"),
+        (lambda d: (d["process"].update(weld_routine="spotware"), [r["gun"].update(
+            spotdata="spotDataOfTheLeftRobotGunAbcdef", gundata="g", spotdata_value="[{schedule}]", gundata_value="[1]")
+            for r in d["robots"]]), "robots[0].gun.spotdata", "32 characters"),
     ],
 )
 def test_rejects_bad_values(tmp_path, mutate, key, expected):
@@ -199,6 +211,15 @@ def test_cli_missing_cell_file(tmp_path):
     res = subprocess.run([sys.executable, "-m", "weldop", "check", str(tmp_path / "none.yaml")],
                          capture_output=True, text=True)
     assert res.returncode == 2 and "cell file not found" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_cycle_and_start_settings_load(tmp_path):
+    doc = copy.deepcopy(BASE)
+    doc["process"].update(sync_timeout_s=30, home_speed_mm_s=100, home_tolerance_deg=0.5,
+                          cycle={"start_input": "diStart", "part_present_input": "diPart", "done_output": "doDone"})
+    p = load_cell(write_cell(tmp_path, doc)).process
+    assert (p.sync_timeout_s, p.home_speed, p.home_tolerance) == (30.0, 0.1, pytest.approx(math.radians(0.5)))
+    assert (p.cycle_start_input, p.part_present_input, p.cycle_done_output) == ("diStart", "diPart", "doDone")
 
 
 def test_tong_x_parallel_to_normal_rejected(tmp_path):

@@ -55,9 +55,10 @@ def test_rapid_shape(sample_plan_dir):
     assert "whitebody_dual_irb2400" in header and "seed 1" in header and "sha256" in header
     assert "weldop 0." in header
     for needed in ("ConfJ \\On;", "ConfL \\On;", 'PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];',
-                   "VAR syncident syncStart;", "WaitSyncTask syncStart, taskList;", "WaitSyncTask syncEnd, taskList;",
+                   "VAR syncident syncStart;", "WaitSyncTask syncStart, taskList;",
+                   "WaitSyncTask syncEnd, taskList \\TimeOut:=syncTimeout;", "IF NOT AtHome() THEN",
                    "TASK PERS tooldata tGun2 :=", "TASK PERS wobjdata wobjPart :=", "CONST jointtarget jHome :=",
-                   "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGun2Close, 1;", "WaitTime weldTime;"):
+                   "MoveAbsJ jHome, vHome, fine, tGun2;", "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGun2Close, 1;", "WaitTime weldTime;"):
         assert needed in text, needed
     assert all((len(ln) - len(ln.lstrip(" "))) % 4 == 0 for ln in lines)
 
@@ -72,9 +73,39 @@ def test_deterministic_and_golden(tmp_path, sample_plan_dir):
     assert tree_bytes(again) == tree_bytes(sample_plan_dir)
     # the committed golden output: regenerate with
     #   weldop plan cells/whitebody_dual_irb2400/cell.yaml --out samples/whitebody_dual_irb2400 --force --no-report
-    assert tree_bytes(sample_plan_dir) == tree_bytes(SAMPLE_OUTPUT)
+    # plan.json's full-precision "plan" key is compared to 1e-9: its last bits follow the
+    # machine's libm and SIMD paths; everything the controller and engineers read is exact
+    new, old = tree_bytes(sample_plan_dir), tree_bytes(SAMPLE_OUTPUT)
+    new_json, old_json = json.loads(new.pop("plan.json")), json.loads(old.pop("plan.json"))
+    assert new == old
+    assert new_json.pop("plan") == approx_tree(old_json.pop("plan"))
+    assert new_json == old_json
     res = run_weldop("diff", SAMPLE_OUTPUT, sample_plan_dir)
     assert res.returncode == 0 and "no differences" in res.stdout
+
+
+def approx_tree(value):
+    """``value`` with every float wrapped in pytest.approx (relative and absolute 1e-9)."""
+    if isinstance(value, dict):
+        return {k: approx_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [approx_tree(v) for v in value]
+    if isinstance(value, float):
+        return pytest.approx(value, rel=1e-9, abs=1e-9)
+    return value
+
+
+def test_plan_json_round_trips_the_programs(tmp_path, sample_plan_dir):
+    """plan.json -> Plan -> post-processor and report: the same bytes as the planner's own run."""
+    from postprocessors import abb_rapid
+    from weldop.report import plan_from_json, write_reports
+
+    plan = plan_from_json(json.loads((sample_plan_dir / "plan.json").read_text()))
+    abb_rapid.write(plan, tmp_path)
+    write_reports(plan, tmp_path, abb_rapid.NAME)
+    again, first = tree_bytes(tmp_path), tree_bytes(sample_plan_dir)
+    assert json.loads(again.pop("plan.json")) == approx_tree(json.loads(first.pop("plan.json")))  # mm/deg: last ulp
+    assert again == first  # the RAPID modules, the pgf, the EIO fragment and the CSV
 
 
 def test_seed_is_recorded(tmp_path, small_cell):

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from output_checks import calls
 from rapid_checker import check_module
 from weldop.plan.jerk import Segment, tcp_peak_speed, time_segment
 from weldop.plan.schedule import Timeline
@@ -68,18 +69,25 @@ def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, t
                                              dataclasses.replace(r2, steps=tuple(s2))), interlocks=("syncI1", "syncI2"))
     for rp in plan.robots:
         text = abb_rapid.write_module(plan, rp)
-        gun = rp.robot.spec.gun_io
+        gun = rp.gun
         mod = check_module(text, {gun.close_output: "signaldo", gun.open_output: "signaldo"})
         assert "VAR syncident syncI1;" in text and "VAR syncident syncI2;" in text
-        waits = [c for c in mod.routine("main").body if c.routine == "WaitSyncTask"]
+        waits = [c for c in calls(mod.routine("main")) if c.routine == "WaitSyncTask"]
         assert len(waits) == 4
         # the interlocks (not syncStart/syncEnd) wait for the robot to stand still at the point
-        interlocks = [c for c in waits if c.args[-2].value.name.startswith("syncI")]
+        interlocks = [c for c in waits if first_name(c).startswith("syncI")]
         assert len(interlocks) == 2 and all(c.args[0].name == "InPos" and c.args[0].value is None for c in interlocks)
+        assert all([a.value.name for a in c.args if a.name == "TimeOut"] == ["syncTimeout"] for c in interlocks)
     # robot 1: the end interlock comes after its last move, just before syncEnd
-    main = text_lines = abb_rapid.write_module(plan, plan.robots[0]).splitlines()
-    k = next(i for i, line in enumerate(text_lines) if "WaitSyncTask \\InPos, syncI2" in line)
-    assert "MoveAbsJ jHome" in main[k - 1] and "WaitSyncTask syncEnd" in main[k + 1]
+    mod = check_module(abb_rapid.write_module(plan, plan.robots[0]), {g: "signaldo" for g in (
+        plan.robots[0].gun.close_output, plan.robots[0].gun.open_output)})
+    seq = [(c.routine, first_name(c)) for c in calls(mod.routine("main")) if c.routine in ("MoveAbsJ", "WaitSyncTask")]
+    assert seq[-3:] == [("MoveAbsJ", "jHome"), ("WaitSyncTask", "syncI2"), ("WaitSyncTask", "syncEnd")]
+
+
+def first_name(call) -> str:
+    """The name of a call's first positional argument."""
+    return next(a.value.name for a in call.args if a.name is None)
 
 
 def brute_minmax(p1, p2):

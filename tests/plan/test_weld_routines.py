@@ -3,6 +3,7 @@
 import copy
 
 from conftest import BASE, run_weldop, small_doc, write_cell
+from output_checks import calls
 from rapid_checker import check_module
 
 
@@ -45,19 +46,48 @@ def test_gun_feedback_inputs_are_waited_for(tmp_path):
     assert '-Name "diGun1Closed" -SignalType "DI"' in (out / "EIO_weldop.cfg").read_text()
 
 
-def test_spotware_uses_spotl(tmp_path):
+def test_spotware_uses_spotl_with_declared_data_per_weld_schedule(tmp_path):
     def spot(d):
         d["process"]["weld_routine"] = "spotware"
         for k, r in enumerate(d["robots"]):
-            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}")
+            r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}", spotdata_value="[{schedule},3500,1.5,0.2]",
+                            gundata_value='["gun",0.05,0.05,0,1000,0,10,2]')
+        for j in d["weld_joints"]:
+            if j["id"] % 3 == 0:
+                j["weld_time_s"] = 0.8
 
     out = plan_variant(tmp_path, spot)
     for k, task in enumerate(("T_ROB1", "T_ROB2")):
         text = (out / task / f"Weld_{task}.mod").read_text()
-        mod = check_module(text, {f"spot{k + 1}": "spotdata", f"gun{k + 1}": "gundata"})
-        calls = [c.routine for c in mod.routine("main").body]
-        assert "SpotL" in calls and "WeldSpot" not in calls and mod.routine("WeldSpot") is None
-        assert "SpotL pW0" in text and f"spot{k + 1}, gun{k + 1}" in text
+        mod = check_module(text, {})  # SpotWare's data are declared in the task itself
+        names = [c.routine for c in calls(mod.routine("main"))]
+        assert "SpotL" in names and "WeldSpot" not in names and mod.routine("WeldSpot") is None
+        declared = {d.name: d for d in mod.data}
+        assert declared[f"gun{k + 1}"].type == "gundata" and declared[f"gun{k + 1}"].task
+        # schedule 1 is 0.5 s, 2 is 0.8 s, in every task; each weld uses its joint's
+        for c in calls(mod.routine("main")):
+            if c.routine == "SpotL":
+                joint = int(c.args[0].value.name[2:])
+                schedule = 2 if joint % 3 == 0 else 1
+                assert c.args[2].value.name == f"spot{k + 1}_{schedule}"
+                assert declared[f"spot{k + 1}_{schedule}"].value[0] == schedule
+        assert "1: 0.5 s, 2: 0.8 s" in text
+
+
+def test_spotware_needs_the_data_values(tmp_path):
+    doc = copy.deepcopy(BASE)
+    doc["process"]["weld_routine"] = "spotware"
+    for k, r in enumerate(doc["robots"]):
+        r["gun"].update(spotdata=f"spot{k + 1}", gundata=f"gun{k + 1}", spotdata_value="[1,1,1,1]",
+                        gundata_value="[1]")
+    res = run_weldop("plan", write_cell(tmp_path, doc), "--out", tmp_path / "o")
+    assert res.returncode == 2 and "robots[0].gun.spotdata_value" in res.stderr and "{schedule}" in res.stderr
+    for r in doc["robots"]:
+        r["gun"]["spotdata_value"] = "[{schedule},1,1,1]"
+    doc["robots"][1]["gun"]["gundata_value"] = "[1,2]; Stop"
+    res = run_weldop("plan", write_cell(tmp_path, doc), "--out", tmp_path / "o")
+    assert res.returncode == 2 and "robots[1].gun.gundata_value" in res.stderr and "Traceback" not in res.stderr
+    assert len([ln for ln in res.stderr.splitlines() if ln.startswith("weldop:")]) == 1
 
 
 def test_cell_free_text_never_lands_in_code(tmp_path):

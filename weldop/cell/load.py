@@ -235,6 +235,10 @@ def load_cell(path: str | Path) -> Cell:
     workpiece = _workpiece(r, top["workpiece"])
     fixtures = _fixtures(r, top.get("fixtures", []))
     joints = _joints(r, top["weld_joints"])
+    cycle = {k: v for k, v in (("start_input", process.cycle_start_input),
+                               ("part_present_input", process.part_present_input),
+                               ("done_output", process.cycle_done_output)) if v}
+    _check_names(r, robots, cycle, len({j.weld_time_s for j in joints}))
     _check_bounds(r, process, workpiece, joints)
     return Cell(name, file, seed, process, robots, workpiece, fixtures, joints)
 
@@ -292,6 +296,10 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         "sequencer_iterations",
         "postprocessor",
         "io",
+        "sync_timeout_s",
+        "home_speed_mm_s",
+        "home_tolerance_deg",
+        "cycle",
     )
     m = r.mapping(node, "process", (), keys)
     d = ProcessSettings()
@@ -321,6 +329,10 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
     if "io" in m:  # older cells: name stems, made each robot's own below (robots[i].gun)
         io_map = r.mapping(m["io"], "process.io", (), ("close_output", "open_output", "spotdata", "gundata"))
         io = {k: r.identifier(v, f"process.io.{k}") for k, v in io_map.items()}
+    cycle = {}
+    if "cycle" in m:  # optional handshake with the cell's PLC, run by the first task
+        cycle_map = r.mapping(m["cycle"], "process.cycle", (), ("start_input", "part_present_input", "done_output"))
+        cycle = {k: r.identifier(v, f"process.cycle.{k}") for k, v in cycle_map.items()}
     return ProcessSettings(
         tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
         approach_speed=num("approach_speed_mm_s", d.approach_speed, MM),
@@ -340,6 +352,12 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         sequencer_iterations=counts["sequencer_iterations"],
         postprocessor=r.identifier(m.get("postprocessor", d.postprocessor), "process.postprocessor"),
         io=io,
+        sync_timeout_s=num("sync_timeout_s", d.sync_timeout_s),
+        home_speed=num("home_speed_mm_s", d.home_speed, MM),
+        home_tolerance=num("home_tolerance_deg", d.home_tolerance, math.pi / 180.0),
+        cycle_start_input=cycle.get("start_input"),
+        part_present_input=cycle.get("part_present_input"),
+        cycle_done_output=cycle.get("done_output"),
     )
 
 
@@ -410,11 +428,11 @@ def _robots(r: _Reader, node: Any, weld_routine: str = "generic", io: dict | Non
                 urdf_meshes=meshes,
             )
         )
-    _check_names(r, robots)
     return tuple(robots)
 
 
-GUN_KEYS = ("close_output", "open_output", "closed_input", "opened_input", "feedback_time_s", "spotdata", "gundata")
+GUN_KEYS = ("close_output", "open_output", "closed_input", "opened_input", "feedback_time_s", "spotdata", "gundata",
+            "spotdata_value", "gundata_value")
 
 
 def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str, io: dict) -> Gun:
@@ -426,11 +444,17 @@ def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str, io: dict
     fallback = {k: getattr(d, k) for k in ("close_output", "open_output", "closed_input", "opened_input")}
     fallback.update({k: f"{io[k]}_{task}" for k in ("close_output", "open_output") if k in io})
     fallback.update({k: io.get(k) for k in ("spotdata", "gundata")})
-    if weld_routine == "spotware":  # SpotL needs SpotWare data that exist on the controller: no invented names
+    values = {}
+    if weld_routine == "spotware":  # SpotL's data, declared in the task: their structure is the SpotWare version's
         for k in ("spotdata", "gundata"):
             if k not in m and not fallback[k]:
-                raise r.fail(f"{key}.{k}", "missing key (weld_routine spotware: the name of this robot's SpotWare "
-                             f"{k}, as configured on the controller)")
+                raise r.fail(f"{key}.{k}", f"missing key (weld_routine spotware: the name of this robot's {k})")
+        for k in ("spotdata_value", "gundata_value"):
+            if k not in m:
+                raise r.fail(f"{key}.{k}", "missing key (weld_routine spotware: the RAPID value of this robot's "
+                             f"{k[:-6]}, field by field as the controller's SpotWare version defines it, e.g. "
+                             + ('"[{schedule},1,1,1]"' if k == "spotdata_value" else '"[...]"') + ")")
+            values[k] = _rapid_value(r, m[k], f"{key}.{k}", k == "spotdata_value")
     names = {}
     for k in ("close_output", "open_output", "closed_input", "opened_input", "spotdata", "gundata"):
         if k in m:
@@ -445,15 +469,48 @@ def _gun(r: _Reader, node: Any, key: str, task: str, weld_routine: str, io: dict
             names[k] = None
     wait = r.number(m["feedback_time_s"], f"{key}.feedback_time_s", positive=True) if "feedback_time_s" in m \
         else d.feedback_time_s
-    return Gun(feedback_time_s=wait, **names)
+    return Gun(feedback_time_s=wait, **names, **values)
 
 
-def _check_names(r: _Reader, robots: list[RobotSpec]) -> None:
+def _rapid_value(r: _Reader, node: Any, key: str, schedule: bool) -> str:
+    """A RAPID aggregate value given as text ("[1,2,TRUE]"): literals only, at most 500
+    characters; a spotdata's must name its weld schedule as {schedule}."""
+    from weldop.rapid.syntax import RapidSyntaxError, Ref, _Parser, tokenize
+
+    if not isinstance(node, str):
+        raise r.fail(key, f"expected a RAPID value in quotes such as \"[1,1,1,1]\", got {_kind(node)}")
+    text = node.strip()
+    if schedule and "{schedule}" not in text:
+        raise r.fail(key, "expected {schedule} where the value holds the weld schedule (program) number")
+    try:
+        tokens, comments = tokenize(text.replace("{schedule}", "1"))
+        parser = _Parser(tokens)
+        value = parser.value()
+        trailing = parser.tok.kind != "eof"
+    except RapidSyntaxError as exc:
+        raise r.fail(key, f"expected a RAPID aggregate value: {exc}") from None
+
+    def literal(v) -> bool:
+        return isinstance(v, list) and all(literal(x) for x in v) or isinstance(v, (float, str, bool))
+    if len(text) > 500 or trailing or comments or not isinstance(value, list) or not literal(value) \
+            or any(isinstance(x, Ref) for x in [value]):
+        raise r.fail(key, f"expected a bracketed RAPID value of numbers, strings and TRUE/FALSE, got {text[:60]!r}")
+    return text
+
+
+def _check_names(r: _Reader, robots: list[RobotSpec], cycle: dict[str, str], schedules: int) -> None:
     """Every user-given RAPID name is unique ignoring case, is none of the names the
     post-processor emits, and no two robots share a signal; a robot's spot and gun data
     (declared in its own task) differ from its other names and from every gun signal."""
     emitted = {n.lower() for n in EMITTED_NAMES} | {f"Weld_{s.task}"[:32].lower() for s in robots}  # module names
-    seen: dict[str, str] = {}  # the station-wide names: tasks, tools, gun signals
+    seen: dict[str, str] = {}  # the station-wide names: tasks, tools, gun and cycle signals
+    for k, name in cycle.items():
+        _not_emitted(r, f"process.cycle.{k}", name, emitted)
+        clash = seen.get(name.lower())
+        if clash:
+            raise r.fail(f"process.cycle.{k}", f"{name!r} is also used at {clash} (RAPID ignores case); "
+                         "expected a name of its own")
+        seen[name.lower()] = f"process.cycle.{k}"
     data: list[tuple[RobotSpec, str, str]] = []
     for spec in robots:
         gun = spec.gun
@@ -461,6 +518,11 @@ def _check_names(r: _Reader, robots: list[RobotSpec]) -> None:
         names += [(f"{spec.key}.gun.{k}", getattr(gun, k)) for k in ("close_output", "open_output", "closed_input",
                                                                      "opened_input") if getattr(gun, k)]
         data += [(spec, f"{spec.key}.gun.{k}", getattr(gun, k)) for k in ("spotdata", "gundata") if getattr(gun, k)]
+        if spec.gun.spotdata_value:  # <spotdata>_<schedule>, one per distinct weld time
+            longest = f"{gun.spotdata}_{schedules}"
+            if len(longest) > 32:
+                raise r.fail(f"{spec.key}.gun.spotdata", f"{longest!r} (one spot data per weld schedule, "
+                             f"{schedules} here) is longer than RAPID's 32 characters; expected a shorter name")
         for key, name in names:
             _not_emitted(r, key, name, emitted)
             clash = seen.get(name.lower())

@@ -77,8 +77,10 @@ class Gun:
     closed_input: str | None = None  # feedback: the gun is closed (WaitDI before the weld time)
     opened_input: str | None = None  # feedback: the gun is open (WaitDI before moving on)
     feedback_time_s: float = 2.0  # s, longest wait for a feedback input before the program stops
-    spotdata: str = ""  # SpotWare spot data name (weld_routine spotware)
+    spotdata: str = ""  # SpotWare spot data name stem: <spotdata>_<schedule> per weld time (weld_routine spotware)
     gundata: str = ""  # SpotWare gun data name
+    spotdata_value: str = ""  # RAPID value of a spotdata, "{schedule}" standing for the schedule number
+    gundata_value: str = ""  # RAPID value of the gundata
 
 
 def default_gun(task: str) -> Gun:
@@ -171,6 +173,12 @@ class ProcessSettings:
     sequencer_iterations: int = 500
     weld_routine: str = "generic"  # "generic" | "spotware"
     postprocessor: str = "abb_rapid"
+    sync_timeout_s: float = 120.0  # s, longest wait at an interlock or at the end before the program stops
+    home_speed: float = 0.25  # m/s, the first move home (from wherever the robot stands)
+    home_tolerance: float = 0.03490658503988659  # rad (2 deg), per axis: farther from home stops the program at start
+    cycle_start_input: str | None = None  # optional handshake: the first task waits for it before starting
+    part_present_input: str | None = None  # ... and for this one
+    cycle_done_output: str | None = None  # the first task sets it when every robot is home again
     io: dict = field(default_factory=dict)  # older cells' cell-wide gun names (robots[i].gun is derived from it)
 
 

@@ -1,7 +1,10 @@
 """The Plan: what post-processors and reports read. SI units inside.
 
-A robot's plan is its program in order: one ``Step`` per programmed target, with the
-joint solution that was checked for it and its times on the plan's clock.
+Plain data, no cell or kinematic objects: a post-processor is a pure function of it,
+it crosses process boundaries as it is, and ``plan.json`` round-trips it
+(``weldop.report.plan_from_json``). A robot's plan is its program in order: one
+``Step`` per programmed target, with the joint solution that was checked for it and
+its times on the plan's clock.
 """
 
 from __future__ import annotations
@@ -10,8 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from weldop.cell.model import Cell
-from weldop.kinematics.robot import Robot
+from weldop.cell.model import Gun, ProcessSettings
 
 KINDS = ("home", "approach", "weld", "retract", "via", "transition")
 
@@ -38,8 +40,23 @@ class Step:
 
 
 @dataclass(frozen=True)
+class ToolLoad:
+    """The controller's tooldata: TCP in the flange frame (tool0), load about the cog."""
+
+    name: str
+    tcp: np.ndarray  # 4x4, m
+    mass_kg: float
+    cog: tuple[float, float, float]  # m, flange frame
+    inertia: tuple[float, float, float]  # kg m^2 about the cog, flange axes
+
+
+@dataclass(frozen=True)
 class RobotPlan:
-    robot: Robot
+    task: str
+    base: np.ndarray  # base frame in world, 4x4, m
+    home: np.ndarray  # rad, ABB joint convention
+    tool: ToolLoad
+    gun: Gun
     joints: tuple[int, ...]  # weld order
     steps: tuple[Step, ...]
     path_length: float  # m, TCP path home -> ... -> home
@@ -51,14 +68,12 @@ class RobotPlan:
     min_clearance: float = float("inf")  # m, over every checked motion
     end_interlocks: tuple[str, ...] = ()  # WaitSyncTask names after the last step (the other robot waits for the end)
 
-    @property
-    def task(self) -> str:
-        return self.robot.task
-
 
 @dataclass(frozen=True)
 class Plan:
-    cell: Cell
+    cell_name: str
+    wobj: np.ndarray  # work object user frame (the workpiece pose) in world, 4x4, m
+    process: ProcessSettings
     seed: int
     robots: tuple[RobotPlan, ...]
     timing_model: str  # "ruckig" (jerk-limited, both robots on one clock) or "paper"

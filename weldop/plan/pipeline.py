@@ -17,7 +17,7 @@ from typing import Callable
 import numpy as np
 
 from weldop.avoid.route import AirPath, AvoidContext, air_path, make_context
-from weldop.cell.model import Cell
+from weldop.cell.model import Cell, Tool
 from weldop.collision.arm import build_arm_collision, clearance
 from weldop.collision.motion import check_motion
 from weldop.errors import InputError, PlanningError
@@ -26,7 +26,7 @@ from weldop.parallel import side_by_side
 from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
 from weldop.plan.reach import PoseReach, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
-from weldop.plan.model import Plan, RobotPlan
+from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.plan.schedule import PairDistance, clock_minimum, crowding, joint_windows, time_program, tool_reach
@@ -36,6 +36,11 @@ from weldop.sequence import Problem, solve
 Progress = Callable[[str], None]
 REFINE_ROUNDS = 3
 SEQUENCE_RETRIES = 2  # orders tried again without an air move that no attempt could make
+
+
+def tool_load(tool: Tool) -> ToolLoad:
+    """The tooldata the controller needs of the cell's tool (inertia as given or estimated)."""
+    return ToolLoad(tool.name, tool.tcp, tool.mass_kg, tool.cog, tool.inertia())
 
 
 def input_hash(cell: Cell) -> str:
@@ -460,11 +465,12 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         length = float(sum(s.length for s in steps))
         reversals = sum(1 for s in steps if s.reversal)
         paper = length / proc.tcp_speed + weld_total + reversals * proc.reversal_time_s
-        plans.append(RobotPlan(robot, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
+        spec = robot.spec
+        plans.append(RobotPlan(spec.task, spec.base, spec.home, tool_load(spec.tool), spec.gun_io, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
                                waits=float(sum(timeline.waits)), curve=curve,
                                min_clearance=min(s.clearance for s in steps),
                                end_interlocks=tuple(timeline.interlocks.get(len(raws), ()))))
-    return Plan(cell, seed, tuple(plans), "ruckig", input_hash(cell), (),
+    return Plan(cell.name, cell.workpiece.pose, cell.process, seed, tuple(plans), "ruckig", input_hash(cell), (),
                 ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "
                  "retract point, via and transition points passed without stopping (the controller's zone "
                  "blending is not modelled), TCP speed held to the move's speeddata, both robots on one clock "

@@ -23,7 +23,8 @@ PREDEFINED_SPEEDS = frozenset(
 PREDEFINED_ZONES = frozenset(
     ["fine", "z0", "z1", "z5", "z10", "z15", "z20", "z30", "z40", "z50", "z60", "z80", "z100", "z150", "z200"]
 )
-PREDEFINED_DATA = {"tool0": "tooldata", "wobj0": "wobjdata", "load0": "loaddata"}
+PREDEFINED_DATA = {"tool0": "tooldata", "wobj0": "wobjdata", "load0": "loaddata", "ERRNO": "errnum",
+                   "ERR_WAITSYNCTASK": "errnum", "ERR_WAIT_MAXTIME": "errnum"}
 PREDEFINED_DATA.update({v: "speeddata" for v in PREDEFINED_SPEEDS})
 PREDEFINED_DATA.update({z: "zonedata" for z in PREDEFINED_ZONES})
 
@@ -31,12 +32,13 @@ PREDEFINED_ROUTINES = frozenset(
     ["MoveJ", "MoveL", "MoveC", "MoveAbsJ", "MoveJDO", "MoveLDO", "ConfJ", "ConfL", "SingArea", "WaitSyncTask",
      "SyncMoveOn", "SyncMoveOff", "WaitTime", "WaitDI", "WaitDO", "SetDO", "Set", "Reset", "PulseDO", "TPWrite",
      "TPErase", "Stop", "EXIT", "SpotL", "SpotJ", "SpotML", "VelSet", "AccSet", "Offs", "RelTool", "CRobT",
-     "CJointT"]
+     "CJointT", "ErrWrite", "Abs", "RETRY"]
 )
 PREDEFINED_TYPES = frozenset(
     ["num", "dnum", "bool", "string", "robtarget", "jointtarget", "tooldata", "wobjdata", "speeddata",
      "zonedata", "loaddata", "pos", "orient", "pose", "confdata", "extjoint", "robjoint", "tasks", "syncident",
-     "signaldo", "signaldi", "signalao", "signalai", "spotdata", "gundata", "identno", "stoppointdata"]
+     "signaldo", "signaldi", "signalao", "signalai", "spotdata", "gundata", "identno", "stoppointdata",
+     "errnum"]
 )
 
 PREDEFINED = frozenset(PREDEFINED_DATA) | PREDEFINED_ROUTINES | PREDEFINED_TYPES
@@ -56,8 +58,8 @@ def identifier_problem(name: str) -> str | None:
 # Names weldop's RAPID output declares in every task (plus Weld_<task>, the module): a
 # user-given name (tool, signal, data) must be none of them, ignoring case.
 EMITTED_NAMES = frozenset(
-    ["main", "taskList", "syncStart", "syncEnd", "wobjPart", "vAir", "vApproach", "zAir", "zApproach", "jHome",
-     "WeldSpot", "weldTime"]
+    ["main", "taskList", "syncStart", "syncEnd", "wobjPart", "vAir", "vApproach", "vHome", "zAir", "zApproach",
+     "jHome", "jNow", "AtHome", "homeTolerance", "syncTimeout", "syncPoint", "WeldSpot", "weldTime"]
 )
 # ... and its target, interlock and smaller-zone names: pA001, pW012, pR003, pV001_002_1, pT..., syncI3, zAir5
 EMITTED_PATTERN = re.compile(r"(p[AWRVT](\d{3,}|H)(_.*)?|syncI\d+|zAir\d+)", re.IGNORECASE)

@@ -1,8 +1,10 @@
 """A parser of the RAPID program modules weldop writes (and modules like them):
-module, data declarations with aggregate values, PROCs with parameters, and
-statements (procedure calls with positional, optional ``\\Name:=`` and switch
-``\\Name`` arguments; assignments). Used by ``weldop diff`` and the tests' checker.
-Anything outside that subset is a ``RapidSyntaxError`` with its line number.
+module, data declarations with aggregate values, PROCs and FUNCs with parameters
+and an ERROR handler, and statements (procedure calls with positional, optional
+``\\Name:=`` and switch ``\\Name`` arguments; assignments; IF/ELSE; RETURN) whose
+values are expressions (operators, function calls, record fields such as
+``j.robax.rax_1``). Used by ``weldop diff`` and the tests' checker. Anything outside
+that subset (FOR, WHILE, TEST, GOTO, ...) is a ``RapidSyntaxError`` with its line number.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import dataclass, field
 _TOKEN = re.compile(
     r"""(?P<ws>[ \t\r]+)|(?P<nl>\n)|(?P<comment>![^\n]*)|(?P<string>"(?:[^"\\\n]|""|\\.)*")
     |(?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|(?P<ident>[A-Za-z_][A-Za-z0-9_]*)
-    |(?P<op>:=|<>|<=|>=|[\\,;\[\](){}+\-*/<>=:])""",
+    |(?P<op>:=|<>|<=|>=|[\\,;\[\](){}+\-*/<>=:.])""",
     re.VERBOSE,
 )
 
@@ -73,6 +75,39 @@ class Assign:
 
 
 @dataclass(frozen=True)
+class Field:
+    """A record component used as a value: ``base.path[0].path[1]``."""
+
+    base: Ref
+    path: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Expr:
+    """An operator on operands ("+", "=", "AND", "NOT", "neg", ...) or, with op "call",
+    the function ``name`` applied to ``args``."""
+
+    op: str
+    args: tuple
+    line: int
+    name: str = ""
+
+
+@dataclass
+class If:
+    cond: object
+    then: list
+    otherwise: list
+    line: int
+
+
+@dataclass(frozen=True)
+class Return:
+    value: object  # None: RETURN from a PROC
+    line: int
+
+
+@dataclass(frozen=True)
 class Param:
     type: str
     name: str
@@ -86,6 +121,30 @@ class Routine:
     data: list[DataDecl] = field(default_factory=list)
     body: list = field(default_factory=list)
     line: int = 0
+    returns: str = ""  # a FUNC's data type; "" for a PROC
+    error: list = field(default_factory=list)  # the ERROR handler's statements
+
+
+def statements(body: list):
+    """Every statement of ``body``, the branches of IFs included, in program order."""
+    for st in body:
+        yield st
+        if isinstance(st, If):
+            yield from statements(st.then)
+            yield from statements(st.otherwise)
+
+
+def names_in(value) -> list[Ref]:
+    """Every name an expression reads (function names excluded)."""
+    if isinstance(value, Ref):
+        return [value]
+    if isinstance(value, Field):
+        return [value.base]
+    if isinstance(value, Expr):
+        return [r for a in value.args for r in names_in(a)]
+    if isinstance(value, list):
+        return [r for v in value for r in names_in(v)]
+    return []
 
 
 @dataclass
@@ -165,10 +224,10 @@ class _Parser:
                 if mod.routines:
                     raise RapidSyntaxError(self.tok.line, "data declaration after a routine")
                 mod.data.append(self.declaration(local, task))
-            elif self.is_kw("PROC"):
+            elif self.is_kw("PROC", "FUNC"):
                 mod.routines.append(self.proc())
             else:
-                raise RapidSyntaxError(self.tok.line, f"expected a declaration or PROC, got {self.tok.text!r}")
+                raise RapidSyntaxError(self.tok.line, f"expected a declaration, PROC or FUNC, got {self.tok.text!r}")
         self.take()
         if self.tok.kind != "eof":
             raise RapidSyntaxError(self.tok.line, "text after ENDMODULE")
@@ -232,7 +291,8 @@ class _Parser:
         raise RapidSyntaxError(tok.line, f"expected a value, got {tok.text or 'end of file'!r}")
 
     def proc(self) -> Routine:
-        self.expect("PROC")
+        kind = self.take().text.upper()
+        returns = self.ident().text if kind == "FUNC" else ""
         name = self.ident()
         self.expect("(")
         params: list[Param] = []
@@ -247,25 +307,56 @@ class _Parser:
             elif self.tok.text != ")":
                 raise RapidSyntaxError(self.tok.line, "expected ',' or ')' in the parameter list")
         self.take()
-        routine = Routine(name.text, params, line=name.line)
+        routine = Routine(name.text, params, line=name.line, returns=returns)
         while self.is_kw("CONST", "VAR", "PERS"):
             routine.data.append(self.declaration())
-        while not self.is_kw("ENDPROC"):
-            if self.tok.kind == "eof":
-                raise RapidSyntaxError(self.tok.line, f"missing ENDPROC of {name.text}")
-            routine.body.append(self.statement())
-        self.take()
+        end = "END" + kind
+        routine.body = self.block(end, "ERROR")
+        if self.is_kw("ERROR"):
+            self.take()
+            routine.error = self.block(end)
+        self.expect(end)
         return routine
+
+    def block(self, *ends: str) -> list:
+        """Statements up to (not including) one of the keywords ``ends``."""
+        body = []
+        while not self.is_kw(*ends):
+            if self.tok.kind == "eof":
+                raise RapidSyntaxError(self.tok.line, f"missing {ends[0]}")
+            body.append(self.statement())
+        return body
 
     def statement(self):
         head = self.ident()
-        if head.text.upper() in ("IF", "FOR", "WHILE", "TEST", "GOTO", "RETURN", "RAISE"):
+        word = head.text.upper()
+        if word in ("FOR", "WHILE", "TEST", "GOTO", "RAISE", "ELSEIF"):
             raise RapidSyntaxError(head.line, f"{head.text} is outside the parsed subset")
+        if word == "IF":
+            cond = self.expr()
+            self.expect("THEN")
+            then = self.block("ELSE", "ENDIF")
+            otherwise = []
+            if self.is_kw("ELSE"):
+                self.take()
+                otherwise = self.block("ENDIF")
+            self.expect("ENDIF")
+            return If(cond, then, otherwise, head.line)
+        if word == "RETURN":
+            value = None if self.tok.text == ";" else self.expr()
+            self.expect(";")
+            return Return(value, head.line)
+        target = head.text
+        while self.tok.text == ".":
+            self.take()
+            target += "." + self.ident().text
         if self.tok.text == ":=":
             self.take()
-            value = self.value()
+            value = self.expr()
             self.expect(";")
-            return Assign(head.text, value, head.line)
+            return Assign(target, value, head.line)
+        if target != head.text:
+            raise RapidSyntaxError(head.line, f"expected ':=' after {target}")
         args: list[Arg] = []
         while self.tok.text != ";":
             if self.tok.kind == "eof":
@@ -275,11 +366,11 @@ class _Parser:
                 opt = self.ident()
                 if self.tok.text == ":=":
                     self.take()
-                    args.append(Arg(opt.text, self.value(), opt.line))
+                    args.append(Arg(opt.text, self.expr(), opt.line))
                 else:
                     args.append(Arg(opt.text, None, opt.line))
             else:
-                args.append(Arg(None, self.value(), self.tok.line))
+                args.append(Arg(None, self.expr(), self.tok.line))
                 if self.tok.text not in (",", ";", "\\"):
                     raise RapidSyntaxError(self.tok.line, f"expected ',' or ';' after an argument of {head.text}")
             if self.tok.text == ",":
@@ -288,6 +379,68 @@ class _Parser:
                     raise RapidSyntaxError(self.tok.line, "missing argument after ','")
         self.take()
         return Call(head.text, tuple(args), head.line)
+
+
+    # expressions, lowest precedence first; literals and names come back as value() gives them
+    def expr(self):
+        return self._binary(("OR", "XOR"), self._and)
+
+    def _and(self):
+        return self._binary(("AND",), self._not)
+
+    def _not(self):
+        if self.is_kw("NOT"):
+            line = self.take().line
+            return Expr("NOT", (self._not(),), line)
+        return self._binary(("=", "<>", "<", ">", "<=", ">="), self._sum, once=True)
+
+    def _sum(self):
+        return self._binary(("+", "-"), self._product)
+
+    def _product(self):
+        return self._binary(("*", "/", "DIV", "MOD"), self._unary)
+
+    def _binary(self, ops: tuple[str, ...], operand, once: bool = False):
+        left = operand()
+        while self.tok.text.upper() in ops and self.tok.kind in ("op", "ident"):
+            tok = self.take()
+            left = Expr(tok.text.upper(), (left, operand()), tok.line)
+            if once:
+                break
+        return left
+
+    def _unary(self):
+        tok = self.tok
+        if tok.text in ("-", "+"):
+            self.take()
+            value = self._unary()
+            if isinstance(value, float):
+                return -value if tok.text == "-" else value
+            return Expr("neg", (value,), tok.line) if tok.text == "-" else value
+        if tok.text == "(":
+            self.take()
+            value = self.expr()
+            self.expect(")")
+            return value
+        if tok.kind == "ident" and tok.text.upper() not in ("TRUE", "FALSE") and self.t[self.i + 1].text in ("(", "."):
+            self.take()
+            if self.tok.text == "(":
+                self.take()
+                args = []
+                while self.tok.text != ")":
+                    args.append(self.expr())
+                    if self.tok.text == ",":
+                        self.take()
+                    elif self.tok.text != ")":
+                        raise RapidSyntaxError(self.tok.line, f"expected ',' or ')' in the call of {tok.text}")
+                self.take()
+                return Expr("call", tuple(args), tok.line, tok.text)
+            path = []
+            while self.tok.text == ".":
+                self.take()
+                path.append(self.ident().text)
+            return Field(Ref(tok.text, tok.line), tuple(path))
+        return self.value()
 
 
 def parse_module(text: str) -> Module:

@@ -6,15 +6,20 @@ MODULE Weld_T_ROB1
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
     ! gun I/O: doGun1Close, doGun1Open (EIO_weldop.cfg)
+    ! start: not within 2 deg of jHome on every axis: message and stop; then home at 250 mm/s
+    ! a partner task missing at an interlock or at the end for 120 s: message and stop; start again to wait once more
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
     VAR syncident syncStart;
     VAR syncident syncEnd;
+    CONST num syncTimeout := 120;
+    VAR string syncPoint := "";
     TASK PERS tooldata tGun1 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0.049,0.049,0.02786]];
     TASK PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
     CONST speeddata vAir := [2000,500,5000,1000];
     CONST speeddata vApproach := [500,500,5000,1000];
+    CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir9 := [FALSE,9,13.5,13.5,1.35,13.5,1.35];  ! air zone cut: clearance less the margin
@@ -22,6 +27,7 @@ MODULE Weld_T_ROB1
     CONST zonedata zAir17 := [FALSE,17,25.5,25.5,2.55,25.5,2.55];  ! air zone cut: clearance less the margin
     CONST zonedata zAir18 := [FALSE,18,27,27,2.7,27,2.7];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST num homeTolerance := 2;
     CONST robtarget pVH_028_1 := [[175.000,-570.516,456.231],[0.426512,-0.563992,0.563992,0.426512],[-1,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pVH_028_2 := [[350.000,-365.000,60.000],[0.492934,-0.506968,0.506968,0.492934],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 28, tong pose 1
@@ -87,8 +93,12 @@ MODULE Weld_T_ROB1
     PROC main()
         ConfJ \On;
         ConfL \On;
+        IF NOT AtHome() THEN
+            ErrWrite "weldop: not at home", "T_ROB1: an axis is off jHome by > homeTolerance" \RL2:="start again to move home at reduced speed (vHome)";
+            Stop;
+        ENDIF
+        MoveAbsJ jHome, vHome, fine, tGun1;
         WaitSyncTask syncStart, taskList;
-        MoveAbsJ jHome, vAir, fine, tGun1;
         MoveJ pVH_028_1, vAir, zAir11, tGun1 \WObj:=wobjPart;
         MoveJ pVH_028_2, vAir, zAir11, tGun1 \WObj:=wobjPart;
         ! joint 28
@@ -164,8 +174,26 @@ MODULE Weld_T_ROB1
         MoveL pR031, vApproach, zApproach, tGun1 \WObj:=wobjPart;
         MoveJ pV031_H_1, vAir, zAir18, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
-        WaitSyncTask syncEnd, taskList;
+        syncPoint := "syncEnd: every task at home";
+        WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
+    ERROR
+        IF ERRNO = ERR_WAITSYNCTASK THEN
+            ErrWrite "weldop: interlock timeout", "T_ROB1: no partner task for 120 s at" \RL2:=syncPoint;
+            Stop;
+            RETRY;
+        ENDIF
     ENDPROC
+
+    FUNC bool AtHome()
+        VAR jointtarget jNow;
+        jNow := CJointT();
+        RETURN Abs(jNow.robax.rax_1 - jHome.robax.rax_1) <= homeTolerance AND
+            Abs(jNow.robax.rax_2 - jHome.robax.rax_2) <= homeTolerance AND
+            Abs(jNow.robax.rax_3 - jHome.robax.rax_3) <= homeTolerance AND
+            Abs(jNow.robax.rax_4 - jHome.robax.rax_4) <= homeTolerance AND
+            Abs(jNow.robax.rax_5 - jHome.robax.rax_5) <= homeTolerance AND
+            Abs(jNow.robax.rax_6 - jHome.robax.rax_6) <= homeTolerance;
+    ENDFUNC
 
     PROC WeldSpot(num weldTime)
         ! close the gun, hold for the weld time (s), open the gun

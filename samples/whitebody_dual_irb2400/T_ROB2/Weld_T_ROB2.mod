@@ -6,15 +6,20 @@ MODULE Weld_T_ROB2
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
     ! gun I/O: doGun2Close, doGun2Open (EIO_weldop.cfg)
+    ! start: not within 2 deg of jHome on every axis: message and stop; then home at 250 mm/s
+    ! a partner task missing at an interlock or at the end for 120 s: message and stop; start again to wait once more
     ! generated: change the cell file and plan again rather than editing this module
 
     PERS tasks taskList{2} := [["T_ROB1"],["T_ROB2"]];
     VAR syncident syncStart;
     VAR syncident syncEnd;
+    CONST num syncTimeout := 120;
+    VAR string syncPoint := "";
     TASK PERS tooldata tGun2 := [TRUE,[[0.000,0.000,250.000],[1.000000,0.000000,0.000000,0.000000]],[12,[0.000,0.000,100.000],[1,0,0,0],0.049,0.049,0.02786]];
     TASK PERS wobjdata wobjPart := [FALSE,TRUE,"",[[0.000,0.000,700.000],[1.000000,0.000000,0.000000,0.000000]],[[0,0,0],[1,0,0,0]]];
     CONST speeddata vAir := [2000,500,5000,1000];
     CONST speeddata vApproach := [500,500,5000,1000];
+    CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
@@ -22,6 +27,7 @@ MODULE Weld_T_ROB2
     CONST zonedata zAir12 := [FALSE,12,18,18,1.8,18,1.8];  ! air zone cut: clearance less the margin
     CONST zonedata zAir16 := [FALSE,16,24,24,2.4,24,2.4];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST num homeTolerance := 2;
     ! joint 5, tong pose -1
     CONST robtarget pA005 := [[-100.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW005 := [[-100.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -109,8 +115,12 @@ MODULE Weld_T_ROB2
     PROC main()
         ConfJ \On;
         ConfL \On;
+        IF NOT AtHome() THEN
+            ErrWrite "weldop: not at home", "T_ROB2: an axis is off jHome by > homeTolerance" \RL2:="start again to move home at reduced speed (vHome)";
+            Stop;
+        ENDIF
+        MoveAbsJ jHome, vHome, fine, tGun2;
         WaitSyncTask syncStart, taskList;
-        MoveAbsJ jHome, vAir, fine, tGun2;
         ! joint 5
         MoveJ pA005, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW005, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -213,8 +223,26 @@ MODULE Weld_T_ROB2
         MoveJ pV012_H_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
         MoveJ pV012_H_2, vAir, zAir5, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
-        WaitSyncTask syncEnd, taskList;
+        syncPoint := "syncEnd: every task at home";
+        WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
+    ERROR
+        IF ERRNO = ERR_WAITSYNCTASK THEN
+            ErrWrite "weldop: interlock timeout", "T_ROB2: no partner task for 120 s at" \RL2:=syncPoint;
+            Stop;
+            RETRY;
+        ENDIF
     ENDPROC
+
+    FUNC bool AtHome()
+        VAR jointtarget jNow;
+        jNow := CJointT();
+        RETURN Abs(jNow.robax.rax_1 - jHome.robax.rax_1) <= homeTolerance AND
+            Abs(jNow.robax.rax_2 - jHome.robax.rax_2) <= homeTolerance AND
+            Abs(jNow.robax.rax_3 - jHome.robax.rax_3) <= homeTolerance AND
+            Abs(jNow.robax.rax_4 - jHome.robax.rax_4) <= homeTolerance AND
+            Abs(jNow.robax.rax_5 - jHome.robax.rax_5) <= homeTolerance AND
+            Abs(jNow.robax.rax_6 - jHome.robax.rax_6) <= homeTolerance;
+    ENDFUNC
 
     PROC WeldSpot(num weldTime)
         ! close the gun, hold for the weld time (s), open the gun
