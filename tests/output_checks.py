@@ -160,11 +160,13 @@ class LinearMove:
         return self.qa + (self.qb - self.qa) * max(t, 0.0) / self.duration
 
 
-def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5)), rendezvous=True):
+def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5)), rendezvous=True, exact=False):
     """The robots' smallest distance (m) with each robot's moves and dwells stretched by a
-    factor (a speed override), the rendezvous of the written programs run as the
-    controller runs WaitSyncTask (or ignored, ``rendezvous`` False): one figure per factor pair."""
-    from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
+    factor (a speed override) along the programmed (straight joint) paths, the rendezvous
+    of the written programs run as the controller runs WaitSyncTask (or ignored,
+    ``rendezvous`` False): one figure per factor pair; exact below the margin (a bound
+    above it), or ``exact`` everywhere."""
+    from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance, clock_minimum
 
     pair = PairDistance(*arms)
     at = []
@@ -183,5 +185,6 @@ def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5))
             segs += [LinearMove(a.q, b.q, f * (b.t_start - a.t_end)) for a, b in zip(steps[:-1], steps[1:])]
             tls.append(Timeline(segs, [f * (s.t_end - s.t_start) for s in steps], [0.0] * len(steps)))
         apply_syncs(tls[0], tls[1], syncs if rendezvous else [])
-        out.append(clock_clearance(tls[0], tls[1], pair, plan.process.clearance_margin))
+        out.append(clock_minimum(tls[0], tls[1], pair) if exact
+                   else clock_clearance(tls[0], tls[1], pair, plan.process.clearance_margin))
     return out

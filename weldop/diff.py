@@ -377,9 +377,12 @@ def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.0
     for key in ("cell", "seed", "timing_model", "postprocessor", "input_sha256"):
         if so.get(key) != sn.get(key):
             changes.append(("plan", f"{key}: {so.get(key)} -> {sn.get(key)}"))
-    a, b = so.get("robot_clearance_mm"), sn.get("robot_clearance_mm")
-    if isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) > tol_mm:
-        changes.append(("plan", f"robot_clearance_mm: {a:.1f} -> {b:.1f}"))
+    for key in ("robot_clearance_mm", "robot_clearance_any_timing_mm"):
+        a, b = so.get(key), sn.get(key)
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) > tol_mm:
+            changes.append(("plan", f"{key}: {a:.1f} -> {b:.1f}"))
+        elif (a is None) != (b is None):
+            changes.append(("plan", f"{key}: {a} -> {b}"))
     for ln in _changed_lines(old.signals, new.signals):
         changes.append(("I/O", f"signal {'added' if ln[0] == '+' else 'removed'}: {ln[1:]}"))
     for key in ("makespan_s", "paper_makespan_s"):

@@ -61,19 +61,20 @@ def recover_leftovers(out_dir: Path, note=lambda message: None) -> bool:
     backup beside DIR: a backup is moved back when DIR is missing (the kill came between
     the two renames), otherwise removed, and so is a temporary folder; each is noted.
     True if DIR was restored."""
-    parent = Path(os.path.realpath(out_dir)).parent
+    real = Path(os.path.realpath(out_dir))
+    parent = real.parent
     restored = False
     if not parent.is_dir():
         return restored
-    for old in sorted(parent.glob(f".{out_dir.name}.old-*")):
-        if not out_dir.exists():
-            os.replace(old, out_dir)
+    for old in sorted(parent.glob(f".{real.name}.old-*")):
+        if not real.exists():
+            os.replace(old, real)
             restored = True
             note(f"restored the previous output {out_dir} from {old.name} (an earlier run was interrupted)")
         else:
             shutil.rmtree(old, ignore_errors=True)
             note(f"removed {old.name}, a backup an interrupted run left beside {out_dir}")
-    for tmp in sorted(parent.glob(f".{out_dir.name}.tmp-*")):
+    for tmp in sorted(parent.glob(f".{real.name}.tmp-*")):
         shutil.rmtree(tmp, ignore_errors=True)
         note(f"removed {tmp.name}, a temporary folder an interrupted run left beside {out_dir}")
     return restored
@@ -82,10 +83,12 @@ def recover_leftovers(out_dir: Path, note=lambda message: None) -> bool:
 @contextmanager
 def staged_output(out_dir: Path, force: bool) -> Iterator[Path]:
     """Yield a fresh temporary folder; on success it replaces ``out_dir`` atomically
-    (one rename, after moving any old DIR aside); on any exception it is removed."""
-    out_dir = Path(out_dir)
-    check_target(out_dir, force)
-    parent = out_dir.resolve().parent
+    (one rename, after moving any old DIR aside); on any exception it is removed. An
+    ``out_dir`` that is (or lies under) a symlink is staged beside its real target, on
+    the target's file system, and the link is left as it is."""
+    check_target(Path(out_dir), force)
+    out_dir = Path(os.path.realpath(out_dir))
+    parent = out_dir.parent
     parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.tmp-", dir=parent))
     try:

@@ -72,6 +72,10 @@ def _pose(frame: dict) -> np.ndarray:
     return t
 
 
+def _rounded_mm(metres: float) -> float | None:
+    return None if math.isinf(metres) else round(metres * 1000.0, 3)
+
+
 def _mm_or_none(metres: float) -> float | None:
     return None if math.isinf(metres) else metres * 1000.0
 
@@ -126,7 +130,8 @@ def plan_summary(plan: Plan, postprocessor: str) -> dict:
             }
             for rp in plan.robots
         ],
-        "robot_clearance_mm": round(plan.robot_clearance * 1000.0, 3) if plan.robot_clearance != float("inf") else None,
+        "robot_clearance_mm": _rounded_mm(plan.robot_clearance),
+        "robot_clearance_any_timing_mm": _rounded_mm(plan.robot_clearance_any_timing),
         "interlocks": list(plan.interlocks),
         "unreached": list(plan.unreached),
         "assignment_trace": list(plan.assignment_trace),
@@ -142,6 +147,7 @@ def plan_data(plan: Plan) -> dict:
         "input_sha256": plan.input_hash, "wobj_uframe": _exact_frame(plan.wobj), "process": _process(plan.process),
         "unreached": list(plan.unreached), "notes": list(plan.notes), "interlocks": list(plan.interlocks),
         "robot_clearance_mm": _mm_or_none(plan.robot_clearance), "assignment_trace": list(plan.assignment_trace),
+        "robot_clearance_any_timing_mm": _mm_or_none(plan.robot_clearance_any_timing),
         "robots": [{
             "task": rp.task, "base_frame": _exact_frame(rp.base), "home_deg": [math.degrees(v) for v in rp.home],
             "tool": {"name": rp.tool.name, **_exact_frame(rp.tool.tcp), "mass_kg": rp.tool.mass_kg,
@@ -183,7 +189,8 @@ def plan_from_json(data: dict) -> Plan:
                                 end_interlocks=tuple(r["end_interlocks"])))
     return Plan(d["cell"], _pose(d["wobj_uframe"]), ProcessSettings(**proc), int(d["seed"]), tuple(robots),
                 d["timing_model"], d["input_sha256"], tuple(d["unreached"]), tuple(d["notes"]),
-                tuple(d["interlocks"]), _metres(d["robot_clearance_mm"]), tuple(d["assignment_trace"]))
+                tuple(d["interlocks"]), _metres(d["robot_clearance_mm"]), tuple(d["assignment_trace"]),
+                _metres(d["robot_clearance_any_timing_mm"]))
 
 
 def plan_json(plan: Plan, postprocessor: str) -> str:

@@ -65,3 +65,42 @@ def test_huge_numbers_are_refused(tmp_path):
         r["urdf"] = str(IRB2400_URDF)
     with pytest.raises(InputError, match="robots.0..tool.mass_kg: expected a number of magnitude at most"):
         load_cell(write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False)))
+
+
+SMALL = None
+
+
+def _small_base():
+    global SMALL
+    if SMALL is None:
+        from conftest import small_doc
+
+        SMALL = small_doc()
+        SMALL["weld_joints"] = SMALL["weld_joints"][:4]
+    return SMALL
+
+
+@settings(max_examples=80, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(path=st.sampled_from([p for p in paths(_small_base()) if p[-1] != "urdf"]), delete=st.booleans(), value=VALUES)
+def test_weldop_check_on_a_mutated_cell_ends_in_a_status_not_a_traceback(tmp_path, capsys, path, delete, value):
+    """`weldop check` in-process on the small cell mutated at one key: exit 0, 1 or 2, and at
+    most one line on stderr (the refusal)."""
+    from weldop import cli
+
+    doc = copy.deepcopy(_small_base())
+    parent = doc
+    for k in path[:-1]:
+        parent = parent[k]
+    if delete:
+        parent.pop(path[-1])
+    else:
+        parent[path[-1]] = value
+    for r in doc.get("robots", []) if isinstance(doc.get("robots"), list) else []:
+        if isinstance(r, dict) and "urdf" in r:
+            r["urdf"] = str(IRB2400_URDF)
+    cell_file = write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False))
+    capsys.readouterr()
+    status = cli.main(["check", str(cell_file)])
+    err = capsys.readouterr().err
+    assert status in (0, 1, 2), (path, value, err)
+    assert len(err.strip().splitlines()) <= 1 and "Traceback" not in err, (path, value, err)

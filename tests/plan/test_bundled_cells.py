@@ -61,6 +61,11 @@ def test_bundled_cell_plans_and_passes_the_re_checks(planned, name):
     arms = [build_arm_collision(cell, r) for r in robots]
     for d in replayed_clearances(plan, arms):
         assert d >= cell.process.clearance_margin - 1e-4
+    # any timing the rendezvous allow: at least the margin, and at most what one timing of the
+    # programmed paths gives exactly (up to the 5 mm / 1 deg sampling of the sweeps)
+    assert plan.robot_clearance_any_timing >= cell.process.clearance_margin - 1e-9
+    one_timing = replayed_clearances(plan, arms, ((1.0, 1.0),), exact=True)[0]
+    assert plan.robot_clearance_any_timing <= one_timing + 0.005
     if name == "rocker_same_side_irb2400":  # the check bites: without the rendezvous the robots collide
         assert plan.interlocks
         free = replayed_clearances(plan, arms, ((0.5, 1.0), (1.0, 0.5), (0.7, 1.0), (1.0, 0.7)), rendezvous=False)

@@ -10,8 +10,8 @@ import pytest
 
 from weldop.collision.arm import build_arm_collision
 from weldop.errors import InputError
-from weldop.plan.interlock import (Conflicts, find_conflicts, plan_syncs, schedule_syncs, sweep, unit_bounds,
-                                   unit_labels, unit_samples, write_interlocks)
+from weldop.plan.interlock import (Conflicts, any_timing_minimum, find_conflicts, plan_syncs, schedule_syncs,
+                                   side_by_side_blocks, sweep, unit_bounds, unit_labels, unit_samples, write_interlocks)
 from weldop.plan.jerk import Segment, time_segment
 from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
 
@@ -69,6 +69,40 @@ def test_unit_conflicts_match_brute_force_distances(pair, sample_robots):
     np.testing.assert_array_equal(conf.units, brute)
     for (i, j), (d, part_a, part_b) in conf.example.items():
         assert d < MARGIN and part_a and part_b
+
+
+def test_side_by_side_blocks_between_rendezvous():
+    bounds = [[1, 3, 5, 8], [1, 4, 6]]  # a: 3 units, b: 2 units
+    assert side_by_side_blocks(bounds, []) == [([0, 1, 2], [0, 1])]
+    # a waits before its step 5 (unit 2) for b's step 4 (unit 1); b waits at its end for a's end
+    assert side_by_side_blocks(bounds, [(5, 4), (8, 6)]) == [([0, 1], [0]), ([2], [1]), ([-4], [-3])]
+
+
+def test_any_timing_minimum_matches_brute_force(pair, sample_robots):
+    """Branch and bound against every pair of samples that can meet, standing poses included."""
+    ta = [NEAR + D([0, 4, 0, 0, 0, 0]), NEAR + D([0, 14, 0, 0, 0, 0])]
+    tb = [NEAR + D([0, -4, 0, 0, 0, 0]), NEAR + D([0, 12, 0, 0, 0, 0])]
+    sweeps, samples, bounds = [], [], []
+    for side, (robot, targets) in enumerate(zip(sample_robots, (ta, tb))):
+        tl, kinds = program(robot, targets)
+        tl.segments[1] = time_segment(robot, targets[0], targets[0], 10.0)
+        tl.segments[-1] = time_segment(robot, targets[-1], targets[-1], 10.0)
+        bounds.append(unit_bounds(kinds))
+        samples.append(unit_samples(robot, tl, bounds[-1]))
+        sweeps.append(sweep(pair, side, samples[-1]))
+    for syncs in ([], [(bounds[0][2], bounds[1][1])], [(bounds[0][1], bounds[1][3])]):
+        blocks = side_by_side_blocks(bounds, syncs)
+        got, part_a, part_b = any_timing_minimum(pair, sweeps[0], sweeps[1], blocks)
+
+        def configs(side, units):
+            qs = samples[side]
+            return [q for u in units for q in (qs[u] if u >= 0 else [qs[-1 - u][0] if -1 - u < len(qs)
+                                                                     else qs[-1][-1]])]
+        # every part pair whose bounding spheres come within the figure (+10 mm) is computed exactly
+        cutoff = max(got, 0.0) + 0.01
+        brute = min(pair.distance(qa, qb, cutoff)[0] for ua, ub in blocks
+                    for qa in configs(0, ua) for qb in configs(1, ub))
+        assert got == pytest.approx(brute, abs=1e-9) and part_a and part_b
 
 
 def _exhaustive(conf: Conflicts, ta, tb):
@@ -147,7 +181,7 @@ def test_interlocks_keep_the_margin_at_any_speed(pair, sample_robots):
     (a, kinds_a), (b, kinds_b) = program(sample_robots[0], [MID, AWAY]), program(sample_robots[1], [MID, AWAY])
     assert clock_clearance(a, b, pair, MARGIN) < MARGIN
     steps = [[(k, None) for k in kinds] for kinds in (kinds_a, kinds_b)]
-    syncs, _, worst = plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
+    syncs, _, worst, _ = plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
     names = write_interlocks(a, b, syncs)
     assert names and worst >= MARGIN
     flat = [n for v in a.interlocks.values() for n in v] + [n for v in b.interlocks.values() for n in v]
@@ -214,8 +248,8 @@ def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots
         steps = [[(k, None) for k in ka], [(k, None) for k in kb]]
         return interlock.plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
 
-    syncs, end, worst = plan()
-    assert syncs and worst >= MARGIN
+    syncs, end, worst, anytime = plan()
+    assert syncs and worst >= MARGIN and anytime >= MARGIN
     monkeypatch.setattr(interlock, "SWEEP_JOINT_STEP", 100.0)
     monkeypatch.setattr(interlock, "SWEEP_TCP_STEP", 100.0)
     with pytest.raises(InputError):  # never a plan whose clock comes closer than the margin

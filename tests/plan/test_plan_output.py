@@ -37,6 +37,7 @@ def test_plan_json_contract(sample_plan_dir, sample_cell):
     assert welded == sorted(j.id for j in sample_cell.joints)
     assert s["timing_model"] == "ruckig" and "Ruckig" in s["notes"][0] and "paper" in s["notes"][0]
     assert s["robot_clearance_mm"] >= 10.0 and s["interlocks"] == []
+    assert 10.0 <= s["robot_clearance_any_timing_mm"] <= s["robot_clearance_mm"]
     for r in s["robots"]:
         assert r["end_time_s"] > r["weld_time_s"] and r["min_clearance_mm"] >= 0.0
 

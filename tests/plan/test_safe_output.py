@@ -122,3 +122,39 @@ def test_unwritable_destination_is_refused_before_planning(tmp_path, small_cell,
         assert "cannot write into" in err and len(err.strip().splitlines()) == 1
     finally:
         locked.chmod(0o700)
+
+
+def test_out_through_a_symlink_is_staged_beside_the_real_target(tmp_path, monkeypatch):
+    """Every rename stays in the real target's folder (on its file system: no EXDEV when
+    the link lives on another one), the link is kept, and leftovers are found there."""
+    import os
+
+    from weldop import output
+
+    real = tmp_path / "other_fs" / "results"
+    real.mkdir(parents=True)
+    (real / "old.txt").write_text("old")
+    link = tmp_path / "here" / "out"
+    link.parent.mkdir()
+    link.symlink_to(real)
+    renames = []
+    replace = os.replace
+
+    def same_folder_only(src, dst):
+        renames.append((src, dst))
+        assert os.path.dirname(os.path.realpath(src)) == os.path.dirname(os.path.realpath(dst)) \
+            == str(real.parent), (src, dst)
+        return replace(src, dst)
+
+    monkeypatch.setattr(output.os, "replace", same_folder_only)
+    with output.staged_output(link, force=True) as tmp:
+        assert tmp.parent == real.parent
+        (tmp / "new.txt").write_text("new")
+    assert len(renames) == 2 and link.is_symlink() and os.path.realpath(link) == str(real)
+    assert sorted(p.name for p in real.iterdir()) == ["new.txt"]
+    assert [p.name for p in real.parent.iterdir()] == ["results"]  # no temporary or backup left
+    # a killed run's temporary folder beside the real target is found through the link
+    (real.parent / ".results.tmp-x").mkdir()
+    notes = []
+    output.recover_leftovers(link, notes.append)
+    assert not (real.parent / ".results.tmp-x").exists() and len(notes) == 1

@@ -41,30 +41,26 @@ def unit_bounds(kinds: list[str]) -> list[int]:
 
 
 def unit_samples(robot, timeline: Timeline, bounds: list[int]) -> list[np.ndarray]:
-    """Configurations along each unit's motions (rad), its start and end included, at
-    most SWEEP_JOINT_STEP of any joint and SWEEP_TCP_STEP of the TCP apart (as the
-    whole-arm checks of each robot): equal in time, first as many as twice the travel
-    needs (a jerk-limited move's peak speed is about twice its mean), doubled until the
-    measured steps keep both bounds."""
+    """Configurations along each unit's programmed motions (rad): the straight joint path
+    of every move (what the controller interpolates for a MoveJ; for the short MoveL of an
+    approach or retract, the joint line between its ends), its start and end included,
+    at most SWEEP_JOINT_STEP of any joint and SWEEP_TCP_STEP of the TCP apart (as the
+    whole-arm checks of each robot). The timed (Ruckig) path through via points bends
+    away from these lines; the clock check walks that one."""
     out = []
     for u in range(len(bounds) - 1):
         qs = [timeline.segments[bounds[u]].qa]
         for seg in timeline.segments[bounds[u]:bounds[u + 1]]:
-            if seg.duration <= 0.0:
+            delta = np.asarray(seg.qb, dtype=float) - np.asarray(seg.qa, dtype=float)
+            if not np.any(delta):
                 continue
-            coarse = np.array([seg.at(seg.duration * i / 20) for i in range(21)])
-            travel = float(np.max(np.sum(np.abs(np.diff(coarse, axis=0)), axis=0)))
-            tcp = np.array([fk_tcp(robot, q)[:3, 3] for q in coarse])
-            tcp_travel = float(np.sum(np.linalg.norm(np.diff(tcp, axis=0), axis=1)))
-            n = max(1, 2 * math.ceil(max(travel / SWEEP_JOINT_STEP, tcp_travel / SWEEP_TCP_STEP)))
+            n = max(1, math.ceil(float(np.max(np.abs(delta))) / SWEEP_JOINT_STEP))
             while True:
-                dense = np.array([seg.at(seg.duration * i / n) for i in range(n + 1)])
+                dense = seg.qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
                 tcp = np.array([fk_tcp(robot, q)[:3, 3] for q in dense])
-                if (np.max(np.abs(np.diff(dense, axis=0))) <= SWEEP_JOINT_STEP + 1e-12
-                        and np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1)) <= SWEEP_TCP_STEP + 1e-12) \
-                        or n > 1 << 14:
+                if np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1)) <= SWEEP_TCP_STEP + 1e-12 or n > 1 << 14:
                     break
-                n *= 2
+                n = 2 * n
             qs += list(dense[1:])
         out.append(np.array(qs))
     return out
@@ -334,10 +330,11 @@ RECHECKS = 3  # times the rendezvous are chosen again, on a wider margin, if the
 
 
 def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None]]], pair: PairDistance,
-               margin: float, tasks: list[str], cell_path: str) -> tuple[list[tuple[int, int]], float, float]:
+               margin: float, tasks: list[str], cell_path: str) -> tuple[list[tuple[int, int]], float, float, float]:
     """The rendezvous as (step of a, step of b) pairs (a sync before the move into those
-    steps; the number of steps: after the last), the plan's end with them (s) and the
-    smallest robot-robot distance on the clock (m, >= margin). ``steps``: per robot,
+    steps; the number of steps: after the last), the plan's end with them (s), the
+    smallest robot-robot distance on the clock (m, >= margin) and at any timing the
+    rendezvous allow (m, ``any_timing_minimum``). ``steps``: per robot,
     the (kind, joint id) of every program step. Sets the timelines' waits. The clock
     is checked exactly (``clock_clearance``); should it find the robots closer than the
     margin between the samples of the sweeps, the units are compared again on a margin
@@ -366,10 +363,80 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         apply_syncs(a, b, at_steps)
         worst = clock_clearance(a, b, pair, margin)
         if worst >= margin:
-            return at_steps, max(a.end(), b.end()), worst
+            anytime = any_timing_minimum(pair, sweeps[0], sweeps[1], side_by_side_blocks(bounds, at_steps))[0]
+            return at_steps, max(a.end(), b.end()), worst, anytime
         wide += (margin - worst) + 0.001
     raise PlanningError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} come {worst * 1000:.1f} mm close on the "
                      f"planned clock and interlocks chosen on a {wide * 1000:.0f} mm margin did not keep them apart")
+
+
+def side_by_side_blocks(bounds: list[list[int]], syncs: list[tuple[int, int]]) -> list[tuple[list[int], list[int]]]:
+    """The unit indices of a and of b that may run side by side in some timing: between two
+    rendezvous (the start, each of ``syncs`` as (step of a, step of b), the end), as
+    (units of a, units of b); a robot with no unit in a block stands at the rendezvous,
+    given as unit -1 - k for "standing at the start of unit k" (k = U: at the end)."""
+    unit_of = [{step: u for u, step in enumerate(bd)} for bd in bounds]
+    meets = [(0, 0)] + [(unit_of[0][ka], unit_of[1][kb]) for ka, kb in syncs]
+    ends = (len(bounds[0]) - 1, len(bounds[1]) - 1)
+    meets.append(ends)
+    blocks = []
+    for (ia, ib), (ja, jb) in zip(meets, meets[1:]):
+        ua = list(range(ia, ja)) or [-1 - ia]
+        ub = list(range(ib, jb)) or [-1 - ib]
+        blocks.append((ua, ub))
+    return blocks
+
+
+def _standing(sw: Sweep, code: int) -> np.ndarray:
+    """The sample index of a robot standing at the start of unit -1 - code (at its end if past the last)."""
+    k = -1 - code
+    return sw.unit[k][:1] if k < len(sw.unit) else sw.unit[-1][-1:]
+
+
+def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep,
+                       blocks: list[tuple[list[int], list[int]]]) -> tuple[float, str, str]:
+    """The smallest distance (m) between the two robots' links and tools over every pair of
+    sampled configurations that can occur at the same moment in some timing (units of one
+    block of ``side_by_side_blocks``), with the two parts: exact coal distances, branch and
+    bound on the boxes (a pair is computed only where its boxes are nearer than the best so far)."""
+    best = [math.inf, "", ""]
+    pairs = []
+    for ua, ub in blocks:
+        for i in ua:
+            for j in ub:
+                ca = a.chunks[i] if i >= 0 else _chunks(a, _standing(a, i))
+                cb = b.chunks[j] if j >= 0 else _chunks(b, _standing(b, j))
+                gap = _box_gap(ca[2].min(axis=0)[:, None], ca[3].max(axis=0)[:, None],
+                               cb[2].min(axis=0)[None], cb[3].max(axis=0)[None]).min()
+                pairs.append((float(gap), ca, cb))
+    pairs.sort(key=lambda g: g[0])
+
+    def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
+        return gap >= best[0] if best[0] > 0.0 else gap > 0.0
+    req = coal.DistanceRequest()
+    for gap, ca, cb in pairs:
+        if beyond(gap):
+            break
+        chunk_gap = _box_gap(ca[2][:, :, None, None], ca[3][:, :, None, None], cb[2][None, None], cb[3][None, None])
+        cand = np.argwhere(~beyond(chunk_gap))
+        cand = cand[np.argsort(chunk_gap[tuple(cand.T)], kind="stable")]
+        for ka, pa, kb, pb in cand:
+            if beyond(chunk_gap[ka, pa, kb, pb]):
+                break
+            si = ca[0][ka] + np.arange(ca[1][ka])
+            sj = cb[0][kb] + np.arange(cb[1][kb])
+            si, sj = np.repeat(si, len(sj)), np.tile(sj, len(si))
+            g = _box_gap(a.lo[si, pa], a.hi[si, pa], b.lo[sj, pb], b.hi[sj, pb])
+            for k in np.argsort(g, kind="stable"):
+                if beyond(g[k]):
+                    break
+                i, j = si[k], sj[k]
+                d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]),
+                                  pair.parts[1][pb][1], coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req,
+                                  coal.DistanceResult())
+                if d < best[0]:
+                    best = [float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]]
+    return best[0], best[1], best[2]
 
 
 def write_interlocks(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> list[str]:

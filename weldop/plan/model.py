@@ -83,6 +83,7 @@ class Plan:
     interlocks: tuple[str, ...] = ()  # every interlock name (declared in every task)
     robot_clearance: float = float("inf")  # m, smallest robot-robot distance on the common clock
     assignment_trace: tuple[dict, ...] = ()  # why each joint went where it went
+    robot_clearance_any_timing: float = float("inf")  # m, smallest over every timing the rendezvous allow
 
     @property
     def makespan(self) -> float:

@@ -116,11 +116,12 @@ class Coordinated:
 
     programs: list  # per robot (Robot, order, convergence curve, ArmCollision, raws)
     timelines: list
-    robot_clear: float  # m
+    robot_clear: float  # m, on the planned clock
     interlocks: list
     trace: list  # assignment_trace records of this stage (the second robot's direction)
     end: float  # s, plan end on the coordinated clock
     error: InputError | None = None
+    robot_clear_any_timing: float = math.inf  # m, over every timing the rendezvous allow
 
 
 class RobotTimes:
@@ -315,12 +316,12 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
                 return plan_syncs([timelines[0], timeline], steps, pair, proc.clearance_margin, tasks,
                                   str(cell.path)) + (None,)
             except InputError as exc:
-                return None, math.inf, math.inf, exc
+                return None, math.inf, math.inf, math.inf, exc
 
         results = side_by_side(coordinated, len(options))
         best = min(range(len(options)), key=lambda k: (results[k][1], k))
         if results[best][0] is None:
-            return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][3])
+            return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][4])
         if len(options) == 2:
             ends = ", ".join(f"{results[k][1]:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
             trace.append({"rule": f"direction: both of {robots[1].task}'s directions "
@@ -332,10 +333,10 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
         timelines[1] = timeline
         interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
         robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
-        end = results[best][1]
+        end, anytime = results[best][1], results[best][3]
     else:
-        end = max(t.times()[-1][1] for t in timelines)
-    return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None)
+        end, anytime = max(t.times()[-1][1] for t in timelines), math.inf
+    return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None, anytime)
 
 
 def corner_zones(raws: list, air_zone: float, margin: float) -> None:
@@ -478,4 +479,4 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
                  "programmed joint paths: no two units (air moves, welds) that come closer than the margin are "
                  "ever run side by side; the corner zones of air moves are not modelled); paper_makespan_s: "
                  "path length / TCP speed + weld times + reversal times",), tuple(interlocks), robot_clear,
-                tuple(trace))
+                tuple(trace), run.robot_clear_any_timing)
