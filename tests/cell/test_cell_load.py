@@ -96,6 +96,8 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(sequencer="annealing"), "process.sequencer", "gcpso-ls"),
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
         (lambda d: d.update(seed=-1), "seed", "non-negative"),
+        (lambda d: d["weld_joints"][3].update(id=-4), "weld_joints[3].id", "from 0 to 99999999"),
+        (lambda d: d["weld_joints"][3].update(id=10**12), "weld_joints[3].id", "32 characters"),
         (lambda d: d["process"].update(grid_pitch_mm=0.01), "process.grid_pitch_mm", "cubes"),
         (lambda d: d["process"].update(sequencer_population=5000, sequencer_iterations=5000),
          "process.sequencer_iterations", "limit"),

@@ -246,6 +246,7 @@ def load_cell(path: str | Path) -> Cell:
 MAX_GRID_CELLS = 3e8  # the part's obstacle grid and free-space mask (bytes each)
 MAX_SWARM_WORK = 2e6  # sequencer population x iterations
 MAX_JOINTS = 2000
+MAX_JOINT_ID = 99_999_999
 MAX_APPROACH = 0.5  # m
 MAX_WELD_TIME = 60.0  # s
 
@@ -700,8 +701,9 @@ def _joints(r: _Reader, node: Any) -> tuple[WeldJoint, ...]:
         key = f"weld_joints[{i}]"
         m = r.mapping(item, key, ("id", "position_mm", "normal", "pose"), ("weld_time_s", "tong_x"))
         jid = r.integer(m["id"], f"{key}.id")
-        if jid < 0:
-            raise r.fail(f"{key}.id", f"expected a non-negative integer, got {jid}")
+        if not 0 <= jid <= MAX_JOINT_ID:
+            raise r.fail(f"{key}.id", f"expected an integer from 0 to {MAX_JOINT_ID} (targets such as "
+                         f"pV<id>_<id>_<n> stay within RAPID's 32 characters), got {jid}")
         if jid in seen:
             raise r.fail(f"{key}.id", f"expected a unique id, {jid} is also weld_joints[{seen[jid]}]")
         seen[jid] = i
