@@ -62,7 +62,8 @@ def tooldata(plan: Plan, rp: RobotPlan) -> str:
     tool = rp.tool
     cog = ",".join(mm(c) for c in tool.cog)
     ix, iy, iz = tool.inertia
-    return f"[TRUE,{pose_fields(tool.tcp)},[{num(tool.mass_kg)},[{cog}],[1,0,0,0],{num(ix, 5)},{num(iy, 5)},{num(iz, 5)}]]"
+    inertia = ",".join(num(v, 5) for v in (ix, iy, iz))
+    return f"[TRUE,{pose_fields(tool.tcp)},[{num(tool.mass_kg)},[{cog}],[1,0,0,0],{inertia}]]"
 
 
 def wobjdata(plan: Plan) -> str:
@@ -97,7 +98,7 @@ def partners(plan: Plan, rp: RobotPlan) -> dict[str, str]:
     for other in plan.robots:
         if other is rp:
             continue
-        for k, step in enumerate(other.steps):
+        for step in other.steps:
             for name in step.interlocks:
                 out[name] = f"{other.task} before {'jHome' if step.kind == 'home' else step.target}"
         for name in other.end_interlocks:
@@ -183,7 +184,8 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     add(f"CONST zonedata zApproach := {zonedata(proc.approach_zone)};")
     for zone in sorted({s.zone for s in rp.steps if s.zone.startswith("air") and s.zone != "air"},
                        key=lambda z: int(z[3:])):
-        add(f"CONST zonedata {zone_name(zone)} := {zonedata(int(zone[3:]) / 1000.0)};  ! air zone cut: clearance less the margin")
+        add(f"CONST zonedata {zone_name(zone)} := {zonedata(int(zone[3:]) / 1000.0)};"
+            "  ! air zone cut: clearance less the margin")
     add(f"CONST jointtarget jHome := {jointtarget(rp.home)};")
     add(f"CONST num homeTolerance := {num(math.degrees(proc.home_tolerance), 4)};")
     declared = set()

@@ -169,7 +169,8 @@ def _value_errors(d, types) -> list[str]:
     if d.type == "tasks":
         if not d.dims or not isinstance(d.value, list) or len(d.value) != d.dims[0]:
             return [f"{where}: expected {d.dims[0] if d.dims else '?'} task entries"]
-        return [f"{where}: each task is [\"name\"]" for v in d.value if not (isinstance(v, list) and len(v) == 1 and isinstance(v[0], str))][:1]
+        bad = [v for v in d.value if not (isinstance(v, list) and len(v) == 1 and isinstance(v[0], str))]
+        return [f"{where}: each task is [\"name\"]"] if bad else []
     if d.type in FREE_SHAPE:
         return [] if isinstance(d.value, list) else [f"{where}: expected an aggregate value"]
     if d.type not in SHAPES:

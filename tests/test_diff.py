@@ -169,13 +169,15 @@ MUTATIONS = {  # name: (mutation of a copy of the golden output, what the diff m
                           ["joint 27: target pW027 moved 5.000 mm (dx +5.000 dy +0.000 dz +0.000)"]),
     "confdata": (lambda d: _edit(d / T1, "pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],"
                                  "[-1,-1,0,1]", "pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,"
-                                 "0.500000],[-1,-1,0,0]"), ["joint 27: target pR027 confdata [-1,-1,0,1] -> [-1,-1,0,0]"]),
+                                 "0.500000],[-1,-1,0,0]"),
+                 ["joint 27: target pR027 confdata [-1,-1,0,1] -> [-1,-1,0,0]"]),
     "wrist flip": (lambda d: (_edit_csv(d / "T_ROB1/sequence.csv", 5, "q4_deg", lambda v: f"{float(v) + 180:.4f}"),
                               _edit_csv(d / "T_ROB1/sequence.csv", 5, "q6_deg", lambda v: f"{float(v) - 180:.4f}")),
                    ["joint 28: wrist flip at pR028"]),
-    "interlock added": (lambda d: (_edit(d / T1, "VAR syncident syncEnd;", "VAR syncident syncEnd;\n    VAR syncident syncI9;"),
-                                   _edit(d / T1, "        MoveJ pA027,", "        WaitSyncTask \\InPos, syncI9, taskList;\n"
-                                         "        MoveJ pA027,")),
+    "interlock added": (lambda d: (_edit(d / T1, "VAR syncident syncEnd;",
+                                         "VAR syncident syncEnd;\n    VAR syncident syncI9;"),
+                                   _edit(d / T1, "        MoveJ pA027,",
+                                         "        WaitSyncTask \\InPos, syncI9, taskList;\n        MoveJ pA027,")),
                         ["interlock syncI9: added, waits before pA027", "syncident syncI9 added"]),
     "gun signal renamed": (lambda d: _edit(d / "EIO_weldop.cfg", '"doGun1Open"', '"doGun1Opens"'),
                            ['signal removed: EIO_weldop.cfg: -Name "doGun1Open"', "signal added"]),

@@ -1,3 +1,8 @@
-"""weldop: offline programming of dual-robot spot-welding cells."""
+"""weldop: offline programming of robot spot-welding cells."""
 
-__version__ = "0.1.0"
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("weldop")  # the one version number: pyproject.toml's, as installed
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"

@@ -283,7 +283,8 @@ def _row_changes(old: TaskOutput, new: TaskOutput, tol_s: float, tol_mm: float) 
     bad = [f"row {r.get('step', k)} {key}: {r.get(key)!r} is not a number" for k, r in enumerate(new.csv_rows)
            for key in ("x_mm", "y_mm", "z_mm", "t_start_s", "t_end_s", "clearance_mm", *(f"q{i}_deg" for i in
                                                                                      range(1, 7)))
-           if key in r and r[key] not in ("", "inf") and (_number(r, key) is None or not math.isfinite(_number(r, key)))]
+           if key in r and r[key] not in ("", "inf")
+           and (_number(r, key) is None or not math.isfinite(_number(r, key)))]
     out += ["sequence.csv " + b for b in bad]
     if len(old.csv_rows) != len(new.csv_rows):
         out.append(f"sequence.csv: {len(old.csv_rows)} -> {len(new.csv_rows)} rows")

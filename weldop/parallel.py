@@ -5,7 +5,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import signal
-from typing import Callable
+from collections.abc import Callable
 
 _JOB: Callable | None = None
 

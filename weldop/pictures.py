@@ -125,7 +125,8 @@ def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
         for k, rp in enumerate(plan.robots):
             pts = _world_points(plan, rp) * 1000.0
             colour = COLOURS[k % len(COLOURS)]
-            ax.plot(pts[:, dims[0]], pts[:, dims[1]], color=colour, linewidth=1.3, label=f"{rp.task} TCP path", zorder=3)
+            ax.plot(pts[:, dims[0]], pts[:, dims[1]], color=colour, linewidth=1.3, label=f"{rp.task} TCP path",
+                    zorder=3)
             welds = [(s, p) for s, p in zip(rp.steps, pts) if s.kind == "weld"]
             ax.scatter([p[dims[0]] for _, p in welds], [p[dims[1]] for _, p in welds], s=22, color=colour,
                        edgecolor="black", linewidth=0.5, zorder=4)

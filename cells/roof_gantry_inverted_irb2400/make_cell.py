@@ -3,7 +3,8 @@ front header flange, welded by an IRB 2400 mounted upside down on a gantry beam 
 (robot 1, the beam is a fixture its base is bolted to) and one on the floor beside it
 (robot 2).
 
-Robot 1 welds the roof from above; robot 2 the +y side flange and the header; the roof joints near the +y edge are reachable by both.
+Robot 1 welds the roof from above; robot 2 the +y side flange and the header; the roof joints
+near the +y edge are reachable by both.
 Run ``python make_cell.py`` to rebuild; the output is deterministic.
 """
 

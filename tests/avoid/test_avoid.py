@@ -10,7 +10,8 @@ import trimesh
 from weldop.avoid.aco import aco_path
 from weldop.avoid.fixtures import fixture_distance
 from weldop.avoid.grid import build_grid, sample_segment
-from weldop.avoid.route import air_path, grid_route, make_context, path_length, segment_clear, shortcut, transition_point
+from weldop.avoid.route import (air_path, grid_route, make_context, path_length, segment_clear, shortcut,
+                                transition_point)
 from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, Workpiece
 
 
@@ -31,7 +32,8 @@ def test_single_triangle_grid_matches_hand_count():
 
 def wall_cell(tmp_path, fixtures=()):
     """A cell whose part is a 300 x 10 x 200 mm wall (x in [-5, 5] mm)."""
-    mesh = trimesh.creation.box(extents=[0.01, 0.3, 0.2], transform=trimesh.transformations.translation_matrix([0, 0, 0.1]))
+    mesh = trimesh.creation.box(extents=[0.01, 0.3, 0.2],
+                                transform=trimesh.transformations.translation_matrix([0, 0, 0.1]))
     proc = ProcessSettings(safety_distance=0.02, clearance_margin=0.0)
     return Cell("wall", Path(tmp_path) / "cell.yaml", 1, proc, (), Workpiece(Path("wall.stl"), np.eye(4), mesh),
                 tuple(fixtures), ())
@@ -76,7 +78,8 @@ def test_transition_point_on_a_thin_plate(tmp_path):
                 Workpiece(Path("x"), trimesh.transformations.translation_matrix([5.0, 5.0, 0.0]),
                           cell.workpiece.mesh), (plate,), ())
     ctx = make_context(cell)
-    s, e = np.array([-0.1, 0.0, 0.05]) - 5.0 * np.array([1, 1, 0]), np.array([0.1, 0.0, 0.05]) - 5.0 * np.array([1, 1, 0])
+    away = 5.0 * np.array([1, 1, 0])
+    s, e = np.array([-0.1, 0.0, 0.05]) - away, np.array([0.1, 0.0, 0.05]) - away
     t = transition_point(ctx, s, e)
     assert t is not None
     tw = t + np.array([5.0, 5.0, 0.0])

@@ -72,8 +72,10 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(tcp_speed_mm_s=True), "process.tcp_speed_mm_s", "number"),
         (lambda d: d["process"].update(tcp_speed_mm_s=-5), "process.tcp_speed_mm_s", "> 0"),
         (lambda d: d["robots"][0].update(home_deg=[0, 0, 0, 0, 0]), "robots[0].home_deg", "list of 6"),
-        (lambda d: d["weld_joints"][2]["position_mm"].__setitem__(1, float("nan")), "weld_joints[2].position_mm[1]", "finite"),
-        (lambda d: d["robots"][0]["base_frame"]["xyz_mm"].__setitem__(0, float("inf")), "robots[0].base_frame.xyz_mm[0]", "finite"),
+        (lambda d: d["weld_joints"][2]["position_mm"].__setitem__(1, float("nan")), "weld_joints[2].position_mm[1]",
+         "finite"),
+        (lambda d: d["robots"][0]["base_frame"]["xyz_mm"].__setitem__(0, float("inf")),
+         "robots[0].base_frame.xyz_mm[0]", "finite"),
         (lambda d: d["weld_joints"][4].update(normal=[0, 0, 0]), "weld_joints[4].normal", "non-zero length"),
         (lambda d: d["weld_joints"][4].update(normal=[1e-300, 0, 0]), "weld_joints[4].normal", "non-zero length"),
         (lambda d: d["weld_joints"][5].update(id=1), "weld_joints[5].id", "unique id"),
@@ -84,7 +86,8 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["robots"].append(copy.deepcopy(d["robots"][0])), "robots", "exactly two robots"),
         (lambda d: d["robots"].pop(), "robots", "exactly two robots"),
         (lambda d: d["robots"][0].update(task="1ROB"), "robots[0].task", "RAPID identifier"),
-        (lambda d: d["robots"][0]["base_frame"].update(quat_wxyz=[1, 0, 0, 0]), "robots[0].base_frame.quat_wxyz", "not both"),
+        (lambda d: d["robots"][0]["base_frame"].update(quat_wxyz=[1, 0, 0, 0]), "robots[0].base_frame.quat_wxyz",
+         "not both"),
         (lambda d: d["process"].update(weld_routine="laser"), "process.weld_routine", "generic, spotware"),
         (lambda d: d["fixtures"][0].update(cylinder={"radius_mm": 5, "length_mm": 5}), "fixtures[0]", "exactly one of"),
         (lambda d: d["fixtures"][0]["box"].update(size_mm=[60, 0, 950]), "fixtures[0].box.size_mm[1]", "> 0"),
@@ -246,7 +249,8 @@ def test_tool_inertia_estimate_matches_the_solid_body_formulas():
     m, (a, b, c), d = 10.0, (0.1, 0.2, 0.3), 0.25
     box = Primitive("box", np.eye(4), size=(a, b, c))
     tool = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (box,))
-    assert tool.inertia() == pytest.approx((m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12))
+    want = (m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12)
+    assert tool.inertia() == pytest.approx(want)
     shifted = np.eye(4)
     shifted[2, 3] = d  # the same box 250 mm out along z: parallel-axis terms on x and y
     tool = Tool("t", np.eye(4), m, (0.0, 0.0, 0.0), (Primitive("box", shifted, size=(a, b, c)),))

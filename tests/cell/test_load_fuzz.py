@@ -35,7 +35,8 @@ VALUES = st.one_of(
 )
 
 
-@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(path=st.sampled_from(PATHS), delete=st.booleans(), value=VALUES)
 def test_one_mutated_key_loads_or_is_refused_cleanly(tmp_path, path, delete, value):
     doc = copy.deepcopy(BASE)

@@ -54,7 +54,8 @@ def test_motion_through_the_part_fails(sample_cell, robot2):
     robot, ac = robot2
     j = sample_cell.joint(7)
     above = ik_all(robot, sample_cell.workpiece.pose @ weld_tcp_pose(j, 1, 0.05))[0]
-    below = [s for s in ik_all(robot, sample_cell.workpiece.pose @ weld_tcp_pose(j, 1, -0.08)) if s.conf == above.conf][0]
+    deep = sample_cell.workpiece.pose @ weld_tcp_pose(j, 1, -0.08)
+    below = [s for s in ik_all(robot, deep) if s.conf == above.conf][0]
     res = check_motion(ac, [above.q, below.q], 0.01)
     assert not res.ok and res.worst.obstacle == "workpiece"
 

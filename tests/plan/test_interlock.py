@@ -67,7 +67,7 @@ def test_unit_conflicts_match_brute_force_distances(pair, sample_robots):
         brute[i, j] = min(pair.distance(qa, qb, MARGIN)[0] for qa in samples[0][i] for qb in samples[1][j]) < MARGIN
     assert brute.any() and not brute.all()  # the case tests both answers
     np.testing.assert_array_equal(conf.units, brute)
-    for (i, j), (d, part_a, part_b) in conf.example.items():
+    for d, part_a, part_b in conf.example.values():
         assert d < MARGIN and part_a and part_b
 
 

@@ -59,7 +59,8 @@ def test_rapid_shape(sample_plan_dir):
                    "VAR syncident syncStart;", "WaitSyncTask syncStart, taskList;",
                    "WaitSyncTask syncEnd, taskList \\TimeOut:=syncTimeout;", "IF NOT AtHome() THEN",
                    "TASK PERS tooldata tGun2 :=", "TASK PERS wobjdata wobjPart :=", "CONST jointtarget jHome :=",
-                   "MoveAbsJ jHome, vHome, fine, tGun2;", "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGun2Close, 1;", "WaitTime weldTime;"):
+                   "MoveAbsJ jHome, vHome, fine, tGun2;", "MoveAbsJ jHome, vAir, fine, tGun2;", "SetDO doGun2Close, 1;",
+                   "WaitTime weldTime;"):
         assert needed in text, needed
     assert all((len(ln) - len(ln.lstrip(" "))) % 4 == 0 for ln in lines)
 
@@ -69,7 +70,8 @@ def test_deterministic_and_golden(tmp_path, sample_plan_dir):
 
     # one process (WELDOP_JOBS=1) gives the same bytes as the two robots side by side
     again = tmp_path / "again"
-    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet", "--no-report", env={**os.environ, "WELDOP_JOBS": "1"})
+    res = run_weldop("plan", SAMPLE_CELL, "--out", again, "--quiet", "--no-report",
+                     env={**os.environ, "WELDOP_JOBS": "1"})
     assert res.returncode == 0, res.stderr
     assert tree_bytes(again) == tree_bytes(sample_plan_dir)
     # the committed golden output: regenerate with

@@ -25,7 +25,8 @@ from weldop.bench.ik import URDF
 def write_synthetic_cell(folder: Path, joints: int, seed: int) -> Path:
     rng = np.random.default_rng(seed)
     folder.mkdir(parents=True, exist_ok=True)
-    plate = trimesh.creation.box(extents=[1200, 600, 2], transform=trimesh.transformations.translation_matrix([0, 0, -1]))
+    plate = trimesh.creation.box(extents=[1200, 600, 2],
+                                 transform=trimesh.transformations.translation_matrix([0, 0, -1]))
     plate.export(folder / "plate.stl")
     robot = lambda task, y, yaw, tool: {  # noqa: E731
         "task": task, "urdf": str(URDF), "base_frame": {"xyz_mm": [0, y, 0], "rpy_deg": [0, 0, yaw]},

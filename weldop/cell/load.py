@@ -322,7 +322,8 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
     if time_model not in TIME_MODELS:
         raise r.fail("process.time_model", f"expected one of {', '.join(TIME_MODELS)}, got {_kind(time_model)}")
     counts = {}
-    for k, default in (("sequencer_population", d.sequencer_population), ("sequencer_iterations", d.sequencer_iterations)):
+    for k, default in (("sequencer_population", d.sequencer_population),
+                       ("sequencer_iterations", d.sequencer_iterations)):
         counts[k] = r.integer(m.get(k, default), f"process.{k}")
         if counts[k] < 2:
             raise r.fail(f"process.{k}", f"expected an integer >= 2, got {counts[k]}")
@@ -630,7 +631,8 @@ def _check_urdf(r: _Reader, urdf: Path, flange: str, key: str) -> list[tuple[flo
                      "(<limit velocity> 0 or missing): expected a positive velocity, timing needs it")
     if not model.existFrame(flange):
         frames = ", ".join(f.name for f in model.frames if f.name != "universe")
-        raise r.fail(f"{key}.flange_frame", f"expected a frame of {urdf.name}, {flange!r} is not one (frames: {frames})")
+        raise r.fail(f"{key}.flange_frame",
+                     f"expected a frame of {urdf.name}, {flange!r} is not one (frames: {frames})")
     return list(zip(model.lowerPositionLimit.tolist(), model.upperPositionLimit.tolist()))
 
 

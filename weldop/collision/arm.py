@@ -95,7 +95,8 @@ def build_arm_collision(cell: Cell, robot: Robot) -> ArmCollision:
         if obstacle == "workpiece":
             raise InputError(str(cell.path), f"{robot.spec.key}.base_frame",
                              f"{robot.task}'s {part}, fixed to its base, is {d * 1000:.1f} mm from the workpiece "
-                             f"(margin {cell.process.clearance_margin * 1000:.0f} mm); expected the robot clear of the part")
+                             f"(margin {cell.process.clearance_margin * 1000:.0f} mm); "
+                             "expected the robot clear of the part")
     gdata = pin.GeometryData(gmodel)
     return ArmCollision(robot, gmodel, gdata, robot_names, names, np.array(pr), np.array(po),
                         robot_ids.index(tip) if tip >= 0 else -1, 0, mounting=tuple(mounting))

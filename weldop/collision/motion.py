@@ -40,7 +40,8 @@ class MotionCheck:
     samples: int
 
 
-def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float, tip_contact_allowed: bool = False) -> MotionCheck:
+def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
+                 tip_contact_allowed: bool = False) -> MotionCheck:
     """Check a motion through the configurations ``qs`` (joint interpolation between them)."""
     worst = None
     dense = densify(ac.robot, qs)

@@ -112,7 +112,8 @@ def _arm_parameters(pin, model, data, flange_id: int, spec: RobotSpec, key: str)
             raise InputError(
                 str(spec.urdf),
                 key,
-                f"expected an ABB-style ortho-parallel arm (axis {i + 1} along {w} at zero joints), got {np.round(a, 4).tolist()}",
+                f"expected an ABB-style ortho-parallel arm (axis {i + 1} along {w} at zero joints), "
+                f"got {np.round(a, 4).tolist()}",
             )
     p1, p2, p3, p4, p5, p6 = points
     # Axis 1 on the base z axis; axes 2, 3 in the x-z plane; lower arm vertical at zero.

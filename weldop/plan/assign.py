@@ -21,7 +21,7 @@ recorded in the trace so an engineer can see why a joint went where it went.
 from __future__ import annotations
 
 import itertools
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -264,7 +264,7 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
             out.append(program(1, other))
         return out
 
-    for attempt in range(SEQUENCE_RETRIES + 1):
+    for _ in range(SEQUENCE_RETRIES + 1):
         orders = []
         for order, routes in side_by_side(sequence, len(robots)):
             orders.append(order)
@@ -286,7 +286,7 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
         if not failed:
             break
         history += failed
-        for i, (failure, message) in failed:  # sequence again without that move
+        for i, (failure, _) in failed:  # sequence again without that move
             forbidden[i].add(failure.joints)
             trace.append({"rule": f"sequence: {robots[i].task} again without the air move {failure.label} "
                           f"(no attempt made it collision-free)"})
@@ -400,7 +400,8 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     seed = cell.seed if seed is None else seed
     for r in robots:
         if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
-            raise InputError(str(cell.path), f"{r.spec.key}.home_deg", "expected home joint values within the joint limits")
+            raise InputError(str(cell.path), f"{r.spec.key}.home_deg",
+                             "expected home joint values within the joint limits")
     progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
     arms = [build_arm_collision(cell, robot) for robot in robots]
     for robot, ac in zip(robots, arms):
@@ -459,7 +460,7 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     programs, timelines, robot_clear, interlocks = run.programs, run.timelines, run.robot_clear, run.interlocks
     proc = cell.process
     plans = []
-    for (robot, order, curve, ac, raws), timeline in zip(programs, timelines):
+    for (robot, order, curve, _, raws), timeline in zip(programs, timelines):
         lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))
         steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks)
         weld_total = float(sum(s.weld_time for s in steps))
@@ -467,7 +468,8 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         reversals = sum(1 for s in steps if s.reversal)
         paper = length / proc.tcp_speed + weld_total + reversals * proc.reversal_time_s
         spec = robot.spec
-        plans.append(RobotPlan(spec.task, spec.base, spec.home, tool_load(spec.tool), spec.gun_io, tuple(order), tuple(steps), length, steps[-1].t_end, paper, weld_total,
+        plans.append(RobotPlan(spec.task, spec.base, spec.home, tool_load(spec.tool), spec.gun_io, tuple(order),
+                               tuple(steps), length, steps[-1].t_end, paper, weld_total,
                                waits=float(sum(timeline.waits)), curve=curve,
                                min_clearance=min(s.clearance for s in steps),
                                end_interlocks=tuple(timeline.interlocks.get(len(raws), ()))))

@@ -101,7 +101,8 @@ class AirMoveFailure:
 
 def _describe(ac: ArmCollision, c) -> str:
     text = c.text()
-    if c.robot_part in ac.robot_names and ac.gmodel.geometryObjects[ac.robot_names.index(c.robot_part)].parentJoint == 1:
+    names = ac.robot_names
+    if c.robot_part in names and ac.gmodel.geometryObjects[names.index(c.robot_part)].parentJoint == 1:
         text += " (a part only axis 1 moves: the robot's column cannot swing past it; move the robot away)"
     return text
 
@@ -134,7 +135,8 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
             qn = nearest_solution(robot, wobj @ pose, q)
             if qn is None:
                 return None, f"{kind} point {k + 1} of {len(points)}"
-            out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air", reversal=kind == "transition" and tong_change))
+            out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air",
+                           reversal=kind == "transition" and tong_change))
             q = qn
         return out, ""
 
@@ -361,7 +363,8 @@ def seed_for(seed: int, a: int | None, b: int | None) -> int:
     """The ant colony's seed of one air move: fixed by the plan's seed and the two joints
     (either direction), so a move's route does not depend on where it falls in the order."""
     a, b = sorted((a, b), key=lambda v: -1 if v is None else v)
-    return int(np.random.SeedSequence([abs(seed), 0 if a is None else a + 1, 0 if b is None else b + 1]).generate_state(1)[0]
+    words = [abs(seed), 0 if a is None else a + 1, 0 if b is None else b + 1]
+    return int(np.random.SeedSequence(words).generate_state(1)[0]
                % (2**31 - 1))
 
 

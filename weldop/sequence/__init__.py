@@ -7,7 +7,7 @@ maps the names the CLI and the cell file use to them. The planner's default is
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 from weldop.sequence.problem import Problem, nearest_neighbour
 

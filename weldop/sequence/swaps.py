@@ -16,7 +16,7 @@ versions the optimisers run, tested against these.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 Swap = tuple[int, int]
 

@@ -75,7 +75,8 @@ def read_tsplib(path: str | Path) -> Instance:
             raise InputError(str(p), "EDGE_WEIGHT_SECTION", f"expected {n * n} weights")
         cost = np.array(weights).reshape(n, n)
     else:
-        raise InputError(str(p), "EDGE_WEIGHT_TYPE", f"expected EUC_2D, CEIL_2D, ATT or EXPLICIT FULL_MATRIX, got {kind!r}")
+        raise InputError(str(p), "EDGE_WEIGHT_TYPE",
+                         f"expected EUC_2D, CEIL_2D, ATT or EXPLICIT FULL_MATRIX, got {kind!r}")
     np.fill_diagonal(cost, 0.0)
     optimum = None
     for c in comments:
