@@ -45,7 +45,37 @@ def write_cell(tmp_path, doc=None, text=None):
 SAMPLE_OUTPUT = ROOT / "samples" / "whitebody_dual_irb2400"
 
 
-def run_weldop(*args, **kw):
+def run_weldop(*args, env=None):
+    """``weldop ARGS`` in this process (the CLI's own main; imports and compiled kernels are
+    shared by the tests): a CompletedProcess with the exit status and what was printed.
+    ``env``: environment variables set for the call."""
+    import contextlib
+    import io
+    import os
+    import subprocess
+
+    from weldop import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    saved = dict(os.environ)
+    try:
+        if env is not None:
+            os.environ.clear()
+            os.environ.update(env)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                status = cli.main([str(a) for a in args])
+            except SystemExit as exc:  # argparse
+                status = exc.code if isinstance(exc.code, int) else 2
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    return subprocess.CompletedProcess(["weldop", *map(str, args)], status, out.getvalue(), err.getvalue())
+
+
+def run_weldop_process(*args, **kw):
+    """``python -m weldop ARGS`` in a new process: for the end-to-end tests of what only a
+    process shows (signals, the exit status, stderr from C libraries)."""
     import subprocess
     import sys
 

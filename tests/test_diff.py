@@ -25,6 +25,7 @@ def test_same_cell_no_differences(sample_plan_dir):
     assert "no differences within tolerance" in res.stdout
 
 
+@pytest.mark.slow
 def test_moved_joint_and_speed_change_reported(tmp_path):
     a = plan(tmp_path, "a")
 
@@ -46,6 +47,7 @@ def test_moved_joint_and_speed_change_reported(tmp_path):
     assert "pW020 moved" not in res.stdout and res.returncode == 1  # the speed change remains
 
 
+@pytest.mark.slow
 def test_order_confdata_and_tool_changes(tmp_path):
     a = plan(tmp_path, "a")
 
@@ -87,6 +89,7 @@ def test_bad_input(tmp_path):
     assert res.returncode == 2 and "Weld_T_ROB1.mod" in res.stderr and "line" in res.stderr
 
 
+@pytest.mark.slow
 def test_gun_signal_rename_and_weld_routine_switch_are_reported(tmp_path):
     a = plan(tmp_path, "a")
 

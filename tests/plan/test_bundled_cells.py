@@ -48,6 +48,7 @@ def planned(tmp_path_factory):
     return get
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", PLANNED)
 def test_bundled_cell_plans_and_passes_the_re_checks(planned, name):
     cell, robots, plan, out = planned(name)
@@ -90,6 +91,7 @@ def test_check_reports_the_planners_reach(name):
             assert p.reachable == (p.reason == "")
 
 
+@pytest.mark.slow
 def test_a_mounted_robot_plans_and_its_mounting_is_reported():
     from weldop.check import check_cell, format_report
 
@@ -98,6 +100,7 @@ def test_a_mounted_robot_plans_and_its_mounting_is_reported():
     assert "T_ROB1: base_link_0 (fixed to the base)" in text and "gantry_beam: mounting contact" in text
 
 
+@pytest.mark.slow
 def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planned):
     cell, robots, plan, _ = planned("panel_shared_zone_irb2400")
     from weldop.avoid.route import make_context

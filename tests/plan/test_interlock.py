@@ -215,6 +215,7 @@ def test_robots_that_cannot_be_kept_apart_are_refused_naming_the_joints(pair, sa
     assert "cannot be kept apart" in str(err.value) and "joint 7" in str(err.value)
 
 
+@pytest.mark.slow
 def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept(tmp_path):
     import re
 

@@ -1,6 +1,7 @@
 """The report pictures: the GLB loads back with a marker per weld joint, the PNGs decode."""
 
 import numpy as np
+import pytest
 import trimesh
 from PIL import Image
 
@@ -8,6 +9,7 @@ from conftest import run_weldop, small_doc, write_cell
 from conftest import SMALL_JOINTS
 
 
+@pytest.mark.slow
 def test_pictures_written_and_readable(tmp_path):
     cell = write_cell(tmp_path, small_doc())
     out = tmp_path / "out"
@@ -29,6 +31,7 @@ def test_pictures_written_and_readable(tmp_path):
             assert im.size == size, (name, im.size)
 
 
+@pytest.mark.slow
 def test_no_report_skips_pictures(tmp_path):
     cell = write_cell(tmp_path, small_doc())
     out = tmp_path / "out"

@@ -111,6 +111,7 @@ def test_plan_json_round_trips_the_programs(tmp_path, sample_plan_dir):
     assert again == first  # the RAPID modules, the pgf, the EIO fragment and the CSV
 
 
+@pytest.mark.slow
 def test_seed_is_recorded(tmp_path, small_cell):
     out = tmp_path / "s7"
     assert run_weldop("plan", small_cell, "--out", out, "--seed", "7", "--quiet").returncode == 0
@@ -118,6 +119,7 @@ def test_seed_is_recorded(tmp_path, small_cell):
     assert "! seed 7 -" in (out / "T_ROB1" / "Weld_T_ROB1.mod").read_text()
 
 
+@pytest.mark.slow
 def test_progress_on_stderr_and_quiet(tmp_path, small_cell):
     loud = run_weldop("plan", small_cell, "--out", tmp_path / "a")
     quiet = run_weldop("plan", small_cell, "--out", tmp_path / "b", "--quiet")

@@ -19,6 +19,7 @@ def test_existing_folder_refused_without_force(tmp_path, small_cell):
     assert tree_bytes(out) == {"keep.txt": b"mine"}
 
 
+@pytest.mark.slow
 def test_force_replaces_whole_folder(tmp_path, small_cell):
     out = tmp_path / "run" / "out"
     out.mkdir(parents=True)
@@ -29,6 +30,7 @@ def test_force_replaces_whole_folder(tmp_path, small_cell):
     assert [p.name for p in out.parent.iterdir()] == ["out"]  # no temporary folders left
 
 
+@pytest.mark.slow
 def test_failure_mid_stage_leaves_previous_output(tmp_path, monkeypatch, small_cell):
     out = tmp_path / "run" / "out"
     assert cli.main(["plan", str(small_cell), "--out", str(out), "--quiet"]) == 0
@@ -52,6 +54,7 @@ def test_unknown_postprocessor(tmp_path, small_cell):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_postprocessor_by_name(tmp_path, small_cell):
     res = run_weldop("plan", small_cell, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
     assert res.returncode == 0
@@ -69,6 +72,7 @@ def test_out_that_would_delete_inputs_is_refused(tmp_path, small_cell, where, mo
     assert tree_bytes(tmp_path) == before  # cell.yaml and part.stl still there, nothing added
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("stage", ["avoid:", "assign:", "sequence T_ROB2", "program T_ROB2", "write "])
 def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_cell, stage):
     import signal

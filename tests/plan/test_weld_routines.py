@@ -2,6 +2,8 @@
 
 import copy
 
+import pytest
+
 from conftest import BASE, run_weldop, small_doc, write_cell
 from output_checks import calls
 from rapid_checker import check_module
@@ -17,6 +19,7 @@ def plan_variant(tmp_path, mutate):
     return out
 
 
+@pytest.mark.slow
 def test_default_gun_signals_are_each_robots_own(tmp_path):
     def no_gun(d):
         for r in d["robots"]:
@@ -32,6 +35,7 @@ def test_default_gun_signals_are_each_robots_own(tmp_path):
         assert other not in text.split("PROC WeldSpot")[1]
 
 
+@pytest.mark.slow
 def test_gun_feedback_inputs_are_waited_for(tmp_path):
     def feedback(d):
         d["robots"][0]["gun"].update(closed_input="diGun1Closed", opened_input="diGun1Opened", feedback_time_s=1.5)
@@ -46,6 +50,7 @@ def test_gun_feedback_inputs_are_waited_for(tmp_path):
     assert '-Name "diGun1Closed" -SignalType "DI"' in (out / "EIO_weldop.cfg").read_text()
 
 
+@pytest.mark.slow
 def test_spotware_uses_spotl_with_declared_data_per_weld_schedule(tmp_path):
     def spot(d):
         d["process"]["weld_routine"] = "spotware"
@@ -90,6 +95,7 @@ def test_spotware_needs_the_data_values(tmp_path):
     assert len([ln for ln in res.stderr.splitlines() if ln.startswith("weldop:")]) == 1
 
 
+@pytest.mark.slow
 def test_cell_free_text_never_lands_in_code(tmp_path):
     out = plan_variant(tmp_path, lambda d: d.update(name='body "A"\nENDMODULE\r\x07 ü'))
     text = (out / "T_ROB1" / "Weld_T_ROB1.mod").read_text(encoding="latin-1")

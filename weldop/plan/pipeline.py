@@ -35,6 +35,7 @@ from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
 REFINE_ROUNDS = 3
+EXACT_UP_TO = 8  # joints per robot ordered exactly (Held-Karp, 2^n n^2 steps) rather than by the swarm
 SEQUENCE_RETRIES = 2  # orders tried again without an air move that no attempt could make
 
 
@@ -78,7 +79,8 @@ def unreached_error(cell: Cell, reports: dict, unreached: list) -> InputError:
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
                  index: int, candidates: dict, memo: dict | None = None,
                  forbidden: set | None = None) -> tuple[list[int], np.ndarray]:
-    """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``; then the pairs
+    """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``, exactly for
+    at most EXACT_UP_TO joints; then the pairs
     the order uses get their ant-colony routes and the order is solved again, until it
     uses only pairs whose programmed route is known (at most REFINE_ROUNDS rounds)."""
     if not joint_ids:
@@ -94,7 +96,7 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     for rnd in range(REFINE_ROUNDS):
         problem = cost_problem(cell, robot, ctx, joint_ids, exact, candidates, memo=memo)
         res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
-                    np.random.default_rng([seed, index, rnd]))
+                    np.random.default_rng([seed, index, rnd]), exact_up_to=EXACT_UP_TO)
         new = [joint_ids[i] for i in res.order]
         curve = res.curve
         pairs = list(zip([None] + new, new + [None]))
@@ -229,7 +231,8 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
     interlocks cannot keep the robots apart)."""
     trace: list[dict] = []
     for robot in robots:
-        progress(f"sequence {robot.task}: {len(assignment[robot.task])} joints, {cell.process.sequencer}")
+        n = len(assignment[robot.task])
+        progress(f"sequence {robot.task}: {n} joints, {'exact' if n <= EXACT_UP_TO else cell.process.sequencer}")
 
     proc = cell.process
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numpy as np
+
 from weldop.sequence.problem import Problem, nearest_neighbour
 
 
@@ -41,8 +43,17 @@ ALGORITHMS: dict[str, Callable] = {
 }
 
 
-def solve(problem: Problem, algorithm: str = "gcpso-ls", population: int = 100, iterations: int = 500, seed=0):
-    """Run a named sequencer on a Problem; returns its Result (order, cost, curve)."""
+def solve(problem: Problem, algorithm: str = "gcpso-ls", population: int = 100, iterations: int = 500, seed=0,
+          exact_up_to: int = 0):
+    """Run a named sequencer on a Problem; returns its Result (order, cost, curve). A
+    problem of at most ``exact_up_to`` nodes is solved exactly instead (Held-Karp: the
+    optimum, in less time than a swarm needs on so few nodes)."""
+    if problem.n <= exact_up_to:
+        from weldop.sequence.exact import held_karp
+        from weldop.sequence.gcpso import Result
+
+        order, cost = held_karp(problem)
+        return Result(order, cost, np.full(1, cost), "held-karp")
     return ALGORITHMS[algorithm](problem, population, iterations, seed)
 
 
