@@ -105,13 +105,13 @@ def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planne
     cell, robots, plan, _ = planned("panel_shared_zone_irb2400")
     from weldop.avoid.route import make_context
     from weldop.collision.arm import build_arm_collision
-    from weldop.plan.pipeline import RobotTimes, candidates_of, coordinate_assignment, reach
+    from weldop.plan.pipeline import Stages, coordinate_assignment, estimate_times, reachable
 
     arms = [build_arm_collision(cell, r) for r in robots]
-    candidates = candidates_of(reach(cell, robots, arms))
+    candidates = reachable(cell, robots, arms)
     ctx = make_context(cell)
-    memos: dict = {}
-    times = RobotTimes(cell, robots, candidates, ctx, cell.seed, memos=memos)
+    times, memos = estimate_times(cell, robots, candidates, ctx, cell.seed)
+    env = Stages(cell, robots, arms, ctx, candidates, times, memos, cell.seed, lambda m: None)
     a, b = (r.task for r in robots)
     left = [j.id for j in cell.joints if j.position[0] < 0]
     right = [j.id for j in cell.joints if j.position[0] >= 0]
@@ -120,8 +120,7 @@ def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planne
               "pose groups, either-pose by half": {a: near_a, b: [j.id for j in cell.joints if j.id not in near_a]}}
     ends = {}
     for name, split in splits.items():
-        run = coordinate_assignment(cell, robots, arms, ctx, candidates, times, memos, split, cell.seed,
-                                    lambda m: None)
+        run = coordinate_assignment(env, split)
         ends[name] = run.end
     assert plan.makespan <= 1.02 * min(ends.values()), (plan.makespan, ends)
     assert all(r.joints for r in plan.robots)

@@ -95,20 +95,27 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
     if len(tasks) != 2:
         return out, trace
     out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate)
-    # the next best mapping of the pose groups, balanced too: keep the better plan
     if len(starts) > 1:
-        alt_trace = [{"step": 0, "rule": "alternative: the next best mapping of the tong pose groups, "
-                      + ", ".join(f"pose {p} -> {t}" for p, t in starts[1][2].items())}]
-        alt, alt_trace = _balance(cell, tasks, reach, specs, starts[1][3], alt_trace, robot_time, estimate)
-        if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
-            for rec in alt_trace:
-                rec["step"] = len(trace)
-                trace.append(rec)
-            trace.append({"step": len(trace), "rule": "kept the alternative mapping of the pose groups (shorter "
-                          "makespan)", "makespan_s": alt_trace[-1]["makespan_s"]})
-            return alt, trace
-        trace.append({"step": len(trace), "rule": "the alternative mapping of the pose groups was tried and was not "
-                      "shorter", "makespan_s": alt_trace[-1]["makespan_s"]})
+        return _next_mapping(cell, tasks, reach, specs, starts[1], out, trace, robot_time, estimate)
+    return out, trace
+
+
+def _next_mapping(cell: Cell, tasks: list[str], reach: dict, specs: dict, start: tuple, out: dict, trace: list,
+                  robot_time, estimate) -> tuple[dict[str, list[int]], list[dict]]:
+    """The next best mapping of the pose groups (``start``), balanced too: the better of it
+    and the balanced ``out``, recorded in the trace."""
+    alt_trace = [{"step": 0, "rule": "alternative: the next best mapping of the tong pose groups, "
+                  + ", ".join(f"pose {p} -> {t}" for p, t in start[2].items())}]
+    alt, alt_trace = _balance(cell, tasks, reach, specs, start[3], alt_trace, robot_time, estimate)
+    if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
+        for rec in alt_trace:
+            rec["step"] = len(trace)
+            trace.append(rec)
+        trace.append({"step": len(trace), "rule": "kept the alternative mapping of the pose groups (shorter "
+                      "makespan)", "makespan_s": alt_trace[-1]["makespan_s"]})
+        return alt, trace
+    trace.append({"step": len(trace), "rule": "the alternative mapping of the pose groups was tried and was not "
+                  "shorter", "makespan_s": alt_trace[-1]["makespan_s"]})
     return out, trace
 
 

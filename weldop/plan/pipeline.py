@@ -1,10 +1,12 @@
-"""``plan_cell``: the pipeline from a loaded cell to a checked, timed Plan.
-
-Stages: reach (every IK candidate of every joint, with a clean linear approach) ->
-avoid (the part's grid, fixture distances) -> assign -> order (sequencer on a cost
-matrix that includes detours and reversals) -> configuration choice -> program
-(routed air moves, whole-arm checked motions) -> times. Each stage is a function of
-its own module; this one wires them and reports progress.
+"""``plan_cell``: the pipeline from a loaded cell to a checked, timed Plan, as a list of
+stages: home checks -> reach (every IK candidate of every joint, with a clean linear
+approach) -> avoid (the part's grid, fixture distances) -> time estimates -> assign
+-> per assignment ``coordinate_assignment``: order (sequencer on a cost matrix that
+includes detours and reversals), configuration choice and program (routed air
+moves, whole-arm checked motions), timing, and the two robots' rendezvous -> the
+better of the balanced and the nearest-robot split -> the plain-data Plan. Each
+stage is a function of its own module; this one wires them (``Stages`` holds what
+the stages after the assignment share) and reports progress.
 """
 
 from __future__ import annotations
@@ -222,49 +224,65 @@ def choose_direction(cell: Cell, robots: list[Robot], times: RobotTimes, orders:
     return (b[::-1] if backward < forward - 1e-9 else b), forward, backward
 
 
-def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: AvoidContext, candidates: dict,
-                          robot_time: RobotTimes, memos: dict, assignment: dict[str, list[int]], seed: int,
-                          progress: Progress) -> Coordinated:
-    """Sequence, program, time and coordinate the robots for one assignment: the orders,
-    the checked programs and timelines, and the rendezvous that keep the robots apart.
-    ``end`` is the plan's end on the coordinated clock (inf, with ``error``, when the
-    interlocks cannot keep the robots apart)."""
-    trace: list[dict] = []
+@dataclass
+class Stages:
+    """What every stage after the assignment reads: the cell and its robots, their
+    collision models, the avoidance context, each joint's IK candidates, the time
+    estimates and the seed (the values plan_cell computed once)."""
+
+    cell: Cell
+    robots: list[Robot]
+    arms: list  # ArmCollision per robot
+    ctx: AvoidContext
+    candidates: dict  # (task, joint id) -> IK candidates
+    robot_time: RobotTimes
+    memos: dict  # task -> leg-time memo of the cost matrices
+    seed: int
+    progress: Progress
+
+
+def program_robot(env: Stages, index: int, order: list[int]):
+    """One robot's checked program and its timeline for ``order``: (raws, Timeline), or
+    (None, (failure, message)) when an air move has no collision-free attempt."""
+    cell, robot, proc = env.cell, env.robots[index], env.cell.process
+    raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
+                                          [env.candidates[(robot.task, j)] for j in order], env.seed)
+    if raws is None:
+        return None, (failure, message)
+    corner_zones(raws, proc.air_zone, proc.clearance_margin)
+    limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
+    flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
+
+    def check(qs):
+        res = check_motion(env.arms[index], qs, proc.clearance_margin)
+        return res.worst.distance if res.ok else None
+
+    timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
+    return raws, timeline  # the rows keep the programmed (joint-interpolated) path's clearance
+
+
+def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: list[dict]):
+    """Order every robot's joints and build its program; a robot whose program has an
+    impossible air move is sequenced again without that move (SEQUENCE_RETRIES times).
+    Returns (orders as (order, curve), built programs per robot, the second robot's
+    other direction or None); built[0] holds that direction's program second."""
+    cell, robots, ctx = env.cell, env.robots, env.ctx
     for robot in robots:
         n = len(assignment[robot.task])
-        progress(f"sequence {robot.task}: {n} joints, {'exact' if n <= EXACT_UP_TO else cell.process.sequencer}")
-
-    proc = cell.process
+        env.progress(f"sequence {robot.task}: {n} joints, {'exact' if n <= EXACT_UP_TO else cell.process.sequencer}")
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
     history: list = []  # (robot index, (failure, message)) of every round
 
     def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
         known = set(ctx.cache)
-        order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], seed, index, candidates,
-                             memos.setdefault(robots[index].task, {}), forbidden[index])
+        order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], env.seed, index,
+                             env.candidates, env.memos.setdefault(robots[index].task, {}), forbidden[index])
         return order, {k: v for k, v in ctx.cache.items() if k not in known}
 
-    def program(index: int, order: list[int]):  # (raws, timeline) or (None, (failure, message))
-        robot = robots[index]
-        raws, failure, message = plan_program(cell, robot, arms[index], ctx, order,
-                                              [candidates[(robot.task, j)] for j in order], seed)
-        if raws is None:
-            return None, (failure, message)
-        corner_zones(raws, proc.air_zone, proc.clearance_margin)
-        limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
-        flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
-
-        def check(qs):
-            res = check_motion(arms[index], qs, proc.clearance_margin)
-            return res.worst.distance if res.ok else None
-
-        timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
-        return raws, timeline  # the rows keep the programmed (joint-interpolated) path's clearance
-
     def programs_of(index: int):  # the worker also builds the second robot's other direction
-        out = [program(index, orders[index][0])]
+        out = [program_robot(env, index, orders[index][0])]
         if index == 0 and other is not None:
-            out.append(program(1, other))
+            out.append(program_robot(env, 1, other))
         return out
 
     for _ in range(SEQUENCE_RETRIES + 1):
@@ -274,7 +292,7 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
             ctx.cache.update(routes)
         other = None  # the second robot's order the other way round, when it is worth planning too
         if len(robots) == 2:
-            order, forward, backward = choose_direction(cell, robots, robot_time, [o for o, _ in orders])
+            order, forward, backward = choose_direction(cell, robots, env.robot_time, [o for o, _ in orders])
             reversed_ = order != orders[1][0]
             if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
                 other = order[::-1]
@@ -283,63 +301,75 @@ def coordinate_assignment(cell: Cell, robots: list[Robot], arms: list, ctx: Avoi
                           f"{'reversed' if reversed_ else 'kept'}, estimated time near the other robot's tool "
                           f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
         for robot in robots:
-            progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
+            env.progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
         built = side_by_side(programs_of, len(robots))
         failed = [(i, b[0][1]) for i, b in enumerate(built) if b[0][0] is None]
         if not failed:
-            break
+            if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed
+                other = None
+            return orders, built, other
         history += failed
         for i, (failure, _) in failed:  # sequence again without that move
             forbidden[i].add(failure.joints)
             trace.append({"rule": f"sequence: {robots[i].task} again without the air move {failure.label} "
                           f"(no attempt made it collision-free)"})
-            progress(f"sequence {robots[i].task} again without the air move {failure.label}")
-    else:
-        key, message = _trapped(cell, robots, history) or (robots[failed[0][0]].spec.key, failed[0][1][1])
-        raise PlanningError(str(cell.path), key, message)
-    if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed: not an option
-        other = None
+            env.progress(f"sequence {robots[i].task} again without the air move {failure.label}")
+    key, message = _trapped(cell, robots, history) or (robots[failed[0][0]].spec.key, failed[0][1][1])
+    raise PlanningError(str(cell.path), key, message)
+
+
+def coordinate_assignment(env: Stages, assignment: dict[str, list[int]]) -> Coordinated:
+    """Sequence, program, time and coordinate the robots for one assignment: the orders,
+    the checked programs and timelines, and the rendezvous that keep the robots apart.
+    ``end`` is the plan's end on the coordinated clock (inf, with ``error``, when the
+    interlocks cannot keep the robots apart)."""
+    trace: list[dict] = []
+    orders, built, other = sequence_and_program(env, assignment, trace)
     programs, timelines = [], []
-    for robot, (order, curve), ac, (raws, timeline) in zip(robots, orders, arms, [b[0] for b in built]):
+    for robot, (order, curve), ac, (raws, timeline) in zip(env.robots, orders, env.arms, [b[0] for b in built]):
         programs.append((robot, order, curve, ac, raws))
         timelines.append(timeline)
-    progress("time: both robots on one clock, interlocks")
+    env.progress("time: both robots on one clock, interlocks")
+    if len(programs) != 2:
+        return Coordinated(programs, timelines, math.inf, [], trace, max(t.times()[-1][1] for t in timelines))
+    options = [(orders[1][0], programs[1][4], timelines[1])]
+    if other is not None:
+        options.append((other,) + built[0][1])
+    return coordinate_pair(env, programs, timelines, options, trace)
+
+
+def coordinate_pair(env: Stages, programs: list, timelines: list, options: list, trace: list[dict]) -> Coordinated:
+    """The rendezvous of the two robots for each option of the second robot's program
+    ((order, raws, timeline): as sequenced, and the other way round when both were
+    built), the earlier plan end kept; the exact robot-robot clearances of the result."""
+    cell, robots = env.cell, env.robots
+    pair = PairDistance(programs[0][3], programs[1][3])
     tasks = [p[0].task for p in programs]
-    robot_clear, interlocks = math.inf, []
-    if len(programs) == 2:
-        pair = PairDistance(programs[0][3], programs[1][3])
-        options = [(orders[1][0], programs[1][4], timelines[1])]
-        if other is not None:
-            options.append((other,) + built[0][1])
 
-        def coordinated(k: int):  # (rendezvous, plan end, or the error) of the k-th option
-            _, raws, timeline = options[k]
-            steps = [[(r.kind, r.joint_id) for r in rs] for rs in (programs[0][4], raws)]
-            try:
-                return plan_syncs([timelines[0], timeline], steps, pair, proc.clearance_margin, tasks,
-                                  str(cell.path)) + (None,)
-            except InputError as exc:
-                return None, math.inf, math.inf, math.inf, exc
+    def coordinated(k: int):  # (rendezvous, plan end, clock and any-timing clearance, or the error) of option k
+        _, raws, timeline = options[k]
+        steps = [[(r.kind, r.joint_id) for r in rs] for rs in (programs[0][4], raws)]
+        try:
+            return plan_syncs([timelines[0], timeline], steps, pair, cell.process.clearance_margin, tasks,
+                              str(cell.path)) + (None,)
+        except InputError as exc:
+            return None, math.inf, math.inf, math.inf, exc
 
-        results = side_by_side(coordinated, len(options))
-        best = min(range(len(options)), key=lambda k: (results[k][1], k))
-        if results[best][0] is None:
-            return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][4])
-        if len(options) == 2:
-            ends = ", ".join(f"{results[k][1]:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
-            trace.append({"rule": f"direction: both of {robots[1].task}'s directions "
-                          f"coordinated: plan end {ends}", "kept": best == 1})
-        order, raws, timeline = options[best]
-        orders[1] = (order, orders[1][1])
-        robot, _, curve, ac, _ = programs[1]
-        programs[1] = (robot, order, curve, ac, raws)
-        timelines[1] = timeline
-        interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
-        robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
-        end, anytime = results[best][1], results[best][3]
-    else:
-        end, anytime = max(t.times()[-1][1] for t in timelines), math.inf
-    return Coordinated(programs, timelines, robot_clear, interlocks, trace, end, None, anytime)
+    results = side_by_side(coordinated, len(options))
+    best = min(range(len(options)), key=lambda k: (results[k][1], k))
+    if results[best][0] is None:
+        return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][4])
+    if len(options) == 2:
+        ends = ", ".join(f"{results[k][1]:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
+        trace.append({"rule": f"direction: both of {robots[1].task}'s directions "
+                      f"coordinated: plan end {ends}", "kept": best == 1})
+    order, raws, timeline = options[best]
+    robot, _, curve, ac, _ = programs[1]
+    programs[1] = (robot, order, curve, ac, raws)
+    timelines[1] = timeline
+    interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
+    robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
+    return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best][1], None, results[best][3])
 
 
 def corner_zones(raws: list, air_zone: float, margin: float) -> None:
@@ -398,30 +428,36 @@ def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
     return out
 
 
-def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
-              progress: Progress = lambda msg: None) -> Plan:
-    seed = cell.seed if seed is None else seed
+def check_home_limits(cell: Cell, robots: list[Robot]) -> None:
     for r in robots:
         if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
             raise InputError(str(cell.path), f"{r.spec.key}.home_deg",
                              "expected home joint values within the joint limits")
-    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
-    arms = [build_arm_collision(cell, robot) for robot in robots]
-    for robot, ac in zip(robots, arms):
-        at_home = clearance(ac, robot.spec.home)
+
+
+def check_home_clearance(cell: Cell, robots: list[Robot], arms: list) -> None:
+    for r, ac in zip(robots, arms):
+        at_home = clearance(ac, r.spec.home)
         if at_home.distance < cell.process.clearance_margin:
-            raise InputError(str(cell.path), f"{robot.spec.key}.home_deg",
-                             f"{robot.task} at home: {at_home.text()} (margin "
+            raise InputError(str(cell.path), f"{r.spec.key}.home_deg",
+                             f"{r.task} at home: {at_home.text()} (margin "
                              f"{cell.process.clearance_margin * 1000:.0f} mm); expected a home position clear of the "
                              "part and the fixtures")
+
+
+def reachable(cell: Cell, robots: list[Robot], arms: list) -> dict[tuple[str, int], list]:
+    """Every usable IK candidate per (task, joint id); refuses joints no robot reaches."""
     reports = reach(cell, robots, arms)
     candidates = candidates_of(reports)
     unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
     if unreached:
         raise unreached_error(cell, reports, unreached)
-    progress("avoid: 3-D grid of the part and free space around the fixtures")
-    ctx = make_context(cell)
-    progress("assign: the paper's principles, then balance the two robots' times")
+    return candidates
+
+
+def estimate_times(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext,
+                   seed: int) -> tuple[RobotTimes, dict]:
+    """The assignment's time estimates, every robot's cost matrix built side by side."""
     memos: dict[str, dict] = {}
     robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
 
@@ -433,19 +469,23 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     for robot, (full, memo, routes) in zip(robots, side_by_side(matrix, len(robots))):
         robot_time.full[robot.task], memos[robot.task] = full, memo
         ctx.cache.update(routes)
-    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
+    return robot_time, memos
 
+
+def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
+    """The assignment coordinated; where the robots wait for each other (or it has no plan),
+    the nearest-robot split too, and the earlier end kept (recorded in ``trace``)."""
     def attempt(split: dict[str, list[int]]) -> Coordinated:  # a failure is kept as the result, not raised yet
         try:
-            return coordinate_assignment(cell, robots, arms, ctx, candidates, robot_time, memos, split, seed, progress)
+            return coordinate_assignment(env, split)
         except PlanningError as exc:  # e.g. an air move no attempt can make: the other split may avoid it
             return Coordinated([], [], math.inf, [], [], math.inf, exc)
 
     run = attempt(assignment)
     waits = sum(sum(t.waits) for t in run.timelines)
-    other = nearest_split(cell, robots, candidates, assignment)
+    other = nearest_split(env.cell, env.robots, env.candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
-        progress("assign: the robots wait for each other; planning the nearest-robot split too")
+        env.progress("assign: the robots wait for each other; planning the nearest-robot split too")
         alt = attempt(other)  # only an alternative: its failure keeps the first plan
         keep = alt.end < run.end - 1e-9
         first = f"ends at {run.end:.3f} s ({waits:.3f} s of waits)" if run.error is None else "has no plan"
@@ -454,16 +494,27 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
                       f"robot {second}",
                       "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
         if keep:
-            run, assignment = alt, other
+            run = alt
     if run.error is not None:
         raise run.error
-    for rec in run.trace:
-        trace.append(rec)
-    trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
-    programs, timelines, robot_clear, interlocks = run.programs, run.timelines, run.robot_clear, run.interlocks
+    trace += run.trace
+    return run
+
+
+TIMING_NOTE = ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "
+               "retract point, via and transition points passed without stopping (the controller's zone "
+               "blending is not modelled), TCP speed held to the move's speeddata, both robots on one clock "
+               "with the interlocks run as rendezvous (they keep the robots apart at any timing along the "
+               "programmed joint paths: no two units (air moves, welds) that come closer than the margin are "
+               "ever run side by side; the corner zones of air moves are not modelled); paper_makespan_s: "
+               "path length / TCP speed + weld times + reversal times")
+
+
+def robot_plans(cell: Cell, run: Coordinated) -> tuple[RobotPlan, ...]:
+    """The plain-data plan of every robot: its steps on the coordinated clock and totals."""
     proc = cell.process
     plans = []
-    for (robot, order, curve, _, raws), timeline in zip(programs, timelines):
+    for (robot, order, curve, _, raws), timeline in zip(run.programs, run.timelines):
         lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))
         steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks)
         weld_total = float(sum(s.weld_time for s in steps))
@@ -476,12 +527,27 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
                                waits=float(sum(timeline.waits)), curve=curve,
                                min_clearance=min(s.clearance for s in steps),
                                end_interlocks=tuple(timeline.interlocks.get(len(raws), ()))))
-    return Plan(cell.name, cell.workpiece.pose, cell.process, seed, tuple(plans), "ruckig", input_hash(cell), (),
-                ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "
-                 "retract point, via and transition points passed without stopping (the controller's zone "
-                 "blending is not modelled), TCP speed held to the move's speeddata, both robots on one clock "
-                 "with the interlocks run as rendezvous (they keep the robots apart at any timing along the "
-                 "programmed joint paths: no two units (air moves, welds) that come closer than the margin are "
-                 "ever run side by side; the corner zones of air moves are not modelled); paper_makespan_s: "
-                 "path length / TCP speed + weld times + reversal times",), tuple(interlocks), robot_clear,
-                tuple(trace), run.robot_clear_any_timing)
+    return tuple(plans)
+
+
+def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
+              progress: Progress = lambda msg: None) -> Plan:
+    """The cell's Plan: reach, avoid, assign, then sequence, program, time and coordinate
+    (``coordinate_assignment``), and the result as plain data."""
+    seed = cell.seed if seed is None else seed
+    check_home_limits(cell, robots)
+    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
+    arms = [build_arm_collision(cell, robot) for robot in robots]
+    check_home_clearance(cell, robots, arms)
+    candidates = reachable(cell, robots, arms)
+    progress("avoid: 3-D grid of the part and free space around the fixtures")
+    ctx = make_context(cell)
+    progress("assign: the paper's principles, then balance the two robots' times")
+    robot_time, memos = estimate_times(cell, robots, candidates, ctx, seed)
+    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
+    env = Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress)
+    run = best_coordinated(env, assignment, trace)
+    trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
+    return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
+                input_hash(cell), (), (TIMING_NOTE,), tuple(run.interlocks), run.robot_clear, tuple(trace),
+                run.robot_clear_any_timing)

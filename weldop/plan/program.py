@@ -107,6 +107,28 @@ def _describe(ac: ArmCollision, c) -> str:
     return text
 
 
+def via_targets(robot: Robot, wobj: np.ndarray, a: Raw, b: Raw, points: list, kinds: list,
+                tong_change: bool) -> tuple[list[Raw] | None, str]:
+    """Targets at the route's points (work-object frame, m), the orientation turned from
+    a's to b's in proportion to the TCP path, each with the IK solution nearest the one
+    before; or None and which point has none."""
+    out, q = [], a.q
+    total = [np.linalg.norm(points[0] - a.pose[:3, 3])] if points else []
+    for p0, p1 in zip(points[:-1], points[1:]):
+        total.append(total[-1] + np.linalg.norm(p1 - p0))
+    full = (total[-1] + np.linalg.norm(b.pose[:3, 3] - points[-1])) if points else 1.0
+    for k, (p, kind) in enumerate(zip(points, kinds)):
+        pose = np.eye(4)
+        pose[:3, :3] = slerp(a.pose[:3, :3], b.pose[:3, :3], total[k] / max(full, 1e-9))
+        pose[:3, 3] = p
+        qn = nearest_solution(robot, wobj @ pose, q)
+        if qn is None:
+            return None, f"{kind} point {k + 1} of {len(points)}"
+        out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air", reversal=kind == "transition" and tong_change))
+        q = qn
+    return out, ""
+
+
 def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: Raw, b: Raw, seed: int,
              tong_change: bool, options: ProgramOptions = ProgramOptions(),
              joint_space: bool = True) -> tuple[list[Raw] | None, list[str]]:
@@ -122,24 +144,6 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
     tried: list[str] = []
     b_clearance = b.clearance  # each attempt measures b's motion afresh (a failed one leaves partial minima)
 
-    def build(points, kinds):
-        out, q = [], a.q
-        total = [np.linalg.norm(points[0] - a.pose[:3, 3])] if points else []
-        for p0, p1 in zip(points[:-1], points[1:]):
-            total.append(total[-1] + np.linalg.norm(p1 - p0))
-        full = (total[-1] + np.linalg.norm(b.pose[:3, 3] - points[-1])) if points else 1.0
-        for k, (p, kind) in enumerate(zip(points, kinds)):
-            pose = np.eye(4)
-            pose[:3, :3] = slerp(a.pose[:3, :3], b.pose[:3, :3], total[k] / max(full, 1e-9))
-            pose[:3, 3] = p
-            qn = nearest_solution(robot, wobj @ pose, q)
-            if qn is None:
-                return None, f"{kind} point {k + 1} of {len(points)}"
-            out.append(Raw(kind, "", None, pose, qn, "joint", "air", "air",
-                           reversal=kind == "transition" and tong_change))
-            q = qn
-        return out, ""
-
     routes = [("TCP route", ctx, True)]
     seen: set = set()
     while routes:
@@ -150,7 +154,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         elif (key := tuple(tuple(np.round(p, 9)) for p in air.points)) not in seen:
             seen.add(key)
             b.clearance = b_clearance
-            vias, missing = build(list(air.points), list(air.kinds))
+            vias, missing = via_targets(robot, wobj, a, b, list(air.points), list(air.kinds), tong_change)
             if vias is None:
                 tried.append(f"{name} ({air.method}): no IK solution near the arm's configuration at its {missing}")
             else:
@@ -167,7 +171,6 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
-    b.clearance = b_clearance
     vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
