@@ -166,7 +166,8 @@ def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5))
     of the written programs run as the controller runs WaitSyncTask (or ignored,
     ``rendezvous`` False): one figure per factor pair; exact below the margin (a bound
     above it), or ``exact`` everywhere."""
-    from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance, clock_minimum
+    from weldop.collision.pair import PairDistance
+    from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance, clock_minimum
 
     pair = PairDistance(*arms)
     at = []

@@ -8,7 +8,7 @@ import pytest
 import trimesh
 
 from weldop.avoid.aco import aco_path
-from weldop.avoid.fixtures import fixture_distance
+from weldop.collision.points import fixture_distance
 from weldop.avoid.grid import build_grid, sample_segment
 from weldop.avoid.route import (air_path, grid_route, make_context, path_length, segment_clear, shortcut,
                                 transition_point)
@@ -123,3 +123,29 @@ def test_sample_pillar_move_uses_a_transition_point_and_passes_the_arm_check(sam
     assert tried == ["TCP route (transition): clear"]  # the first attempt passes
     assert [v.kind for v in vias] == ["transition"] and vias[0].target == "pT010_011_1"
     assert b.clearance >= sample_cell.process.clearance_margin
+
+
+def test_fixture_distance_matches_the_meshes_signed_distance():
+    """The analytic point-to-box and point-to-cylinder distances against trimesh's signed
+    distance to the primitives' meshes (exact for the box, within the 64-gon's flattening
+    for the cylinder), inside and outside, and the nearest fixture by name."""
+    import trimesh
+
+    from weldop.cell.model import Fixture, Primitive
+    from weldop.collision.points import nearest_fixture
+
+    rng = np.random.default_rng(3)
+    pose = trimesh.transformations.euler_matrix(0.3, -0.2, 0.9)
+    pose[:3, 3] = (0.2, -0.1, 0.4)
+    box = Fixture("box", pose, Primitive("box", np.eye(4), size=(0.3, 0.1, 0.5)))
+    cyl = Fixture("cyl", pose, Primitive("cylinder", np.eye(4), radius=0.08, length=0.4))
+    pts = pose[:3, 3] + rng.uniform(-0.4, 0.4, (400, 3))
+    for f, tol in ((box, 1e-9), (cyl, 0.08 * (1 - np.cos(np.pi / 64)) + 1e-9)):
+        mesh = trimesh.creation.box(extents=f.primitive.size) if f.primitive.kind == "box" else \
+            trimesh.creation.cylinder(radius=0.08, height=0.4, sections=64)
+        mesh.apply_transform(f.pose)
+        want = -trimesh.proximity.signed_distance(mesh, pts)
+        np.testing.assert_allclose(fixture_distance(f, pts), want, atol=tol)
+    d, name = nearest_fixture([box, cyl], pts[0])
+    assert d == min(fixture_distance(box, pts[:1])[0], fixture_distance(cyl, pts[:1])[0])
+    assert name == ("box" if fixture_distance(box, pts[:1])[0] <= fixture_distance(cyl, pts[:1])[0] else "cyl")

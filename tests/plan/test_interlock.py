@@ -10,10 +10,11 @@ import pytest
 
 from weldop.collision.arm import build_arm_collision
 from weldop.errors import InputError
-from weldop.plan.interlock import (Conflicts, any_timing_minimum, find_conflicts, plan_syncs, schedule_syncs,
-                                   side_by_side_blocks, sweep, unit_bounds, unit_labels, unit_samples, write_interlocks)
+from weldop.collision.pair import PairDistance, any_timing_minimum, sweep
+from weldop.plan.interlock import (Conflicts, find_conflicts, plan_syncs, schedule_syncs, side_by_side_blocks,
+                                   unit_bounds, unit_labels, unit_samples, write_interlocks)
 from weldop.plan.jerk import Segment, time_segment
-from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
+from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance
 
 MARGIN = 0.01
 D = np.radians

@@ -1,44 +1,10 @@
-"""Distances from points to the fixtures (m, world): analytic for boxes and cylinders,
-trimesh's signed distance for mesh fixtures; negative inside."""
+"""Fixture geometry for the paper's transition points: the edges where two faces meet."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from weldop.cell.model import Fixture
-from weldop.geometry import inverse
-
-
-def _local(fixture: Fixture, points: np.ndarray) -> np.ndarray:
-    inv = inverse(fixture.pose)
-    return points @ inv[:3, :3].T + inv[:3, 3]
-
-
-def fixture_distance(fixture: Fixture, points: np.ndarray) -> np.ndarray:
-    pts = np.atleast_2d(np.asarray(points, dtype=float))
-    if fixture.primitive is None:
-        import trimesh
-
-        mesh = fixture.world_mesh()
-        return -trimesh.proximity.signed_distance(mesh, pts)  # trimesh: positive inside
-    p = _local(fixture, pts)
-    prim = fixture.primitive
-    if prim.kind == "box":
-        q = np.abs(p) - np.asarray(prim.size) / 2.0
-        outside = np.linalg.norm(np.maximum(q, 0.0), axis=1)
-        inside = np.minimum(np.max(q, axis=1), 0.0)
-        return outside + inside
-    r = np.hypot(p[:, 0], p[:, 1]) - prim.radius
-    h = np.abs(p[:, 2]) - prim.length / 2.0
-    q = np.stack([r, h], axis=1)
-    return np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(np.max(q, axis=1), 0.0)
-
-
-def min_fixture_distance(fixtures, points: np.ndarray) -> np.ndarray:
-    pts = np.atleast_2d(points)
-    if not fixtures:
-        return np.full(len(pts), np.inf)
-    return np.min([fixture_distance(f, pts) for f in fixtures], axis=0)
 
 
 def fixture_edges(fixture: Fixture) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:

@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from weldop.avoid.aco import ACOOptions, aco_path, segment_mask_check, shortest_grid_path
-from weldop.avoid.fixtures import fixture_distance, fixture_edges, min_fixture_distance
+from weldop.avoid.fixtures import fixture_edges
+from weldop.collision.points import fixture_distance, min_fixture_distance
 from weldop.avoid.grid import Grid, build_grid, dilate, sample_segment
 from weldop.cell.model import Cell
 from weldop.geometry import inverse

@@ -1,6 +1,7 @@
 """Whole-arm checks of motions at a fine step: at most 1 degree of any joint and 5 mm
-of TCP travel between two checked configurations (discrete distance queries; python-fcl's
-continuous collision is not used: it crashes on primitive-vs-mesh and misses hits)."""
+of TCP travel between two checked configurations (discrete distance queries: a
+continuous check would miss nothing between samples, but python-fcl's crashes on
+primitive-vs-mesh and coal's is not used)."""
 
 from __future__ import annotations
 

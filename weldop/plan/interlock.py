@@ -19,13 +19,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import coal
 import numpy as np
 from numba import njit
 
 from weldop.errors import PlanningError
 from weldop.kinematics import fk_tcp
-from weldop.plan.schedule import PairDistance, Timeline, apply_syncs, clock_clearance
+from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_gap, chunk_boxes, first_close_pair,
+                                   sweep)
+from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance
 
 SWEEP_JOINT_STEP = math.radians(1.0)  # rad, most any joint moves between two samples ...
 SWEEP_TCP_STEP = 0.005  # m, ... and the TCP (as the whole-arm checks of each robot)
@@ -66,144 +67,6 @@ def unit_samples(robot, timeline: Timeline, bounds: list[int]) -> list[np.ndarra
     return out
 
 
-CHUNK = 8  # consecutive samples bounded together by one box per part
-PROBES = 4  # sample pairs with the nearest boxes checked with coal before the separating-axis test
-
-
-@dataclass
-class Sweep:
-    """One robot's sampled units in world coordinates: per sample and part, the part's
-    placement, its oriented box and that box's axis-aligned bounds; per unit, its
-    samples, in chunks with a bounding box per part, and a bounding box per part."""
-
-    rot: np.ndarray  # (S, P, 3, 3)
-    pos: np.ndarray  # (S, P, 3)
-    obb_centre: np.ndarray  # (S, P, 3)
-    half: np.ndarray  # (P, 3), half extents of each part's box
-    lo: np.ndarray  # (S, P, 3)
-    hi: np.ndarray
-    unit: list[np.ndarray]  # sample indices of each unit
-    chunks: list[tuple]  # per unit: see _chunks
-    unit_lo: np.ndarray  # (U, P, 3)
-    unit_hi: np.ndarray
-
-
-def _chunks(sw: Sweep, idx: np.ndarray) -> tuple:
-    """(first sample, number of samples, lo (C, P, 3), hi) of runs of CHUNK consecutive
-    samples of ``idx`` (consecutive sample indices)."""
-    groups = [idx[k:k + CHUNK] for k in range(0, len(idx), CHUNK)]
-    return (np.array([g[0] for g in groups]), np.array([len(g) for g in groups]),
-            np.array([sw.lo[g].min(axis=0) for g in groups]), np.array([sw.hi[g].max(axis=0) for g in groups]))
-
-
-def sweep(pair: PairDistance, side: int, samples: list[np.ndarray]) -> Sweep:
-    rots, poss, unit = [], [], []
-    for qs in samples:
-        start = len(rots)
-        for q in qs:
-            tfs = pair.placements(side, q)
-            rots.append([tf.rotation.copy() for tf in tfs])
-            poss.append([tf.translation.copy() for tf in tfs])
-        unit.append(np.arange(start, len(rots)))
-    rot, pos = np.array(rots), np.array(poss)
-    local = []
-    for _, geom, _, _ in pair.parts[side]:
-        lo_, hi_ = np.array(geom.aabb_local.min_), np.array(geom.aabb_local.max_)
-        local.append((0.5 * (lo_ + hi_), 0.5 * (hi_ - lo_)))
-    centre_local = np.array([c for c, _ in local])
-    half = np.array([h for _, h in local])
-    obb = np.einsum("spij,pj->spi", rot, centre_local) + pos
-    ext = np.einsum("spij,pj->spi", np.abs(rot), half)
-    sw = Sweep(rot, pos, obb, half, obb - ext, obb + ext, unit, [], np.zeros(0), np.zeros(0))
-    sw.chunks = [_chunks(sw, idx) for idx in unit]
-    sw.unit_lo = np.array([sw.lo[idx].min(axis=0) for idx in unit])
-    sw.unit_hi = np.array([sw.hi[idx].max(axis=0) for idx in unit])
-    return sw
-
-
-def _box_gap(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:
-    """Distance (m) between axis-aligned boxes (broadcast, coordinates on the last axis)."""
-    d = np.maximum(0.0, np.maximum(lo_b - hi_a, lo_a - hi_b))
-    return np.sqrt(np.sum(d * d, axis=-1))
-
-
-def _obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
-    """Separating-axis test of oriented boxes (centres (N, 3), axes as the columns of
-    (N, 3, 3), half extents (N, 3)): True where the 15 axes find them apart."""
-    rat = ra.transpose(0, 2, 1)
-    r = rat @ rb  # a_i . b_j
-    t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
-    ar = np.abs(r) + 1e-9
-    apart = np.any(np.abs(t) > ha + (ar @ hb[:, :, None])[:, :, 0], axis=1)
-    apart |= np.any(np.abs((t[:, None, :] @ r)[:, 0, :]) > (ha[:, None, :] @ ar)[:, 0, :] + hb, axis=1)
-    for i in range(3):
-        i1, i2 = (i + 1) % 3, (i + 2) % 3
-        for j in range(3):
-            j1, j2 = (j + 1) % 3, (j + 2) % 3
-            lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
-            rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
-                   + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
-            apart |= lhs > rhs
-    return apart
-
-
-def _close(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
-           margin: float) -> tuple[float, str, str] | None:
-    """The first pair of samples and parts of the two chunked sample sets found closer
-    than the margin, as (distance, part of a, part of b), or None if none is: the
-    chunks' boxes, the samples' boxes, the parts' oriented boxes grown by half the margin
-    each (apart: at least the margin apart), then coal on what is left, nearest first."""
-    lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
-    gap = _box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
-    cand = np.argwhere(gap < margin)
-    cand = cand[np.argsort(gap[tuple(cand.T)], kind="stable")]
-    start, size = 0, 16
-    while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
-        hit = _close_samples(pair, a, chunks_a, b, chunks_b, cand[start:start + size], margin)
-        if hit is not None:
-            return hit
-        start, size = start + size, size * 4
-    return None
-
-
-def _close_samples(pair, a, chunks_a, b, chunks_b, cand, margin):
-    """Every sample pair of the candidate (chunk of a, part, chunk of b, part) rows, in
-    row order and, within a row, a's samples outer: culled, then coal, nearest first."""
-    ka, pa, kb, pb = cand.T
-    na, nb = chunks_a[1][ka], chunks_b[1][kb]
-    sizes = na * nb
-    row = np.repeat(np.arange(len(cand)), sizes)
-    offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
-    si = chunks_a[0][ka][row] + offset // nb[row]
-    sj = chunks_b[0][kb][row] + offset % nb[row]
-    pi, pj = pa[row], pb[row]
-    g = _box_gap(a.lo[si, pi], a.hi[si, pi], b.lo[sj, pj], b.hi[sj, pj])
-    keep = g < margin
-    si, sj, pi, pj, g = si[keep], sj[keep], pi[keep], pj[keep], g[keep]
-    if len(g) == 0:
-        return None
-    req = coal.DistanceRequest()
-
-    def first_hit(ks):
-        for k in ks:
-            i, j, pa, pb = si[k], sj[k], pi[k], pj[k]
-            res = coal.DistanceResult()
-            d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]), pair.parts[1][pb][1],
-                              coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req, res)
-            if d < margin:
-                return float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]
-        return None
-
-    probe = np.argsort(g, kind="stable")[:PROBES]  # the nearest few first: most conflicts show there
-    hit = first_hit(probe)
-    if hit is not None:
-        return hit
-    keep = ~_obb_apart(a.obb_centre[si, pi], a.rot[si, pi], a.half[pi] + 0.5 * margin,
-                       b.obb_centre[sj, pj], b.rot[sj, pj], b.half[pj] + 0.5 * margin)
-    keep[probe] = False
-    return first_hit(np.nonzero(keep)[0][np.argsort(g[keep], kind="stable")])
-
-
 @dataclass
 class Conflicts:
     """Which units (and standing poses) of the two robots must not run side by side."""
@@ -218,12 +81,12 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
     """Every unit pair whose sweeps come closer than ``margin`` (m), and the standing poses
     that do (only unit pairs whose boxes come that close are looked at)."""
     ua, ub = len(a.unit), len(b.unit)
-    gaps = _box_gap(a.unit_lo[:, :, None, None], a.unit_hi[:, :, None, None],
+    gaps = box_gap(a.unit_lo[:, :, None, None], a.unit_hi[:, :, None, None],
                     b.unit_lo[None, None], b.unit_hi[None, None]).min(axis=(1, 3))
     units = np.zeros((ua, ub), dtype=bool)
     example = {}
     for i, j in zip(*np.nonzero(gaps < margin)):
-        hit = _close(pair, a, a.chunks[i], b, b.chunks[j], margin)
+        hit = first_close_pair(pair, a, a.chunks[i], b, b.chunks[j], margin)
         if hit is not None:
             units[i, j] = True
             example[(int(i), int(j))] = hit
@@ -232,15 +95,15 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
     stand_a = np.zeros((ua + 1, ub), dtype=bool)
     for s in range(ua + 1):
         sample = a.unit[s][:1] if s < ua else a.unit[ua - 1][-1:]
-        one = _chunks(a, sample)
+        one = chunk_boxes(a, sample)
         for j in np.nonzero(units[min(s, ua - 1)])[0]:
-            stand_a[s, j] = _close(pair, a, one, b, b.chunks[j], margin) is not None
+            stand_a[s, j] = first_close_pair(pair, a, one, b, b.chunks[j], margin) is not None
     stand_b = np.zeros((ua, ub + 1), dtype=bool)
     for s in range(ub + 1):
         sample = b.unit[s][:1] if s < ub else b.unit[ub - 1][-1:]
-        one = _chunks(b, sample)
+        one = chunk_boxes(b, sample)
         for i in np.nonzero(units[:, min(s, ub - 1)])[0]:
-            stand_b[i, s] = _close(pair, a, a.chunks[i], b, one, margin) is not None
+            stand_b[i, s] = first_close_pair(pair, a, a.chunks[i], b, one, margin) is not None
     return Conflicts(units, stand_a, stand_b, example)
 
 
@@ -385,58 +248,6 @@ def side_by_side_blocks(bounds: list[list[int]], syncs: list[tuple[int, int]]) -
         ub = list(range(ib, jb)) or [-1 - ib]
         blocks.append((ua, ub))
     return blocks
-
-
-def _standing(sw: Sweep, code: int) -> np.ndarray:
-    """The sample index of a robot standing at the start of unit -1 - code (at its end if past the last)."""
-    k = -1 - code
-    return sw.unit[k][:1] if k < len(sw.unit) else sw.unit[-1][-1:]
-
-
-def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep,
-                       blocks: list[tuple[list[int], list[int]]]) -> tuple[float, str, str]:
-    """The smallest distance (m) between the two robots' links and tools over every pair of
-    sampled configurations that can occur at the same moment in some timing (units of one
-    block of ``side_by_side_blocks``), with the two parts: exact coal distances, branch and
-    bound on the boxes (a pair is computed only where its boxes are nearer than the best so far)."""
-    best = [math.inf, "", ""]
-    pairs = []
-    for ua, ub in blocks:
-        for i in ua:
-            for j in ub:
-                ca = a.chunks[i] if i >= 0 else _chunks(a, _standing(a, i))
-                cb = b.chunks[j] if j >= 0 else _chunks(b, _standing(b, j))
-                gap = _box_gap(ca[2].min(axis=0)[:, None], ca[3].max(axis=0)[:, None],
-                               cb[2].min(axis=0)[None], cb[3].max(axis=0)[None]).min()
-                pairs.append((float(gap), ca, cb))
-    pairs.sort(key=lambda g: g[0])
-
-    def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
-        return gap >= best[0] if best[0] > 0.0 else gap > 0.0
-    req = coal.DistanceRequest()
-    for gap, ca, cb in pairs:
-        if beyond(gap):
-            break
-        chunk_gap = _box_gap(ca[2][:, :, None, None], ca[3][:, :, None, None], cb[2][None, None], cb[3][None, None])
-        cand = np.argwhere(~beyond(chunk_gap))
-        cand = cand[np.argsort(chunk_gap[tuple(cand.T)], kind="stable")]
-        for ka, pa, kb, pb in cand:
-            if beyond(chunk_gap[ka, pa, kb, pb]):
-                break
-            si = ca[0][ka] + np.arange(ca[1][ka])
-            sj = cb[0][kb] + np.arange(cb[1][kb])
-            si, sj = np.repeat(si, len(sj)), np.tile(sj, len(si))
-            g = _box_gap(a.lo[si, pa], a.hi[si, pa], b.lo[sj, pb], b.hi[sj, pb])
-            for k in np.argsort(g, kind="stable"):
-                if beyond(g[k]):
-                    break
-                i, j = si[k], sj[k]
-                d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]),
-                                  pair.parts[1][pb][1], coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req,
-                                  coal.DistanceResult())
-                if d < best[0]:
-                    best = [float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]]
-    return best[0], best[1], best[2]
 
 
 def write_interlocks(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> list[str]:

@@ -31,7 +31,8 @@ from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
-from weldop.plan.schedule import PairDistance, clock_minimum, crowding, joint_windows, time_program, tool_reach
+from weldop.collision.pair import PairDistance
+from weldop.plan.schedule import clock_minimum, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 

@@ -9,11 +9,9 @@ import math
 from dataclasses import dataclass, field
 from collections.abc import Callable
 
-import coal
 import numpy as np
-import pinocchio as pin
 
-from weldop.collision.arm import ArmCollision
+from weldop.collision.pair import PairDistance
 from weldop.plan.jerk import Segment, sample_positions, time_segment, via_velocities
 
 DT = 0.01  # s, finest sampling of the common clock
@@ -130,53 +128,6 @@ def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[f
         clear.update(best_clear)
         k = end + 1
     return Timeline(segs, list(dwell), [0.0] * len(qs), clearance=clear)
-
-
-class PairDistance:
-    """Distance between two robots' links and tools (world), with bounding-sphere culling."""
-
-    def __init__(self, a: ArmCollision, b: ArmCollision) -> None:
-        self.arms = (a, b)
-        self.parts = []
-        for ac in self.arms:
-            items = []
-            for k in range(len(ac.robot_names)):
-                geom = ac.gmodel.geometryObjects[k].geometry
-                geom.computeLocalAABB()
-                items.append((k, geom, float(geom.aabb_radius), np.array(geom.aabb_center)))
-            self.parts.append(items)
-        self.req = coal.DistanceRequest()
-
-    def placements(self, i: int, q: np.ndarray) -> list:
-        """World placement (pin.SE3) of each part of robot i at joints q (copies)."""
-        ac = self.arms[i]
-        pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
-        base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
-        return [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
-
-    def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
-        """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
-        ``cutoff`` apart are skipped, and if all are, the spheres' gap (a lower bound) is returned."""
-        pa, pb = self.placements(0, qa), self.placements(1, qb)
-        ca_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pa, self.parts[0])])
-        cb_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pb, self.parts[1])])
-        ra = np.array([r for _, _, r, _ in self.parts[0]])
-        rb = np.array([r for _, _, r, _ in self.parts[1]])
-        gaps = np.linalg.norm(ca_all[:, None, :] - cb_all[None, :, :], axis=2) - ra[:, None] - rb[None, :]
-        best = (math.inf, "", "")
-        bound = float(gaps.min())  # the spheres' gap never exceeds the true distance
-        self.last_bound = bound
-        for ia, ib in zip(*np.nonzero(gaps <= cutoff)):
-            (ka, ga, _, _), ta = self.parts[0][ia], pa[ia]
-            (kb, gb, _, _), tb = self.parts[1][ib], pb[ib]
-            res = coal.DistanceResult()
-            d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
-                              coal.Transform3s(tb.rotation, tb.translation), self.req, res)
-            if d < best[0]:
-                best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
-        if best[0] == math.inf:
-            return bound, "", ""
-        return best
 
 
 def _advance(lower_bound: float, margin: float) -> float:

@@ -1,0 +1,255 @@
+"""Distances between two robots' links and tools (coal, exact): one configuration pair
+(``PairDistance``), and swept sets of configurations with box culling (``Sweep``):
+the first pair closer than a margin (``first_close_pair``) and the smallest distance
+over the pairs that may meet (``any_timing_minimum``). The interlocks and the common
+clock (``weldop.plan``) are built on these."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from weldop.collision.arm import ArmCollision
+
+
+class PairDistance:
+    """Distance between two robots' links and tools (world), with bounding-sphere culling."""
+
+    def __init__(self, a: ArmCollision, b: ArmCollision) -> None:
+        self.arms = (a, b)
+        self.parts = []
+        for ac in self.arms:
+            items = []
+            for k in range(len(ac.robot_names)):
+                geom = ac.gmodel.geometryObjects[k].geometry
+                geom.computeLocalAABB()
+                items.append((k, geom, float(geom.aabb_radius), np.array(geom.aabb_center)))
+            self.parts.append(items)
+        self.req = coal.DistanceRequest()
+
+    def placements(self, i: int, q: np.ndarray) -> list:
+        """World placement (pin.SE3) of each part of robot i at joints q (copies)."""
+        ac = self.arms[i]
+        pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
+        base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
+        return [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
+
+    def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
+        """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
+        ``cutoff`` apart are skipped, and if all are, the spheres' gap (a lower bound) is returned."""
+        pa, pb = self.placements(0, qa), self.placements(1, qb)
+        ca_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pa, self.parts[0])])
+        cb_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pb, self.parts[1])])
+        ra = np.array([r for _, _, r, _ in self.parts[0]])
+        rb = np.array([r for _, _, r, _ in self.parts[1]])
+        gaps = np.linalg.norm(ca_all[:, None, :] - cb_all[None, :, :], axis=2) - ra[:, None] - rb[None, :]
+        best = (math.inf, "", "")
+        bound = float(gaps.min())  # the spheres' gap never exceeds the true distance
+        self.last_bound = bound
+        for ia, ib in zip(*np.nonzero(gaps <= cutoff)):
+            (ka, ga, _, _), ta = self.parts[0][ia], pa[ia]
+            (kb, gb, _, _), tb = self.parts[1][ib], pb[ib]
+            res = coal.DistanceResult()
+            d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
+                              coal.Transform3s(tb.rotation, tb.translation), self.req, res)
+            if d < best[0]:
+                best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
+        if best[0] == math.inf:
+            return bound, "", ""
+        return best
+
+
+CHUNK = 8  # consecutive samples bounded together by one box per part
+
+
+PROBES = 4  # sample pairs with the nearest boxes checked with coal before the separating-axis test
+
+
+@dataclass
+class Sweep:
+    """One robot's sampled units in world coordinates: per sample and part, the part's
+    placement, its oriented box and that box's axis-aligned bounds; per unit, its
+    samples, in chunks with a bounding box per part, and a bounding box per part."""
+
+    rot: np.ndarray  # (S, P, 3, 3)
+    pos: np.ndarray  # (S, P, 3)
+    obb_centre: np.ndarray  # (S, P, 3)
+    half: np.ndarray  # (P, 3), half extents of each part's box
+    lo: np.ndarray  # (S, P, 3)
+    hi: np.ndarray
+    unit: list[np.ndarray]  # sample indices of each unit
+    chunks: list[tuple]  # per unit: see chunk_boxes
+    unit_lo: np.ndarray  # (U, P, 3)
+    unit_hi: np.ndarray
+
+
+def chunk_boxes(sw: Sweep, idx: np.ndarray) -> tuple:
+    """(first sample, number of samples, lo (C, P, 3), hi) of runs of CHUNK consecutive
+    samples of ``idx`` (consecutive sample indices)."""
+    groups = [idx[k:k + CHUNK] for k in range(0, len(idx), CHUNK)]
+    return (np.array([g[0] for g in groups]), np.array([len(g) for g in groups]),
+            np.array([sw.lo[g].min(axis=0) for g in groups]), np.array([sw.hi[g].max(axis=0) for g in groups]))
+
+
+def sweep(pair: PairDistance, side: int, samples: list[np.ndarray]) -> Sweep:
+    rots, poss, unit = [], [], []
+    for qs in samples:
+        start = len(rots)
+        for q in qs:
+            tfs = pair.placements(side, q)
+            rots.append([tf.rotation.copy() for tf in tfs])
+            poss.append([tf.translation.copy() for tf in tfs])
+        unit.append(np.arange(start, len(rots)))
+    rot, pos = np.array(rots), np.array(poss)
+    local = []
+    for _, geom, _, _ in pair.parts[side]:
+        lo_, hi_ = np.array(geom.aabb_local.min_), np.array(geom.aabb_local.max_)
+        local.append((0.5 * (lo_ + hi_), 0.5 * (hi_ - lo_)))
+    centre_local = np.array([c for c, _ in local])
+    half = np.array([h for _, h in local])
+    obb = np.einsum("spij,pj->spi", rot, centre_local) + pos
+    ext = np.einsum("spij,pj->spi", np.abs(rot), half)
+    sw = Sweep(rot, pos, obb, half, obb - ext, obb + ext, unit, [], np.zeros(0), np.zeros(0))
+    sw.chunks = [chunk_boxes(sw, idx) for idx in unit]
+    sw.unit_lo = np.array([sw.lo[idx].min(axis=0) for idx in unit])
+    sw.unit_hi = np.array([sw.hi[idx].max(axis=0) for idx in unit])
+    return sw
+
+
+def box_gap(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:
+    """Distance (m) between axis-aligned boxes (broadcast, coordinates on the last axis)."""
+    d = np.maximum(0.0, np.maximum(lo_b - hi_a, lo_a - hi_b))
+    return np.sqrt(np.sum(d * d, axis=-1))
+
+
+def obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
+    """Separating-axis test of oriented boxes (centres (N, 3), axes as the columns of
+    (N, 3, 3), half extents (N, 3)): True where the 15 axes find them apart."""
+    rat = ra.transpose(0, 2, 1)
+    r = rat @ rb  # a_i . b_j
+    t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
+    ar = np.abs(r) + 1e-9
+    apart = np.any(np.abs(t) > ha + (ar @ hb[:, :, None])[:, :, 0], axis=1)
+    apart |= np.any(np.abs((t[:, None, :] @ r)[:, 0, :]) > (ha[:, None, :] @ ar)[:, 0, :] + hb, axis=1)
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
+            rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
+                   + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
+            apart |= lhs > rhs
+    return apart
+
+
+def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
+           margin: float) -> tuple[float, str, str] | None:
+    """The first pair of samples and parts of the two chunked sample sets found closer
+    than the margin, as (distance, part of a, part of b), or None if none is: the
+    chunks' boxes, the samples' boxes, the parts' oriented boxes grown by half the margin
+    each (apart: at least the margin apart), then coal on what is left, nearest first."""
+    lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
+    gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
+    cand = np.argwhere(gap < margin)
+    cand = cand[np.argsort(gap[tuple(cand.T)], kind="stable")]
+    start, size = 0, 16
+    while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
+        hit = _close_samples(pair, a, chunks_a, b, chunks_b, cand[start:start + size], margin)
+        if hit is not None:
+            return hit
+        start, size = start + size, size * 4
+    return None
+
+
+def _close_samples(pair, a, chunks_a, b, chunks_b, cand, margin):
+    """Every sample pair of the candidate (chunk of a, part, chunk of b, part) rows, in
+    row order and, within a row, a's samples outer: culled, then coal, nearest first."""
+    ka, pa, kb, pb = cand.T
+    na, nb = chunks_a[1][ka], chunks_b[1][kb]
+    sizes = na * nb
+    row = np.repeat(np.arange(len(cand)), sizes)
+    offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    si = chunks_a[0][ka][row] + offset // nb[row]
+    sj = chunks_b[0][kb][row] + offset % nb[row]
+    pi, pj = pa[row], pb[row]
+    g = box_gap(a.lo[si, pi], a.hi[si, pi], b.lo[sj, pj], b.hi[sj, pj])
+    keep = g < margin
+    si, sj, pi, pj, g = si[keep], sj[keep], pi[keep], pj[keep], g[keep]
+    if len(g) == 0:
+        return None
+    req = coal.DistanceRequest()
+
+    def first_hit(ks):
+        for k in ks:
+            i, j, pa, pb = si[k], sj[k], pi[k], pj[k]
+            res = coal.DistanceResult()
+            d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]), pair.parts[1][pb][1],
+                              coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req, res)
+            if d < margin:
+                return float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]
+        return None
+
+    probe = np.argsort(g, kind="stable")[:PROBES]  # the nearest few first: most conflicts show there
+    hit = first_hit(probe)
+    if hit is not None:
+        return hit
+    keep = ~obb_apart(a.obb_centre[si, pi], a.rot[si, pi], a.half[pi] + 0.5 * margin,
+                       b.obb_centre[sj, pj], b.rot[sj, pj], b.half[pj] + 0.5 * margin)
+    keep[probe] = False
+    return first_hit(np.nonzero(keep)[0][np.argsort(g[keep], kind="stable")])
+
+
+def standing_sample(sw: Sweep, code: int) -> np.ndarray:
+    """The sample index of a robot standing at the start of unit -1 - code (at its end if past the last)."""
+    k = -1 - code
+    return sw.unit[k][:1] if k < len(sw.unit) else sw.unit[-1][-1:]
+
+
+def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep,
+                       blocks: list[tuple[list[int], list[int]]]) -> tuple[float, str, str]:
+    """The smallest distance (m) between the two robots' links and tools over every pair of
+    sampled configurations that can occur at the same moment in some timing (units of one
+    block of ``side_by_side_blocks``), with the two parts: exact coal distances, branch and
+    bound on the boxes (a pair is computed only where its boxes are nearer than the best so far)."""
+    best = [math.inf, "", ""]
+    pairs = []
+    for ua, ub in blocks:
+        for i in ua:
+            for j in ub:
+                ca = a.chunks[i] if i >= 0 else chunk_boxes(a, standing_sample(a, i))
+                cb = b.chunks[j] if j >= 0 else chunk_boxes(b, standing_sample(b, j))
+                gap = box_gap(ca[2].min(axis=0)[:, None], ca[3].max(axis=0)[:, None],
+                               cb[2].min(axis=0)[None], cb[3].max(axis=0)[None]).min()
+                pairs.append((float(gap), ca, cb))
+    pairs.sort(key=lambda g: g[0])
+
+    def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
+        return gap >= best[0] if best[0] > 0.0 else gap > 0.0
+    req = coal.DistanceRequest()
+    for gap, ca, cb in pairs:
+        if beyond(gap):
+            break
+        chunk_gap = box_gap(ca[2][:, :, None, None], ca[3][:, :, None, None], cb[2][None, None], cb[3][None, None])
+        cand = np.argwhere(~beyond(chunk_gap))
+        cand = cand[np.argsort(chunk_gap[tuple(cand.T)], kind="stable")]
+        for ka, pa, kb, pb in cand:
+            if beyond(chunk_gap[ka, pa, kb, pb]):
+                break
+            si = ca[0][ka] + np.arange(ca[1][ka])
+            sj = cb[0][kb] + np.arange(cb[1][kb])
+            si, sj = np.repeat(si, len(sj)), np.tile(sj, len(si))
+            g = box_gap(a.lo[si, pa], a.hi[si, pa], b.lo[sj, pb], b.hi[sj, pb])
+            for k in np.argsort(g, kind="stable"):
+                if beyond(g[k]):
+                    break
+                i, j = si[k], sj[k]
+                d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]),
+                                  pair.parts[1][pb][1], coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req,
+                                  coal.DistanceResult())
+                if d < best[0]:
+                    best = [float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]]
+    return best[0], best[1], best[2]
