@@ -16,6 +16,7 @@ import numpy as np
 from weldop.cell.model import Cell, WeldJoint
 from weldop.collision.arm import ArmCollision, build_arm_collision
 from weldop.collision.points import nearest_fixture
+from weldop.plan.options import planner_options
 from weldop.kinematics import Robot
 from weldop.plan.reach import PoseReach, joint_reach, limit_margin
 
@@ -33,14 +34,15 @@ class JointReport:
 
 
 def check_cell(cell: Cell, robots: list[Robot], arms: list[ArmCollision] | None = None) -> list[JointReport]:
-    """The planner's own reach (``weldop.plan.reach.joint_reach``) of every joint."""
+    """The planner's own reach (``weldop.plan.reach.joint_reach``, with the cell's options) of every joint."""
+    options = planner_options(cell.process.advanced).reach
     arms = arms or [build_arm_collision(cell, robot) for robot in robots]
     wobj = cell.workpiece.pose
     reports = []
     for joint in cell.joints:
         world_point = (wobj @ np.append(joint.position, 1.0))[:3]
         clearance, nearest = nearest_fixture(cell.fixtures, world_point)
-        poses = [p for robot, ac in zip(robots, arms) for p in joint_reach(cell, robot, ac, joint)]
+        poses = [p for robot, ac in zip(robots, arms) for p in joint_reach(cell, robot, ac, joint, options)]
         reports.append(JointReport(joint, clearance, nearest, tuple(poses)))
     return reports
 

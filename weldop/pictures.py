@@ -151,7 +151,8 @@ def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.25)
         ax.legend(loc="upper right", fontsize=8)
-    fig.suptitle(f"{plan.cell_name}: TCP paths (dots: welds, numbers: joint ids)")
+    name = "".join(c if c.isprintable() else "?" for c in plan.cell_name)  # a title has one line
+    fig.suptitle(f"{name}: TCP paths (dots: welds, numbers: joint ids)")
     fig.savefig(path, dpi=100)
     return path
 

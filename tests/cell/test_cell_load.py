@@ -131,6 +131,17 @@ def test_yaml_syntax_error(tmp_path):
          "declares itself"),
         (lambda d: d["process"].update(cycle={"start": "diStart"}), "process.cycle.start", "unknown key"),
         (lambda d: d["process"].update(sync_timeout_s=0), "process.sync_timeout_s", "> 0"),
+        (lambda d: d["process"].update(advanced={"swarm": {}}), "process.advanced.swarm", "unknown key"),
+        (lambda d: d["process"].update(advanced={"interlocks": {"sweep_joint_step": 1}}),
+         "process.advanced.interlocks.sweep_joint_step", "unknown key"),
+        (lambda d: d["process"].update(advanced={"interlocks": {"sweep_tcp_step_mm": 0}}),
+         "process.advanced.interlocks.sweep_tcp_step_mm", "> 0"),
+        (lambda d: d["process"].update(advanced={"assignment": {"kicks": 2.5}}), "process.advanced.assignment.kicks",
+         "integer"),
+        (lambda d: d["process"].update(advanced={"sequencing": {"exact_up_to": 20}}),
+         "process.advanced.sequencing.exact_up_to", "<= 12"),
+        (lambda d: d["process"].update(advanced={"ant_colony": {"ants": 0}}), "process.advanced.ant_colony.ants",
+         ">= 1"),
         (lambda d: d["process"].update(home_speed_mm_s=-1), "process.home_speed_mm_s", "> 0"),
         (lambda d: (d["process"].update(weld_routine="spotware"), [r["gun"].update(
             spotdata="spotDataOfTheLeftRobotGunAbcdef", gundata="g", spotdata_value="[{schedule}]", gundata_value="[1]")
@@ -225,6 +236,21 @@ def test_cycle_and_start_settings_load(tmp_path):
     p = load_cell(write_cell(tmp_path, doc)).process
     assert (p.sync_timeout_s, p.home_speed, p.home_tolerance) == (30.0, 0.1, pytest.approx(math.radians(0.5)))
     assert (p.cycle_start_input, p.part_present_input, p.cycle_done_output) == ("diStart", "diPart", "doDone")
+
+
+def test_advanced_options_reach_the_algorithms_in_si(tmp_path):
+    from weldop.plan.options import planner_options
+
+    doc = copy.deepcopy(BASE)
+    doc["process"]["advanced"] = {"interlocks": {"sweep_joint_step_deg": 2, "sweep_tcp_step_mm": 3, "rechecks": 0},
+                                  "sequencing": {"exact_up_to": 0}, "joint_space": {"max_iterations": 50},
+                                  "ant_colony": {"beta": 9.5}}
+    opts = planner_options(load_cell(write_cell(tmp_path, doc)).process.advanced)
+    assert opts.interlocks.sweep_joint_step == pytest.approx(math.radians(2))
+    assert opts.interlocks.sweep_tcp_step == 0.003
+    assert opts.interlocks.rechecks == 0 and opts.sequencing.exact_up_to == 0 and opts.ant_colony.beta == 9.5
+    assert opts.program.joint_space.max_iterations == 50 == opts.joint_space.max_iterations
+    assert opts.assignment == planner_options({}).assignment  # untouched sections keep their defaults
 
 
 def test_tong_x_parallel_to_normal_rejected(tmp_path):

@@ -238,24 +238,23 @@ def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept
     assert plan.interlocks and plan.robot_clearance >= cell.process.clearance_margin
 
 
-def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots, monkeypatch):
+def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots):
     from weldop.plan import interlock
 
     # robot a swings across where robot b stands welding; the crossing lies between
     # the samples of a sweep sampled only at the start, middle and end of each motion
     qa, qb, stand = D([60, 30, -20, 0, 40, 0]), D([-25, 30, -20, 0, 40, 0]), D([0, 25, -20, 0, 40, 0])
 
-    def plan():
+    def plan(options=None):
         (a, ka), (b, kb) = program(sample_robots[0], [qa, qb]), program(sample_robots[1], [stand], dwell=6.0)
         steps = [[(k, None) for k in ka], [(k, None) for k in kb]]
-        return interlock.plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
+        return interlock.plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml",
+                                    options or interlock.InterlockOptions())
 
     syncs, end, worst, anytime = plan()
     assert syncs and worst >= MARGIN and anytime >= MARGIN
-    monkeypatch.setattr(interlock, "SWEEP_JOINT_STEP", 100.0)
-    monkeypatch.setattr(interlock, "SWEEP_TCP_STEP", 100.0)
     with pytest.raises(InputError):  # never a plan whose clock comes closer than the margin
-        plan()
+        plan(interlock.InterlockOptions(sweep_joint_step=100.0, sweep_tcp_step=100.0))
 
 
 def test_robot_clearance_is_the_exact_minimum_on_the_clock(pair, sample_robots):

@@ -134,3 +134,26 @@ def test_every_written_motion_passes_the_whole_arm_check(sample_plan_dir, sample
     for robot in sample_robots:
         for row in read_csv(sample_plan_dir / robot.task / "sequence.csv"):
             assert float(row["clearance_mm"]) >= margin * 1000 - 0.05 or row["kind"] in ("weld", "retract")
+
+
+@pytest.mark.slow
+def test_advanced_options_change_how_the_plan_is_made(tmp_path):
+    """process.advanced.sequencing.exact_up_to: the small cell's robots (3 joints) are ordered
+    exactly by default and by the cell's swarm when it is 0; both orders are optimal here."""
+    from conftest import small_doc, write_cell
+    from weldop.cell import load_cell
+    from weldop.kinematics import load_robot
+    from weldop.plan.pipeline import plan_cell
+
+    made = {}
+    for exact in (8, 0):
+        doc = small_doc()
+        doc["process"]["advanced"] = {"sequencing": {"exact_up_to": exact}}
+        folder = tmp_path / str(exact)
+        folder.mkdir()
+        cell = load_cell(write_cell(folder, doc))
+        said = []
+        plan = plan_cell(cell, [load_robot(r) for r in cell.robots], progress=said.append)
+        made[exact] = plan
+        assert any(m.endswith("3 joints, " + ("exact" if exact else "gcpso-ls")) for m in said), said
+    assert [r.joints for r in made[8].robots] == [r.joints for r in made[0].robots]

@@ -82,11 +82,11 @@ def tool_radius(cell: Cell) -> float:
 def wide_context(ctx: AvoidContext) -> AvoidContext:
     """The same cell with the fixtures kept at the gun body's clearance (cached on ctx)."""
     if "wide" not in ctx.cache:
-        ctx.cache["wide"] = make_context(ctx.cell, fixture_clearance=tool_radius(ctx.cell))
+        ctx.cache["wide"] = make_context(ctx.cell, fixture_clearance=tool_radius(ctx.cell), aco=ctx.aco)
     return ctx.cache["wide"]
 
 
-def make_context(cell: Cell, fixture_clearance: float | None = None) -> AvoidContext:
+def make_context(cell: Cell, fixture_clearance: float | None = None, aco: ACOOptions = ACOOptions()) -> AvoidContext:
     """Grid of the part plus a free-space mask of the region around it: a cube is free when
     it is outside the part's obstacle cubes grown by the tool clearance, and every point in
     it keeps the safety distance (or the tool clearance, if larger) to the fixtures (cube
@@ -131,7 +131,7 @@ def make_context(cell: Cell, fixture_clearance: float | None = None) -> AvoidCon
         world = centres @ wobj[:3, :3].T + wobj[:3, 3]
         near = (fixture_distance(fixture, world) < need).reshape(gi.shape)
         free[f_lo[0]:f_hi[0] + 1, f_lo[1]:f_hi[1] + 1, f_lo[2]:f_hi[2] + 1] &= ~near
-    return AvoidContext(cell, grid, wobj, wobj_inv, cell.process.safety_distance, free, lo, clear_r, floor)
+    return AvoidContext(cell, grid, wobj, wobj_inv, cell.process.safety_distance, free, lo, clear_r, floor, aco)
 
 
 def _to_world(ctx: AvoidContext, pts: np.ndarray) -> np.ndarray:

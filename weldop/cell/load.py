@@ -301,6 +301,7 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         "home_speed_mm_s",
         "home_tolerance_deg",
         "cycle",
+        "advanced",
     )
     m = r.mapping(node, "process", (), keys)
     d = ProcessSettings()
@@ -335,6 +336,7 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
     if "cycle" in m:  # optional handshake with the cell's PLC, run by the first task
         cycle_map = r.mapping(m["cycle"], "process.cycle", (), ("start_input", "part_present_input", "done_output"))
         cycle = {k: r.identifier(v, f"process.cycle.{k}") for k, v in cycle_map.items()}
+    advanced = _advanced(r, m["advanced"]) if "advanced" in m else {}
     return ProcessSettings(
         tcp_speed=num("tcp_speed_mm_s", d.tcp_speed, MM),
         approach_speed=num("approach_speed_mm_s", d.approach_speed, MM),
@@ -360,7 +362,29 @@ def _process(r: _Reader, node: Any) -> ProcessSettings:
         cycle_start_input=cycle.get("start_input"),
         part_present_input=cycle.get("part_present_input"),
         cycle_done_output=cycle.get("done_output"),
+        advanced=advanced,
     )
+
+
+def _advanced(r: _Reader, node: Any) -> dict[str, dict[str, float]]:
+    """``process.advanced``: the planner's tuning values by algorithm (weldop.plan.options),
+    each a number in its range (integers where the option counts something)."""
+    from weldop.plan.options import ADVANCED
+
+    sections = r.mapping(node, "process.advanced", (), tuple(ADVANCED))
+    out = {}
+    for name, section in sections.items():
+        values = r.mapping(section, f"process.advanced.{name}", (), tuple(ADVANCED[name]))
+        out[name] = {}
+        for key, value in values.items():
+            where = f"process.advanced.{name}.{key}"
+            _, kind, _, low, high, strict = ADVANCED[name][key]
+            x = r.integer(value, where) if kind is int else r.number(value, where)
+            if not (low <= x <= high) or (strict and x == low):
+                span = ("> " if strict else ">= ") + f"{low:g}" + ("" if math.isinf(high) else f" and <= {high:g}")
+                raise r.fail(where, f"expected {'an integer' if kind is int else 'a number'} {span}, got {x:g}")
+            out[name][key] = x
+    return out
 
 
 def _robots(r: _Reader, node: Any, weld_routine: str = "generic", io: dict | None = None) -> tuple[RobotSpec, ...]:

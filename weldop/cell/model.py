@@ -179,6 +179,7 @@ class ProcessSettings:
     cycle_start_input: str | None = None  # optional handshake: the first task waits for it before starting
     part_present_input: str | None = None  # ... and for this one
     cycle_done_output: str | None = None  # the first task sets it when every robot is home again
+    advanced: dict = field(default_factory=dict)  # section -> key -> value: weldop.plan.options.ADVANCED
     io: dict = field(default_factory=dict)  # older cells' cell-wide gun names (robots[i].gun is derived from it)
 
 

@@ -21,6 +21,7 @@ recorded in the trace so an engineer can see why a joint went where it went.
 from __future__ import annotations
 
 import itertools
+from dataclasses import dataclass
 from collections.abc import Callable
 
 import numpy as np
@@ -28,14 +29,18 @@ import numpy as np
 from weldop.cell.model import Cell
 from weldop.plan.configs import Candidate
 
-QUICK_POPULATION = 30
-QUICK_ITERATIONS = 60
-BEST_MOVE_CANDIDATES = 10  # per robot: the movable joints nearest the other robot are tried
-SWAP_CANDIDATES = 6  # per robot, of those: every pair is tried as a swap
-SCREEN = 8  # changes solved per batch when they are screened by the estimate
-SCREEN_BATCHES = 3
-KICKS = 6  # perturbations of the local optimum (two random pairs swapped, then local search again)
-KICK_MAX_JOINTS = 60  # ... on cells up to this size, where a local search is cheap
+@dataclass(frozen=True)
+class AssignOptions:
+    """The assignment search (the cell file's ``process.advanced.assignment``)."""
+
+    quick_population: int = 30  # swarm of the quick time estimate of a robot's joint set
+    quick_iterations: int = 60
+    best_move_candidates: int = 10  # per robot: the movable joints nearest the other robot are tried
+    swap_candidates: int = 6  # per robot, of those: every pair is tried as a swap
+    screen: int = 8  # changes solved per batch when they are screened by the estimate
+    screen_batches: int = 3
+    kicks: int = 6  # perturbations of the local optimum (two random pairs swapped, then local search again)
+    kick_max_joints: int = 60  # ... on cells up to this size, where a local search is cheap
 
 
 def _distance(cell: Cell, robot_spec, joint) -> float:
@@ -46,7 +51,7 @@ def _distance(cell: Cell, robot_spec, joint) -> float:
 def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int], list[Candidate]],
                   robot_time: Callable[[str, list[int]], float],
                   estimate: Callable[[str, list[int], list[int], list[int]], float] | None = None,
-                  ) -> tuple[dict[str, list[int]], list[dict]]:
+                  options: AssignOptions = AssignOptions()) -> tuple[dict[str, list[int]], list[dict]]:
     """``robot_time(task, joint_ids)`` estimates a robot's time for a set of joints (s);
     ``estimate(task, joint_ids, removed, added)``, if given, screens the local search's
     changes cheaply so that only the most promising are solved with ``robot_time``."""
@@ -94,19 +99,19 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
         trace.append({"step": len(trace), "joint": j.id, "to": t, "rule": rule})
     if len(tasks) != 2:
         return out, trace
-    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate)
+    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options)
     if len(starts) > 1:
-        return _next_mapping(cell, tasks, reach, specs, starts[1], out, trace, robot_time, estimate)
+        return _next_mapping(cell, tasks, reach, specs, starts[1], out, trace, robot_time, estimate, options)
     return out, trace
 
 
 def _next_mapping(cell: Cell, tasks: list[str], reach: dict, specs: dict, start: tuple, out: dict, trace: list,
-                  robot_time, estimate) -> tuple[dict[str, list[int]], list[dict]]:
+                  robot_time, estimate, options: AssignOptions) -> tuple[dict[str, list[int]], list[dict]]:
     """The next best mapping of the pose groups (``start``), balanced too: the better of it
     and the balanced ``out``, recorded in the trace."""
     alt_trace = [{"step": 0, "rule": "alternative: the next best mapping of the tong pose groups, "
                   + ", ".join(f"pose {p} -> {t}" for p, t in start[2].items())}]
-    alt, alt_trace = _balance(cell, tasks, reach, specs, start[3], alt_trace, robot_time, estimate)
+    alt, alt_trace = _balance(cell, tasks, reach, specs, start[3], alt_trace, robot_time, estimate, options)
     if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
         for rec in alt_trace:
             rec["step"] = len(trace)
@@ -119,7 +124,7 @@ def _next_mapping(cell: Cell, tasks: list[str], reach: dict, specs: dict, start:
     return out, trace
 
 
-def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate):
+def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options):
     out = {t: list(v) for t, v in out.items()}
     times = {t: robot_time(t, out[t]) for t in tasks}
     trace.append({"step": len(trace), "rule": "balance: start", "times_s": {t: round(v, 3) for t, v in times.items()},
@@ -148,12 +153,12 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate):
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
     # then (beyond the paper) local search, and a few perturbations of its result
-    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate)
+    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options)
     for rec in records:
         trace.append(dict(rec, step=len(trace)))
     a, b = tasks
     rng = np.random.default_rng(len(cell.joints))
-    kicks = KICKS if len(cell.joints) <= KICK_MAX_JOINTS else 0
+    kicks = options.kicks if len(cell.joints) <= options.kick_max_joints else 0
     for kick in range(kicks):
         ma = [j for j in out[a] if cell.joint(j).pose == 0 and b in reach[j]]
         mb = [j for j in out[b] if cell.joint(j).pose == 0 and a in reach[j]]
@@ -163,7 +168,8 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate):
         gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
         start = {a: sorted([j for j in out[a] if j not in ga] + gb), b: sorted([j for j in out[b] if j not in gb] + ga)}
         t0 = {t: robot_time(t, start[t]) for t in tasks}
-        alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time, estimate)
+        alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time, estimate,
+                                                    options)
         keep = _objective(alt_times) < _objective(times)
         trace.append({"step": len(trace), "rule": f"balance: perturbation {kick + 1}: swap joints {ga} with {gb}, "
                       "then local search", "makespan_s": round(max(alt_times.values()), 3), "kept": keep})
@@ -181,7 +187,7 @@ def _objective(times: dict) -> tuple[float, float]:
     return (round(max(times.values()), 9), round(sum(times.values()), 9))
 
 
-def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate):
+def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options):
     """The best single move of a movable joint either way, or swap of two movable joints
     between the robots, while one improves ``_objective``; candidates are the movable
     joints nearest the other robot. Returns (assignment, times, trace records)."""
@@ -192,25 +198,26 @@ def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate):
     def movable(src: str, dst: str) -> list[int]:
         ids = [jid for jid in out[src] if cell.joint(jid).pose == 0 and dst in reach[jid]]
         ids.sort(key=lambda k: _distance(cell, specs[dst], cell.joint(k)))
-        return ids[:BEST_MOVE_CANDIDATES]
+        return ids[:options.best_move_candidates]
 
     a, b = tasks
     for _ in range(4 * len(cell.joints)):
         best = None
         current = _objective(times)
         ma, mb = movable(a, b), movable(b, a)
-        options = [(a, [j], []) for j in ma] + [(b, [j], []) for j in mb]
-        options += [(a, [ja], [jb]) for ja in ma[:SWAP_CANDIDATES] for jb in mb[:SWAP_CANDIDATES]]
-        options = [o for o in options if len(out[o[0]]) > len(o[1]) or o[2]]
-        batches = [options]
+        changes = [(a, [j], []) for j in ma] + [(b, [j], []) for j in mb]
+        changes += [(a, [ja], [jb]) for ja in ma[:options.swap_candidates] for jb in mb[:options.swap_candidates]]
+        changes = [o for o in changes if len(out[o[0]]) > len(o[1]) or o[2]]
+        batches = [changes]
         if estimate is not None:
             def screened(o):
                 src, give_ids, take_ids = o
                 dst = b if src == a else a
                 return _objective({src: estimate(src, out[src], give_ids, take_ids),
                                    dst: estimate(dst, out[dst], take_ids, give_ids)})
-            ranked = sorted(options, key=screened)
-            batches = [ranked[i:i + SCREEN] for i in range(0, min(len(ranked), SCREEN * SCREEN_BATCHES), SCREEN)]
+            ranked = sorted(changes, key=screened)
+            size = options.screen
+            batches = [ranked[i:i + size] for i in range(0, min(len(ranked), size * options.screen_batches), size)]
         for batch in batches:
             for src, give_ids, take_ids in batch:
                 dst = b if src == a else a

@@ -28,9 +28,16 @@ from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_
                                    sweep)
 from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance
 
-SWEEP_JOINT_STEP = math.radians(1.0)  # rad, most any joint moves between two samples ...
-SWEEP_TCP_STEP = 0.005  # m, ... and the TCP (as the whole-arm checks of each robot)
-SYNC_COST = 1e-6  # s, the tie-break that prefers fewer rendezvous
+
+
+@dataclass(frozen=True)
+class InterlockOptions:
+    """The sweeps and the rendezvous programme (the cell file's ``process.advanced.interlocks``)."""
+
+    sweep_joint_step: float = math.radians(1.0)  # rad, most any joint moves between two samples ...
+    sweep_tcp_step: float = 0.005  # m, ... and the TCP (as the whole-arm checks of each robot)
+    sync_cost: float = 1e-6  # s, the tie-break that prefers fewer rendezvous
+    rechecks: int = 3  # times the rendezvous are chosen again, on a wider margin, if the clock finds them too close
 
 
 def unit_bounds(kinds: list[str]) -> list[int]:
@@ -41,11 +48,12 @@ def unit_bounds(kinds: list[str]) -> list[int]:
     return [1] + [k for k in range(2, n) if kinds[k - 1] in ("approach", "retract")] + [n]
 
 
-def unit_samples(robot, timeline: Timeline, bounds: list[int]) -> list[np.ndarray]:
+def unit_samples(robot, timeline: Timeline, bounds: list[int],
+                 options: InterlockOptions = InterlockOptions()) -> list[np.ndarray]:
     """Configurations along each unit's programmed motions (rad): the straight joint path
     of every move (what the controller interpolates for a MoveJ; for the short MoveL of an
     approach or retract, the joint line between its ends), its start and end included,
-    at most SWEEP_JOINT_STEP of any joint and SWEEP_TCP_STEP of the TCP apart (as the
+    at most ``options.sweep_joint_step`` of any joint and ``sweep_tcp_step`` of the TCP apart (as the
     whole-arm checks of each robot). The timed (Ruckig) path through via points bends
     away from these lines; the clock check walks that one."""
     out = []
@@ -55,11 +63,12 @@ def unit_samples(robot, timeline: Timeline, bounds: list[int]) -> list[np.ndarra
             delta = np.asarray(seg.qb, dtype=float) - np.asarray(seg.qa, dtype=float)
             if not np.any(delta):
                 continue
-            n = max(1, math.ceil(float(np.max(np.abs(delta))) / SWEEP_JOINT_STEP))
+            n = max(1, math.ceil(float(np.max(np.abs(delta))) / options.sweep_joint_step))
             while True:
                 dense = seg.qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
                 tcp = np.array([fk_tcp(robot, q)[:3, 3] for q in dense])
-                if np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1)) <= SWEEP_TCP_STEP + 1e-12 or n > 1 << 14:
+                step = np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1))
+                if step <= options.sweep_tcp_step + 1e-12 or n > 1 << 14:
                     break
                 n = 2 * n
             qs += list(dense[1:])
@@ -157,7 +166,8 @@ def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost):
     return f, nxt
 
 
-def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray) -> list[tuple[int, int]] | None:
+def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
+                   sync_cost: float = InterlockOptions.sync_cost) -> list[tuple[int, int]] | None:
     """Rendezvous (unit of a, unit of b) that keep every block of units run side by side
     free of conflicts, with the earliest end on the unit times ``ta``, ``tb`` (s); None
     if there are none. A rendezvous (i, j): a starts unit i and b unit j together (i = Ua:
@@ -167,7 +177,7 @@ def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray) -> list[tupl
     first_in_row = np.array([_first_true(r) for r in conf.units], dtype=np.int64).reshape(ua, ub)
     first_a = np.array([_first_true(r) for r in conf.stand_a], dtype=np.int64).reshape(ua + 1, ub)
     first_b = np.array([_first_true(c) for c in conf.stand_b.T], dtype=np.int64).reshape(ub + 1, ua)
-    f, nxt = _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, SYNC_COST)
+    f, nxt = _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost)
     if not math.isfinite(f[0, 0]):
         return None
     out, state = [], (0, 0)
@@ -189,11 +199,11 @@ def unit_labels(kinds: list[str], joint_ids: list[int | None]) -> list[str]:
     return out
 
 
-RECHECKS = 3  # times the rendezvous are chosen again, on a wider margin, if the clock finds them too close
 
 
 def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None]]], pair: PairDistance,
-               margin: float, tasks: list[str], cell_path: str) -> tuple[list[tuple[int, int]], float, float, float]:
+               margin: float, tasks: list[str], cell_path: str,
+               options: InterlockOptions = InterlockOptions()) -> tuple[list[tuple[int, int]], float, float, float]:
     """The rendezvous as (step of a, step of b) pairs (a sync before the move into those
     steps; the number of steps: after the last), the plan's end with them (s), the
     smallest robot-robot distance on the clock (m, >= margin) and at any timing the
@@ -205,16 +215,16 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     a, b = timelines
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
-    sweeps = [sweep(pair, side, unit_samples(pair.arms[side].robot, tl, bd))
+    sweeps = [sweep(pair, side, unit_samples(pair.arms[side].robot, tl, bd, options))
               for side, (tl, bd) in enumerate(zip(timelines, bounds))]
     times = []
     for tl, bd in zip(timelines, bounds):
         per = np.array([tl.segments[k].duration + tl.dwell[k] for k in range(len(tl.segments))])
         times.append(np.array([per[bd[u]:bd[u + 1]].sum() for u in range(len(bd) - 1)]))
     wide = margin
-    for _ in range(RECHECKS + 1):
+    for _ in range(options.rechecks + 1):
         conf = find_conflicts(pair, sweeps[0], sweeps[1], wide)
-        syncs = schedule_syncs(conf, *times)
+        syncs = schedule_syncs(conf, *times, options.sync_cost)
         if syncs is None:
             labels = [unit_labels(k, [j for _, j in st]) for k, st in zip(kinds, steps)]
             (i, j), (d, part_a, part_b) = min(conf.example.items())

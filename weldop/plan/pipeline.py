@@ -25,10 +25,11 @@ from weldop.collision.motion import check_motion
 from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
 from weldop.parallel import side_by_side
-from weldop.plan.assign import QUICK_ITERATIONS, QUICK_POPULATION, assign_joints
-from weldop.plan.reach import PoseReach, joint_reach
+from weldop.plan.assign import AssignOptions, assign_joints
+from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
+from weldop.plan.options import PlannerOptions, SequencingOptions, planner_options
 from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.collision.pair import PairDistance
@@ -37,9 +38,6 @@ from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 
 Progress = Callable[[str], None]
-REFINE_ROUNDS = 3
-EXACT_UP_TO = 8  # joints per robot ordered exactly (Held-Karp, 2^n n^2 steps) rather than by the swarm
-SEQUENCE_RETRIES = 2  # orders tried again without an air move that no attempt could make
 
 
 def tool_load(tool: Tool) -> ToolLoad:
@@ -58,9 +56,10 @@ def input_hash(cell: Cell) -> str:
     return h.hexdigest()
 
 
-def reach(cell: Cell, robots: list[Robot], arms: list) -> dict[tuple[str, int], list[PoseReach]]:
+def reach(cell: Cell, robots: list[Robot], arms: list,
+          options: ReachOptions = ReachOptions()) -> dict[tuple[str, int], list[PoseReach]]:
     """Per (task, joint id) the planner's reach of every allowed tong pose."""
-    return {(r.task, j.id): joint_reach(cell, r, ac, j) for r, ac in zip(robots, arms) for j in cell.joints}
+    return {(r.task, j.id): joint_reach(cell, r, ac, j, options) for r, ac in zip(robots, arms) for j in cell.joints}
 
 
 def candidates_of(reports: dict[tuple[str, int], list[PoseReach]]) -> dict[tuple[str, int], list]:
@@ -80,12 +79,12 @@ def unreached_error(cell: Cell, reports: dict, unreached: list) -> InputError:
 
 
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
-                 index: int, candidates: dict, memo: dict | None = None,
-                 forbidden: set | None = None) -> tuple[list[int], np.ndarray]:
+                 index: int, candidates: dict, memo: dict | None = None, forbidden: set | None = None,
+                 options: SequencingOptions = SequencingOptions()) -> tuple[list[int], np.ndarray]:
     """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``, exactly for
-    at most EXACT_UP_TO joints; then the pairs
+    at most ``options.exact_up_to`` joints; then the pairs
     the order uses get their ant-colony routes and the order is solved again, until it
-    uses only pairs whose programmed route is known (at most REFINE_ROUNDS rounds)."""
+    uses only pairs whose programmed route is known (at most ``options.refine_rounds`` rounds)."""
     if not joint_ids:
         return [], np.zeros(0)
     proc = cell.process
@@ -96,10 +95,10 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
         exact[(a, b)] = AirPath((), (), 100.0 * max(float(np.linalg.norm(pb - pa)), 1.0), "none")
     order, curve = None, np.zeros(0)
     home = home_pose(cell, robot)[:3, 3]
-    for rnd in range(REFINE_ROUNDS):
+    for rnd in range(options.refine_rounds):
         problem = cost_problem(cell, robot, ctx, joint_ids, exact, candidates, memo=memo)
         res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
-                    np.random.default_rng([seed, index, rnd]), exact_up_to=EXACT_UP_TO)
+                    np.random.default_rng([seed, index, rnd]), exact_up_to=options.exact_up_to)
         new = [joint_ids[i] for i in res.order]
         curve = res.curve
         pairs = list(zip([None] + new, new + [None]))
@@ -138,8 +137,9 @@ class RobotTimes:
     keep the leg times for the sequencing stage."""
 
     def __init__(self, cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext, seed: int,
-                 model: str | None = None, memos: dict | None = None) -> None:
-        self.cell, self.candidates, self.ctx, self.seed = cell, candidates, ctx, seed
+                 model: str | None = None, memos: dict | None = None,
+                 options: AssignOptions = AssignOptions()) -> None:
+        self.cell, self.candidates, self.ctx, self.seed, self.options = cell, candidates, ctx, seed, options
         self.model = model or cell.process.time_model
         self.memos = {} if memos is None else memos
         self.by_task = {r.task: (i, r) for i, r in enumerate(robots)}
@@ -169,7 +169,7 @@ class RobotTimes:
             pos, p, own = self.matrix(task)
             k = [pos[j] for j in key[1]]
             problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
-            res = solve(problem, "gcpso-ls", QUICK_POPULATION, QUICK_ITERATIONS,
+            res = solve(problem, "gcpso-ls", self.options.quick_population, self.options.quick_iterations,
                         np.random.default_rng([self.seed, index, 99]))
             self.seen[key] = (res.cost + float(own[k].sum()), [key[1][i] for i in res.order])
         return self.seen[key]
@@ -240,6 +240,7 @@ class Stages:
     memos: dict  # task -> leg-time memo of the cost matrices
     seed: int
     progress: Progress
+    options: PlannerOptions = PlannerOptions()
 
 
 def program_robot(env: Stages, index: int, order: list[int]):
@@ -247,7 +248,8 @@ def program_robot(env: Stages, index: int, order: list[int]):
     (None, (failure, message)) when an air move has no collision-free attempt."""
     cell, robot, proc = env.cell, env.robots[index], env.cell.process
     raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
-                                          [env.candidates[(robot.task, j)] for j in order], env.seed)
+                                          [env.candidates[(robot.task, j)] for j in order], env.seed,
+                                          env.options.program)
     if raws is None:
         return None, (failure, message)
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
@@ -264,20 +266,22 @@ def program_robot(env: Stages, index: int, order: list[int]):
 
 def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: list[dict]):
     """Order every robot's joints and build its program; a robot whose program has an
-    impossible air move is sequenced again without that move (SEQUENCE_RETRIES times).
+    impossible air move is sequenced again without that move (``sequencing.retries`` times).
     Returns (orders as (order, curve), built programs per robot, the second robot's
     other direction or None); built[0] holds that direction's program second."""
     cell, robots, ctx = env.cell, env.robots, env.ctx
     for robot in robots:
         n = len(assignment[robot.task])
-        env.progress(f"sequence {robot.task}: {n} joints, {'exact' if n <= EXACT_UP_TO else cell.process.sequencer}")
+        exact = n <= env.options.sequencing.exact_up_to
+        env.progress(f"sequence {robot.task}: {n} joints, {'exact' if exact else cell.process.sequencer}")
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
     history: list = []  # (robot index, (failure, message)) of every round
 
     def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
         known = set(ctx.cache)
         order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], env.seed, index,
-                             env.candidates, env.memos.setdefault(robots[index].task, {}), forbidden[index])
+                             env.candidates, env.memos.setdefault(robots[index].task, {}), forbidden[index],
+                             env.options.sequencing)
         return order, {k: v for k, v in ctx.cache.items() if k not in known}
 
     def programs_of(index: int):  # the worker also builds the second robot's other direction
@@ -286,7 +290,7 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
             out.append(program_robot(env, 1, other))
         return out
 
-    for _ in range(SEQUENCE_RETRIES + 1):
+    for _ in range(env.options.sequencing.retries + 1):
         orders = []
         for order, routes in side_by_side(sequence, len(robots)):
             orders.append(order)
@@ -352,7 +356,7 @@ def coordinate_pair(env: Stages, programs: list, timelines: list, options: list,
         steps = [[(r.kind, r.joint_id) for r in rs] for rs in (programs[0][4], raws)]
         try:
             return plan_syncs([timelines[0], timeline], steps, pair, cell.process.clearance_margin, tasks,
-                              str(cell.path)) + (None,)
+                              str(cell.path), env.options.interlocks) + (None,)
         except InputError as exc:
             return None, math.inf, math.inf, math.inf, exc
 
@@ -446,9 +450,10 @@ def check_home_clearance(cell: Cell, robots: list[Robot], arms: list) -> None:
                              "part and the fixtures")
 
 
-def reachable(cell: Cell, robots: list[Robot], arms: list) -> dict[tuple[str, int], list]:
+def reachable(cell: Cell, robots: list[Robot], arms: list,
+              options: ReachOptions = ReachOptions()) -> dict[tuple[str, int], list]:
     """Every usable IK candidate per (task, joint id); refuses joints no robot reaches."""
-    reports = reach(cell, robots, arms)
+    reports = reach(cell, robots, arms, options)
     candidates = candidates_of(reports)
     unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
     if unreached:
@@ -456,11 +461,11 @@ def reachable(cell: Cell, robots: list[Robot], arms: list) -> dict[tuple[str, in
     return candidates
 
 
-def estimate_times(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext,
-                   seed: int) -> tuple[RobotTimes, dict]:
+def estimate_times(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext, seed: int,
+                   options: AssignOptions = AssignOptions()) -> tuple[RobotTimes, dict]:
     """The assignment's time estimates, every robot's cost matrix built side by side."""
     memos: dict[str, dict] = {}
-    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos)
+    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos, options=options)
 
     def matrix(index: int):  # each robot's cost matrix, its leg times and the routes found on the way
         known, task = set(ctx.cache), robots[index].task
@@ -536,17 +541,19 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     """The cell's Plan: reach, avoid, assign, then sequence, program, time and coordinate
     (``coordinate_assignment``), and the result as plain data."""
     seed = cell.seed if seed is None else seed
+    options = planner_options(cell.process.advanced)
     check_home_limits(cell, robots)
     progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
     arms = [build_arm_collision(cell, robot) for robot in robots]
     check_home_clearance(cell, robots, arms)
-    candidates = reachable(cell, robots, arms)
+    candidates = reachable(cell, robots, arms, options.reach)
     progress("avoid: 3-D grid of the part and free space around the fixtures")
-    ctx = make_context(cell)
+    ctx = make_context(cell, aco=options.ant_colony)
     progress("assign: the paper's principles, then balance the two robots' times")
-    robot_time, memos = estimate_times(cell, robots, candidates, ctx, seed)
-    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate)
-    env = Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress)
+    robot_time, memos = estimate_times(cell, robots, candidates, ctx, seed, options.assignment)
+    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate,
+                                      options.assignment)
+    env = Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress, options)
     run = best_coordinated(env, assignment, trace)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
