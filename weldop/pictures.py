@@ -89,16 +89,25 @@ def write_pictures(plan: Plan, cell: Cell, robots: list[Robot], out_dir: Path) -
 
     report = out_dir / "report"
     report.mkdir(parents=True, exist_ok=True)
-
-    def job(index: int) -> list[Path]:  # the paths picture (the slowest) beside the others
-        if index == 0:
-            return [_paths_png(plan, cell, report / "paths.png")]
-        cell_scene(plan, cell, robots).export(report / "cell.glb")
-        return [report / "cell.glb", _timeline_png(plan, report / "timeline.png"),
-                _convergence_png(plan, report / "convergence.png")]
-
-    paths, rest = side_by_side(job, 2)
+    # the paths picture (the slowest) in the helper process, the others here
+    paths, rest = side_by_side(_pictures_job, [(0, report), (1, report)], state=(plan, cell, robots),
+                               build=_pictures_state, args=(plan, cell))
     return rest[:1] + paths + rest[1:]
+
+
+def _pictures_state(plan: Plan, cell: Cell) -> tuple:
+    from weldop.kinematics import load_robot
+
+    return plan, cell, [load_robot(s) for s in cell.robots]
+
+
+def _pictures_job(state: tuple, index: int, report: Path) -> list[Path]:
+    plan, cell, robots = state
+    if index == 0:
+        return [_paths_png(plan, cell, report / "paths.png")]
+    cell_scene(plan, cell, robots).export(report / "cell.glb")
+    return [report / "cell.glb", _timeline_png(plan, report / "timeline.png"),
+            _convergence_png(plan, report / "convergence.png")]
 
 
 def _part_outline(ax, cell: Cell, dims: tuple[int, int]) -> None:

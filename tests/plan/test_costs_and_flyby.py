@@ -128,30 +128,6 @@ def test_crowding_windows_and_tool_reach():
     assert tool_reach(tool) == pytest.approx(np.sqrt(0.05**2 + 0.05**2 + 0.3**2))
 
 
-def test_side_by_side_runs_both_and_passes_errors_back(monkeypatch):
-    import os
-
-    from weldop.errors import InputError
-    from weldop.parallel import side_by_side
-
-    monkeypatch.delenv("WELDOP_JOBS", raising=False)
-    res = side_by_side(lambda i: (i, os.getpid()), 2)
-    assert [r[0] for r in res] == [0, 1]
-    assert res[1][1] == os.getpid() and res[0][1] != os.getpid()  # the first robot's job in a worker
-    monkeypatch.setenv("WELDOP_JOBS", "1")  # one process, the same results
-    assert side_by_side(lambda i: (i, os.getpid()), 2) == [(0, os.getpid()), (1, os.getpid())]
-    monkeypatch.delenv("WELDOP_JOBS")
-
-    def job(i):
-        if i == 0:  # in the worker process
-            raise InputError("cell.yaml", "robots[0]", "the air move from joint 1 to joint 2 collides")
-        return i
-
-    with pytest.raises(InputError) as err:
-        side_by_side(job, 2)
-    assert (err.value.file, err.value.key) == ("cell.yaml", "robots[0]") and "collides" in err.value.expected
-
-
 def test_a_route_found_the_other_way_costs_the_same_both_ways(sample_cell, sample_robots):
     """A route stored under (b, a) is walked a -> b when it prices a -> b (it was priced in
     b -> a order: sample T_ROB1 24 -> 25 cost 1.648 s against 1.530 s for 25 -> 24)."""

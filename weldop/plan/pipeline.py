@@ -24,7 +24,8 @@ from weldop.collision.arm import build_arm_collision, clearance
 from weldop.collision.motion import check_motion
 from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
-from weldop.parallel import side_by_side
+from weldop.kinematics import load_robot
+from weldop.parallel import Helper
 from weldop.plan.assign import AssignOptions, assign_joints
 from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
@@ -241,6 +242,13 @@ class Stages:
     seed: int
     progress: Progress
     options: PlannerOptions = PlannerOptions()
+    helper: Helper | None = None  # the plan's helper process (this process's copy only)
+
+    def side_by_side(self, fn, argsets: list[tuple]) -> list:
+        """fn(stages, *args) per argset, the first in the helper process (or all here)."""
+        if self.helper is None:
+            return [fn(self, *a) for a in argsets]
+        return self.helper.side_by_side(fn, argsets)
 
 
 def program_robot(env: Stages, index: int, order: list[int]):
@@ -264,6 +272,23 @@ def program_robot(env: Stages, index: int, order: list[int]):
     return raws, timeline  # the rows keep the programmed (joint-interpolated) path's clearance
 
 
+def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set):
+    """The robot's order, and the routes found on the way (for the other process's cache)."""
+    known, robot = set(env.ctx.cache), env.robots[index]
+    order = order_joints(env.cell, robot, env.ctx, joint_ids, env.seed, index, env.candidates,
+                         env.memos.setdefault(robot.task, {}), forbidden, env.options.sequencing)
+    return order, {k: v for k, v in env.ctx.cache.items() if k not in known}
+
+
+def _programs_job(env: Stages, index: int, order: list[int], other: list[int] | None):
+    """The robot's program for its order, and (the helper's share) the second robot's for
+    ``other``, its order the other way round."""
+    out = [program_robot(env, index, order)]
+    if other is not None:
+        out.append(program_robot(env, 1, other))
+    return out
+
+
 def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: list[dict]):
     """Order every robot's joints and build its program; a robot whose program has an
     impossible air move is sequenced again without that move (``sequencing.retries`` times).
@@ -276,23 +301,10 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
         env.progress(f"sequence {robot.task}: {n} joints, {'exact' if exact else cell.process.sequencer}")
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
     history: list = []  # (robot index, (failure, message)) of every round
-
-    def sequence(index: int):  # the order, and the routes found on the way (for the program stage)
-        known = set(ctx.cache)
-        order = order_joints(cell, robots[index], ctx, assignment[robots[index].task], env.seed, index,
-                             env.candidates, env.memos.setdefault(robots[index].task, {}), forbidden[index],
-                             env.options.sequencing)
-        return order, {k: v for k, v in ctx.cache.items() if k not in known}
-
-    def programs_of(index: int):  # the worker also builds the second robot's other direction
-        out = [program_robot(env, index, orders[index][0])]
-        if index == 0 and other is not None:
-            out.append(program_robot(env, 1, other))
-        return out
-
     for _ in range(env.options.sequencing.retries + 1):
         orders = []
-        for order, routes in side_by_side(sequence, len(robots)):
+        jobs = [(i, assignment[r.task], forbidden[i]) for i, r in enumerate(robots)]
+        for order, routes in env.side_by_side(_sequence_job, jobs):
             orders.append(order)
             ctx.cache.update(routes)
         other = None  # the second robot's order the other way round, when it is worth planning too
@@ -307,7 +319,8 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
                           f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
         for robot in robots:
             env.progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
-        built = side_by_side(programs_of, len(robots))
+        built = env.side_by_side(_programs_job, [(i, orders[i][0], other if i == 0 else None)
+                                                 for i in range(len(robots))])
         failed = [(i, b[0][1]) for i, b in enumerate(built) if b[0][0] is None]
         if not failed:
             if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed
@@ -343,24 +356,26 @@ def coordinate_assignment(env: Stages, assignment: dict[str, list[int]]) -> Coor
     return coordinate_pair(env, programs, timelines, options, trace)
 
 
+def _coordinate_job(env: Stages, raws_a: list, timeline_a, raws_b: list, timeline_b):
+    """(rendezvous, plan end, clock and any-timing clearance, None) of two programs, or
+    (None, inf, inf, inf, the error) when no rendezvous keep them apart."""
+    pair = PairDistance(env.arms[0], env.arms[1])
+    steps = [[(r.kind, r.joint_id) for r in rs] for rs in (raws_a, raws_b)]
+    tasks = [r.task for r in env.robots]
+    try:
+        return plan_syncs([timeline_a, timeline_b], steps, pair, env.cell.process.clearance_margin, tasks,
+                          str(env.cell.path), env.options.interlocks) + (None,)
+    except InputError as exc:
+        return None, math.inf, math.inf, math.inf, exc
+
+
 def coordinate_pair(env: Stages, programs: list, timelines: list, options: list, trace: list[dict]) -> Coordinated:
     """The rendezvous of the two robots for each option of the second robot's program
     ((order, raws, timeline): as sequenced, and the other way round when both were
     built), the earlier plan end kept; the exact robot-robot clearances of the result."""
-    cell, robots = env.cell, env.robots
-    pair = PairDistance(programs[0][3], programs[1][3])
-    tasks = [p[0].task for p in programs]
-
-    def coordinated(k: int):  # (rendezvous, plan end, clock and any-timing clearance, or the error) of option k
-        _, raws, timeline = options[k]
-        steps = [[(r.kind, r.joint_id) for r in rs] for rs in (programs[0][4], raws)]
-        try:
-            return plan_syncs([timelines[0], timeline], steps, pair, cell.process.clearance_margin, tasks,
-                              str(cell.path), env.options.interlocks) + (None,)
-        except InputError as exc:
-            return None, math.inf, math.inf, math.inf, exc
-
-    results = side_by_side(coordinated, len(options))
+    robots = env.robots
+    jobs = [(programs[0][4], timelines[0], raws, timeline) for _, raws, timeline in options]
+    results = env.side_by_side(_coordinate_job, jobs)
     best = min(range(len(options)), key=lambda k: (results[k][1], k))
     if results[best][0] is None:
         return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][4])
@@ -373,6 +388,7 @@ def coordinate_pair(env: Stages, programs: list, timelines: list, options: list,
     programs[1] = (robot, order, curve, ac, raws)
     timelines[1] = timeline
     interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
+    pair = PairDistance(programs[0][3], programs[1][3])
     robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
     return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best][1], None, results[best][3])
 
@@ -461,21 +477,44 @@ def reachable(cell: Cell, robots: list[Robot], arms: list,
     return candidates
 
 
-def estimate_times(cell: Cell, robots: list[Robot], candidates: dict, ctx: AvoidContext, seed: int,
-                   options: AssignOptions = AssignOptions()) -> tuple[RobotTimes, dict]:
-    """The assignment's time estimates, every robot's cost matrix built side by side."""
+def prepare(cell: Cell, robots: list[Robot], seed: int, options: PlannerOptions,
+            progress: Progress = lambda msg: None) -> Stages:
+    """Everything the stages share, up to the assignment's (still empty) time estimates:
+    the home checks, the collision models, the reach, the avoidance context."""
+    check_home_limits(cell, robots)
+    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
+    arms = [build_arm_collision(cell, robot) for robot in robots]
+    check_home_clearance(cell, robots, arms)
+    candidates = reachable(cell, robots, arms, options.reach)
+    progress("avoid: 3-D grid of the part and free space around the fixtures")
+    ctx = make_context(cell, aco=options.ant_colony)
     memos: dict[str, dict] = {}
-    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos, options=options)
+    robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos, options=options.assignment)
+    return Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress, options)
 
-    def matrix(index: int):  # each robot's cost matrix, its leg times and the routes found on the way
-        known, task = set(ctx.cache), robots[index].task
-        full = robot_time.matrix(task)
-        return full, memos[task], {k: v for k, v in ctx.cache.items() if k not in known}
 
-    for robot, (full, memo, routes) in zip(robots, side_by_side(matrix, len(robots))):
-        robot_time.full[robot.task], memos[robot.task] = full, memo
-        ctx.cache.update(routes)
-    return robot_time, memos
+def _quiet(message: str) -> None:
+    """The helper process reports no progress."""
+
+
+def helper_stages(cell: Cell, seed: int) -> Stages:
+    """The helper process's own Stages, built from the cell as this process builds its own."""
+    return prepare(cell, [load_robot(s) for s in cell.robots], seed, planner_options(cell.process.advanced), _quiet)
+
+
+def _matrix_job(env: Stages, index: int):
+    """The robot's cost matrix, its leg times and the routes found on the way."""
+    known, task = set(env.ctx.cache), env.robots[index].task
+    full = env.robot_time.matrix(task)
+    return full, env.memos[task], {k: v for k, v in env.ctx.cache.items() if k not in known}
+
+
+def estimate_times(env: Stages) -> None:
+    """The assignment's time estimates: every robot's cost matrix, side by side."""
+    for robot, (full, memo, routes) in zip(env.robots, env.side_by_side(_matrix_job, [(i,) for i in
+                                                                                     range(len(env.robots))])):
+        env.robot_time.full[robot.task], env.memos[robot.task] = full, memo
+        env.ctx.cache.update(routes)
 
 
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
@@ -542,19 +581,15 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     (``coordinate_assignment``), and the result as plain data."""
     seed = cell.seed if seed is None else seed
     options = planner_options(cell.process.advanced)
-    check_home_limits(cell, robots)
-    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
-    arms = [build_arm_collision(cell, robot) for robot in robots]
-    check_home_clearance(cell, robots, arms)
-    candidates = reachable(cell, robots, arms, options.reach)
-    progress("avoid: 3-D grid of the part and free space around the fixtures")
-    ctx = make_context(cell, aco=options.ant_colony)
-    progress("assign: the paper's principles, then balance the two robots' times")
-    robot_time, memos = estimate_times(cell, robots, candidates, ctx, seed, options.assignment)
-    assignment, trace = assign_joints(cell, [r.task for r in robots], candidates, robot_time, robot_time.estimate,
-                                      options.assignment)
-    env = Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress, options)
-    run = best_coordinated(env, assignment, trace)
+    with Helper(helper_stages, (cell, seed)) as helper:  # a spawned helper builds its Stages meanwhile
+        env = prepare(cell, robots, seed, options, progress)
+        env.helper = helper
+        helper.ready(env)
+        progress("assign: the paper's principles, then balance the two robots' times")
+        estimate_times(env)
+        assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
+                                          env.robot_time.estimate, options.assignment)
+        run = best_coordinated(env, assignment, trace)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
                 input_hash(cell), (), (TIMING_NOTE,), tuple(run.interlocks), run.robot_clear, tuple(trace),
