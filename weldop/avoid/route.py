@@ -51,7 +51,8 @@ class AvoidContext:
     tool_clearance: float = 0.0  # m, the part's obstacle cubes are grown by this for the routes
     floor_z: float = -np.inf  # m, world height the route must stay above
     aco: ACOOptions = field(default_factory=ACOOptions)
-    cache: dict = field(default_factory=dict)
+    cache: dict = field(default_factory=dict)  # (start, end, seed) -> AirPath: routes found so far (a memo)
+    wide: AvoidContext | None = field(default=None, repr=False)  # the gun-body-clearance context, once made
 
 
 def tool_clearance(cell: Cell) -> float:
@@ -80,10 +81,10 @@ def tool_radius(cell: Cell) -> float:
 
 
 def wide_context(ctx: AvoidContext) -> AvoidContext:
-    """The same cell with the fixtures kept at the gun body's clearance (cached on ctx)."""
-    if "wide" not in ctx.cache:
-        ctx.cache["wide"] = make_context(ctx.cell, fixture_clearance=tool_radius(ctx.cell), aco=ctx.aco)
-    return ctx.cache["wide"]
+    """The same cell with the fixtures kept at the gun body's clearance (made once per ctx)."""
+    if ctx.wide is None:
+        ctx.wide = make_context(ctx.cell, fixture_clearance=tool_radius(ctx.cell), aco=ctx.aco)
+    return ctx.wide
 
 
 def make_context(cell: Cell, fixture_clearance: float | None = None, aco: ACOOptions = ACOOptions()) -> AvoidContext:

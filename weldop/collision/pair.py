@@ -41,6 +41,10 @@ class PairDistance:
     def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
         """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
         ``cutoff`` apart are skipped, and if all are, the spheres' gap (a lower bound) is returned."""
+        return self.distance_and_bound(qa, qb, cutoff)[:3]
+
+    def distance_and_bound(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str, float]:
+        """``distance`` and the bounding spheres' smallest gap (m, a lower bound of the distance)."""
         pa, pb = self.placements(0, qa), self.placements(1, qb)
         ca_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pa, self.parts[0])])
         cb_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pb, self.parts[1])])
@@ -49,7 +53,6 @@ class PairDistance:
         gaps = np.linalg.norm(ca_all[:, None, :] - cb_all[None, :, :], axis=2) - ra[:, None] - rb[None, :]
         best = (math.inf, "", "")
         bound = float(gaps.min())  # the spheres' gap never exceeds the true distance
-        self.last_bound = bound
         for ia, ib in zip(*np.nonzero(gaps <= cutoff)):
             (ka, ga, _, _), ta = self.parts[0][ia], pa[ia]
             (kb, gb, _, _), tb = self.parts[1][ib], pb[ib]
@@ -59,8 +62,8 @@ class PairDistance:
             if d < best[0]:
                 best = (float(d), self.arms[0].robot_names[ka], self.arms[1].robot_names[kb])
         if best[0] == math.inf:
-            return bound, "", ""
-        return best
+            return bound, "", "", bound
+        return best + (bound,)
 
 
 CHUNK = 8  # consecutive samples bounded together by one box per part

@@ -16,6 +16,7 @@ diagram of O'Donnell and Lozano-Perez (1989) at the resolution of air moves and 
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -208,11 +209,12 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     steps; the number of steps: after the last), the plan's end with them (s), the
     smallest robot-robot distance on the clock (m, >= margin) and at any timing the
     rendezvous allow (m, ``any_timing_minimum``). ``steps``: per robot,
-    the (kind, joint id) of every program step. Sets the timelines' waits. The clock
+    the (kind, joint id) of every program step. The timelines are left as they are
+    (``write_interlocks`` sets the chosen rendezvous on them). The clock
     is checked exactly (``clock_clearance``); should it find the robots closer than the
     margin between the samples of the sweeps, the units are compared again on a margin
     widened by the shortfall."""
-    a, b = timelines
+    a, b = (copy.copy(t) for t in timelines)  # the waits are tried on copies
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
     sweeps = [sweep(pair, side, unit_samples(pair.arms[side].robot, tl, bd, options))

@@ -27,11 +27,13 @@ class Timeline:
     waits: list[float] = field(default_factory=list)  # s, before segment k
     interlocks: dict = field(default_factory=dict)  # step index -> sync name (wait before moving into it)
     clearance: dict = field(default_factory=dict)  # step index -> m, whole-arm clearance of a fly-by motion
+    _key: tuple | None = field(default=None, init=False, repr=False, compare=False)  # the waits _cache is for
+    _cache: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def _table(self):
         """(move start, arrival, leave) per step; cached until the waits change."""
         key = tuple(self.waits)
-        if getattr(self, "_key", None) != key:
+        if self._key != key:
             starts, arrivals, leaves = [], [], []
             t = 0.0
             for seg, dwell, wait in zip(self.segments, self.dwell, self.waits):
@@ -173,9 +175,9 @@ def _clock_walk(a: Timeline, b: Timeline, pair: PairDistance, margin: float | No
     worst, t, horizon = math.inf, 0.0, max(a.end(), b.end())
     while t <= horizon + DT:
         floor = worst if margin is None else margin
-        d = pair.distance(a.state(t)[0], b.state(t)[0], floor)[0]
+        d, _, _, bound = pair.distance_and_bound(a.state(t)[0], b.state(t)[0], floor)
         worst = min(worst, d)
-        t += _advance(min(d, getattr(pair, "last_bound", d)), worst if margin is None else margin)
+        t += _advance(min(d, bound), worst if margin is None else margin)
     return worst
 
 
