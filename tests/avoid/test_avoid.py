@@ -65,6 +65,16 @@ def test_aco_is_seeded():
     b = aco_path(free, np.array([3, 10, 3]), np.array([27, 10, 3]), 5)
     assert np.array_equal(a, b) and len(a) > 0
     assert not any(not free[tuple(p)] for p in a)
+    # from the start to the goal in 26-neighbour steps, and never shorter than the shortest grid path
+    assert np.array_equal(a[0], [3, 10, 3]) and np.array_equal(a[-1], [27, 10, 3])
+    steps = np.diff(a, axis=0)
+    assert np.all(np.abs(steps) <= 1) and np.all(np.any(steps != 0, axis=1))
+    from weldop.avoid.aco import shortest_grid_path
+
+    def length(path):
+        return float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    best = shortest_grid_path(free, np.array([3, 10, 3]), np.array([27, 10, 3]))
+    assert length(a) >= length(best) - 1e-9 and length(best) > 24.0  # the wall forces a detour
 
 
 def test_transition_point_on_a_thin_plate(tmp_path):
@@ -149,3 +159,27 @@ def test_fixture_distance_matches_the_meshes_signed_distance():
     d, name = nearest_fixture([box, cyl], pts[0])
     assert d == min(fixture_distance(box, pts[:1])[0], fixture_distance(cyl, pts[:1])[0])
     assert name == ("box" if fixture_distance(box, pts[:1])[0] <= fixture_distance(cyl, pts[:1])[0] else "cyl")
+
+
+def test_a_mesh_fixture_measures_like_the_primitive_it_was_made_from(tmp_path):
+    """A fixture given as a mesh file (trimesh's signed distance) against the same box given
+    as a primitive (analytic), through the loader."""
+    import copy
+
+    import trimesh
+    import yaml
+
+    from conftest import BASE, IRB2400_URDF, write_cell
+    from weldop.cell import load_cell
+
+    trimesh.creation.box(extents=[20, 120, 810]).export(tmp_path / "pillar.stl")
+    doc = copy.deepcopy(BASE)
+    for r in doc["robots"]:
+        r["urdf"] = str(IRB2400_URDF)
+    pose = {"xyz_mm": [175, 370, 405]}
+    doc["fixtures"] = [{"name": "prim", "box": {"size_mm": [20, 120, 810]}, "pose": pose},
+                       {"name": "mesh", "mesh": "pillar.stl", "pose": pose}]
+    cell = load_cell(write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False)))
+    prim, mesh = cell.fixtures
+    pts = np.array([0.175, 0.37, 0.405]) + np.random.default_rng(1).uniform(-0.3, 0.3, (200, 3))
+    np.testing.assert_allclose(fixture_distance(mesh, pts), fixture_distance(prim, pts), atol=1e-9)

@@ -115,3 +115,20 @@ def test_nearest_split_moves_only_movable_joints_to_the_nearer_robot():
             mine, theirs = (np.linalg.norm(p - s.base[:3, 3]) for s in (spec, other))
             movable = joint.pose == 0 and all(candidates[(t, jid)] for t in tasks)
             assert (mine <= theirs) if movable else (jid in start[task])
+
+
+def test_a_home_outside_the_joint_limits_is_refused_naming_it(tmp_path):
+    import copy
+
+    from conftest import BASE, write_cell
+    from weldop.cell import load_cell
+    from weldop.errors import InputError
+    from weldop.kinematics import load_robot
+    from weldop.plan.pipeline import plan_cell
+
+    doc = copy.deepcopy(BASE)
+    doc["robots"][1]["joint_limits_deg"] = [None, [-20, 90], None, None, None, None]  # home has axis 2 at -30
+    cell = load_cell(write_cell(tmp_path, doc))
+    with pytest.raises(InputError) as err:
+        plan_cell(cell, [load_robot(r) for r in cell.robots])
+    assert err.value.key == "robots[1].home_deg" and "within the joint limits" in err.value.expected

@@ -28,6 +28,17 @@ def test_ruckig_segment_respects_limits(sample_robots):
     acc = np.array([seg.trajectory.at_time(t)[2] for t in ts])
     assert np.all(np.abs(vel) <= robot.velocity * (1 + 1e-6))
     assert np.all(np.abs(acc) <= robot.spec.accel_limits * (1 + 1e-6))
+    # jerk within its limit (acceleration differenced between samples), and the duration is the
+    # jerk-limited bound: the slowest axis's closed-form rest-to-rest time, Ruckig synchronising the rest
+    from weldop.plan.jerk import rest_to_rest_time
+
+    fine = np.linspace(0, seg.duration, 4001)
+    acc = np.array([seg.trajectory.at_time(t)[2] for t in fine])
+    jerk = np.abs(np.diff(acc, axis=0)) / (fine[1] - fine[0])
+    assert np.all(jerk <= robot.spec.jerk_limits * (1 + 1e-3))
+    bound = max(rest_to_rest_time(np.array([d]), np.array([v]), np.array([a]), np.array([j]))
+                for d, v, a, j in zip(qb - qa, robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
+    assert seg.duration == pytest.approx(bound, rel=1e-9)
     # a TCP speed limit stretches the move until the sampled TCP speed keeps it
     slow = time_segment(robot, qa, qb, 0.3)
     assert slow.duration > seg.duration
