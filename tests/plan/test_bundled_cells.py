@@ -103,15 +103,11 @@ def test_a_mounted_robot_plans_and_its_mounting_is_reported():
 @pytest.mark.slow
 def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planned):
     cell, robots, plan, _ = planned("panel_shared_zone_irb2400")
-    from weldop.avoid.route import make_context
-    from weldop.collision.arm import build_arm_collision
-    from weldop.plan.pipeline import Stages, coordinate_assignment, estimate_times, reachable
+    from weldop.plan.options import planner_options
+    from weldop.plan.pipeline import coordinate_assignment, estimate_times, prepare
 
-    arms = [build_arm_collision(cell, r) for r in robots]
-    candidates = reachable(cell, robots, arms)
-    ctx = make_context(cell)
-    times, memos = estimate_times(cell, robots, candidates, ctx, cell.seed)
-    env = Stages(cell, robots, arms, ctx, candidates, times, memos, cell.seed, lambda m: None)
+    env = prepare(cell, robots, cell.seed, planner_options(cell.process.advanced))
+    estimate_times(env)
     a, b = (r.task for r in robots)
     left = [j.id for j in cell.joints if j.position[0] < 0]
     right = [j.id for j in cell.joints if j.position[0] >= 0]
