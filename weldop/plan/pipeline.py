@@ -11,6 +11,7 @@ the stages after the assignment share) and reports progress.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 from dataclasses import dataclass
@@ -20,7 +21,7 @@ import numpy as np
 
 from weldop.avoid.route import AirPath, AvoidContext, air_path, make_context
 from weldop.cell.model import Cell, Tool
-from weldop.collision.arm import build_arm_collision, clearance
+from weldop.collision.arm import ArmCollision, build_arm_collision, clearance
 from weldop.collision.motion import check_motion
 from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
@@ -31,10 +32,10 @@ from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.options import PlannerOptions, SequencingOptions, planner_options
-from weldop.plan.program import home_pose, plan_program, seed_for, to_steps
+from weldop.plan.program import AirMoveFailure, home_pose, plan_program, seed_for, to_steps
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.collision.pair import PairDistance
-from weldop.plan.schedule import clock_minimum, crowding, joint_windows, time_program, tool_reach
+from weldop.plan.schedule import Timeline, clock_minimum, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
 
@@ -119,7 +120,7 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
 class Coordinated:
     """One assignment sequenced, programmed, timed and coordinated."""
 
-    programs: list  # per robot (Robot, order, convergence curve, ArmCollision, raws)
+    programs: list  # RobotProgram per robot
     timelines: list
     robot_clear: float  # m, on the planned clock
     interlocks: list
@@ -251,15 +252,49 @@ class Stages:
         return self.helper.side_by_side(fn, argsets)
 
 
-def program_robot(env: Stages, index: int, order: list[int]):
-    """One robot's checked program and its timeline for ``order``: (raws, Timeline), or
-    (None, (failure, message)) when an air move has no collision-free attempt."""
+@dataclass
+class Built:
+    """A robot's program for one order: the checked targets and their timeline, or the air
+    move no attempt could make (``failure``) and the refusal's text."""
+
+    raws: list | None  # program.Raw targets
+    timeline: Timeline | None
+    failure: AirMoveFailure | None = None
+    message: str = ""
+
+
+@dataclass
+class RobotProgram:
+    """One robot's coordinated program: its order, the sequencer's convergence curve, its
+    collision model and the checked targets."""
+
+    robot: Robot
+    order: list[int]
+    curve: np.ndarray
+    arm: ArmCollision
+    raws: list
+
+
+@dataclass(frozen=True)
+class Syncs:
+    """The rendezvous of two programs (``plan_syncs``), or the error when none keep them apart."""
+
+    at_steps: list | None  # (step of a, step of b) pairs; None with ``error``
+    end: float  # s
+    clock_clearance: float  # m
+    any_timing_clearance: float  # m
+    error: InputError | None = None
+
+
+def program_robot(env: Stages, index: int, order: list[int]) -> Built:
+    """One robot's checked program and its timeline for ``order``, or the air move that
+    has no collision-free attempt."""
     cell, robot, proc = env.cell, env.robots[index], env.cell.process
     raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
                                           [env.candidates[(robot.task, j)] for j in order], env.seed,
                                           env.options.program)
     if raws is None:
-        return None, (failure, message)
+        return Built(None, None, failure, message)
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
     limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
     flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
@@ -269,7 +304,7 @@ def program_robot(env: Stages, index: int, order: list[int]):
         return res.worst.distance if res.ok else None
 
     timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
-    return raws, timeline  # the rows keep the programmed (joint-interpolated) path's clearance
+    return Built(raws, timeline)  # the rows keep the programmed (joint-interpolated) path's clearance
 
 
 def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set):
@@ -321,9 +356,9 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
             env.progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
         built = env.side_by_side(_programs_job, [(i, orders[i][0], other if i == 0 else None)
                                                  for i in range(len(robots))])
-        failed = [(i, b[0][1]) for i, b in enumerate(built) if b[0][0] is None]
+        failed = [(i, (b[0].failure, b[0].message)) for i, b in enumerate(built) if b[0].raws is None]
         if not failed:
-            if other is not None and built[0][1][0] is None:  # the other direction cannot be programmed
+            if other is not None and built[0][1].raws is None:  # the other direction cannot be programmed
                 other = None
             return orders, built, other
         history += failed
@@ -343,54 +378,51 @@ def coordinate_assignment(env: Stages, assignment: dict[str, list[int]]) -> Coor
     interlocks cannot keep the robots apart)."""
     trace: list[dict] = []
     orders, built, other = sequence_and_program(env, assignment, trace)
-    programs, timelines = [], []
-    for robot, (order, curve), ac, (raws, timeline) in zip(env.robots, orders, env.arms, [b[0] for b in built]):
-        programs.append((robot, order, curve, ac, raws))
-        timelines.append(timeline)
+    programs = [RobotProgram(robot, order, curve, ac, b[0].raws)
+                for robot, (order, curve), ac, b in zip(env.robots, orders, env.arms, built)]
+    timelines = [b[0].timeline for b in built]
     env.progress("time: both robots on one clock, interlocks")
     if len(programs) != 2:
         return Coordinated(programs, timelines, math.inf, [], trace, max(t.times()[-1][1] for t in timelines))
-    options = [(orders[1][0], programs[1][4], timelines[1])]
+    options = [(orders[1][0], built[1][0])]
     if other is not None:
-        options.append((other,) + built[0][1])
+        options.append((other, built[0][1]))
     return coordinate_pair(env, programs, timelines, options, trace)
 
 
-def _coordinate_job(env: Stages, raws_a: list, timeline_a, raws_b: list, timeline_b):
-    """(rendezvous, plan end, clock and any-timing clearance, None) of two programs, or
-    (None, inf, inf, inf, the error) when no rendezvous keep them apart."""
+def _coordinate_job(env: Stages, raws_a: list, timeline_a, raws_b: list, timeline_b) -> Syncs:
+    """The rendezvous of two programs, or the error when no rendezvous keep them apart."""
     pair = PairDistance(env.arms[0], env.arms[1])
     steps = [[(r.kind, r.joint_id) for r in rs] for rs in (raws_a, raws_b)]
     tasks = [r.task for r in env.robots]
     try:
-        return plan_syncs([timeline_a, timeline_b], steps, pair, env.cell.process.clearance_margin, tasks,
-                          str(env.cell.path), env.options.interlocks) + (None,)
+        return Syncs(*plan_syncs([timeline_a, timeline_b], steps, pair, env.cell.process.clearance_margin, tasks,
+                                 str(env.cell.path), env.options.interlocks))
     except InputError as exc:
-        return None, math.inf, math.inf, math.inf, exc
+        return Syncs(None, math.inf, math.inf, math.inf, exc)
 
 
-def coordinate_pair(env: Stages, programs: list, timelines: list, options: list, trace: list[dict]) -> Coordinated:
+def coordinate_pair(env: Stages, programs: list[RobotProgram], timelines: list, options: list[tuple[list, Built]],
+                    trace: list[dict]) -> Coordinated:
     """The rendezvous of the two robots for each option of the second robot's program
-    ((order, raws, timeline): as sequenced, and the other way round when both were
-    built), the earlier plan end kept; the exact robot-robot clearances of the result."""
-    robots = env.robots
-    jobs = [(programs[0][4], timelines[0], raws, timeline) for _, raws, timeline in options]
-    results = env.side_by_side(_coordinate_job, jobs)
-    best = min(range(len(options)), key=lambda k: (results[k][1], k))
-    if results[best][0] is None:
-        return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0][4])
+    ((order, built): as sequenced, and the other way round when both were built), the
+    earlier plan end kept; the exact robot-robot clearance on the clock of the result."""
+    jobs = [(programs[0].raws, timelines[0], b.raws, b.timeline) for _, b in options]
+    results: list[Syncs] = env.side_by_side(_coordinate_job, jobs)
+    best = min(range(len(options)), key=lambda k: (results[k].end, k))
+    if results[best].at_steps is None:
+        return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0].error)
     if len(options) == 2:
-        ends = ", ".join(f"{results[k][1]:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
-        trace.append({"rule": f"direction: both of {robots[1].task}'s directions "
+        ends = ", ".join(f"{results[k].end:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
+        trace.append({"rule": f"direction: both of {env.robots[1].task}'s directions "
                       f"coordinated: plan end {ends}", "kept": best == 1})
-    order, raws, timeline = options[best]
-    robot, _, curve, ac, _ = programs[1]
-    programs[1] = (robot, order, curve, ac, raws)
-    timelines[1] = timeline
-    interlocks = write_interlocks(timelines[0], timelines[1], results[best][0])
-    pair = PairDistance(programs[0][3], programs[1][3])
-    robot_clear = clock_minimum(timelines[0], timelines[1], pair)  # exact, not the interlocks' bound
-    return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best][1], None, results[best][3])
+    order, chosen = options[best]
+    programs[1] = dataclasses.replace(programs[1], order=order, raws=chosen.raws)
+    timelines[1] = chosen.timeline
+    interlocks = write_interlocks(timelines[0], timelines[1], results[best].at_steps)
+    robot_clear = clock_minimum(timelines[0], timelines[1], PairDistance(programs[0].arm, programs[1].arm))
+    return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best].end, None,
+                       results[best].any_timing_clearance)
 
 
 def corner_zones(raws: list, air_zone: float, margin: float) -> None:
@@ -559,7 +591,8 @@ def robot_plans(cell: Cell, run: Coordinated) -> tuple[RobotPlan, ...]:
     """The plain-data plan of every robot: its steps on the coordinated clock and totals."""
     proc = cell.process
     plans = []
-    for (robot, order, curve, _, raws), timeline in zip(run.programs, run.timelines):
+    for program, timeline in zip(run.programs, run.timelines):
+        robot, order, curve, raws = program.robot, program.order, program.curve, program.raws
         lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))
         steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks)
         weld_total = float(sum(s.weld_time for s in steps))
