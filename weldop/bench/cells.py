@@ -78,20 +78,19 @@ def run_scaling(sizes: list[int], seed: int, progress=lambda m: None) -> str:
 
 def quality_case(path: Path, seed: int) -> tuple[float, float, float]:
     """(planner's paper-model makespan, exact min-max, exact min-max under the pose rule)."""
-    from weldop.avoid.route import make_context
     from weldop.cell import load_cell
     from weldop.kinematics import load_robot
     from weldop.plan.assign import assign_joints
     from weldop.plan.costs import cost_problem, joint_times
-    from weldop.collision.arm import build_arm_collision
-    from weldop.plan.pipeline import RobotTimes, candidates_of, reach
+    from weldop.plan.options import planner_options
+    from weldop.plan.pipeline import RobotTimes, prepare
     from weldop.sequence import Problem
     from weldop.sequence.exact import two_robot_minmax
 
     cell = load_cell(path)
     robots = [load_robot(r) for r in cell.robots]
-    cands = candidates_of(reach(cell, robots, [build_arm_collision(cell, r) for r in robots]))
-    ctx = make_context(cell)
+    env = prepare(cell, robots, seed, planner_options(cell.process.advanced))  # the planner's own stages
+    cands, ctx = env.candidates, env.ctx
     ids = [j.id for j in cell.joints]
 
     def full_problem(robot):  # the same objective with each joint's own time on its incoming edges
