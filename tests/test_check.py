@@ -40,6 +40,7 @@ def test_check_cli_exit_0_on_sample():
 def test_check_cli_exit_1_when_a_joint_is_out_of_reach(tmp_path):
     doc = copy.deepcopy(yaml.safe_load(SAMPLE_CELL.read_text()))
     doc["weld_joints"].append({"id": 99, "position_mm": [0, 0, 3000], "normal": [0, 0, 1], "pose": 1})
+    doc["workpiece"]["joint_tolerance_mm"] = 3500  # let it load: this is about reach, not about lying on the part
     res = run_check(write_cell(tmp_path, doc))
     assert res.returncode == 1
     assert "UNREACHABLE by any robot in an allowed pose: 99" in res.stdout

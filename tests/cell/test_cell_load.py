@@ -100,6 +100,9 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["process"].update(sequencer_iterations=1), "process.sequencer_iterations", ">= 2"),
         (lambda d: d.update(seed=-1), "seed", "non-negative"),
         (lambda d: d["weld_joints"][3].update(id=-4), "weld_joints[3].id", "from 0 to 99999999"),
+        (lambda d: d["weld_joints"][5]["position_mm"].__setitem__(2, 400.0), "weld_joints[5].position_mm",
+         "joint 6 is"),
+        (lambda d: d["workpiece"].update(joint_tolerance_mm=0), "workpiece.joint_tolerance_mm", "> 0"),
         (lambda d: d["weld_joints"][3].update(id=10**12), "weld_joints[3].id", "32 characters"),
         (lambda d: d["process"].update(grid_pitch_mm=0.01), "process.grid_pitch_mm", "cubes"),
         (lambda d: d["process"].update(sequencer_population=5000, sequencer_iterations=5000),
@@ -251,6 +254,28 @@ def test_advanced_options_reach_the_algorithms_in_si(tmp_path):
     assert opts.interlocks.rechecks == 0 and opts.sequencing.exact_up_to == 0 and opts.ant_colony.beta == 9.5
     assert opts.program.joint_space.max_iterations == 50 == opts.joint_space.max_iterations
     assert opts.assignment == planner_options({}).assignment  # untouched sections keep their defaults
+
+
+def test_a_part_in_the_wrong_units_is_refused_with_the_hint(tmp_path):
+    """The sample's part written in metres while the cell says mm (the default): no joint is
+    on it, and every one would be on the part 1000 times larger."""
+    import trimesh
+    import yaml
+
+    doc = copy.deepcopy(BASE)
+    path = write_cell(tmp_path, doc)
+    mesh = trimesh.load(tmp_path / "part.stl")
+    mesh.apply_scale(0.001)
+    mesh.export(tmp_path / "part.stl")
+    with pytest.raises(InputError) as info:
+        load_cell(path)
+    err = info.value
+    assert err.key.endswith(".position_mm") and "31 joints are off it" in err.expected
+    assert "check workpiece.mesh_units (the mesh looks to be in m)" in err.expected
+    text = yaml.safe_load(path.read_text())
+    text["workpiece"]["mesh_units"] = "m"  # said so, it loads
+    path.write_text(yaml.safe_dump(text, sort_keys=False))
+    assert len(load_cell(path).joints) == 31
 
 
 def test_tong_x_parallel_to_normal_rejected(tmp_path):

@@ -120,6 +120,7 @@ def test_identifier_names_from_cell_are_checked(tmp_path):
 def test_unreachable_joint_fails_the_plan(tmp_path):
     doc = copy.deepcopy(BASE)
     doc["weld_joints"].append({"id": 77, "position_mm": [0, 0, 3000], "normal": [0, 0, 1], "pose": 1})
+    doc["workpiece"]["joint_tolerance_mm"] = 3500  # it loads: the planner refuses it for its reach
     res = run_weldop("plan", write_cell(tmp_path, doc), "--out", tmp_path / "o")
-    assert res.returncode == 2 and "77" in res.stderr and "weld_joints[31]" in res.stderr
+    assert res.returncode == 2 and "77" in res.stderr and "weld_joints[31]" in res.stderr and "reach" in res.stderr
     assert "Traceback" not in res.stderr and not (tmp_path / "o").exists()

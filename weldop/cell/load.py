@@ -240,6 +240,7 @@ def load_cell(path: str | Path) -> Cell:
                                ("done_output", process.cycle_done_output)) if v}
     _check_names(r, robots, cycle, len({j.weld_time_s for j in joints}))
     _check_bounds(r, process, workpiece, joints)
+    _check_on_part(r, workpiece, joints)
     return Cell(name, file, seed, process, robots, workpiece, fixtures, joints)
 
 
@@ -679,10 +680,41 @@ def _tool(r: _Reader, node: Any, key: str) -> Tool:
 
 
 def _workpiece(r: _Reader, node: Any) -> Workpiece:
-    m = r.mapping(node, "workpiece", ("mesh", "pose"), ("mesh_units",))
+    m = r.mapping(node, "workpiece", ("mesh", "pose"), ("mesh_units", "joint_tolerance_mm"))
     scale = _mesh_scale(r, m, "workpiece")
     path, mesh = r.mesh(m["mesh"], "workpiece.mesh", scale)
-    return Workpiece(path, r.pose(m["pose"], "workpiece.pose"), mesh)
+    tolerance = r.number(m["joint_tolerance_mm"], "workpiece.joint_tolerance_mm", positive=True) * MM \
+        if "joint_tolerance_mm" in m else Workpiece.joint_tolerance
+    return Workpiece(path, r.pose(m["pose"], "workpiece.pose"), mesh, tolerance)
+
+
+def _check_on_part(r: _Reader, workpiece: Workpiece, joints) -> None:
+    """Every weld joint within the tolerance of the part's surface; when none is but all
+    would be on the part 1000 times larger or smaller, the message says so (mesh_units)."""
+    import trimesh
+
+    pts = np.array([j.position for j in joints])
+    if not len(pts) or len(workpiece.mesh.faces) == 0:
+        return
+    tol = workpiece.joint_tolerance
+    _, dist, _ = trimesh.proximity.closest_point(workpiece.mesh, pts)
+    off = np.nonzero(dist > tol)[0]
+    if not len(off):
+        return
+    hint = ""
+    if len(off) == len(pts):
+        for factor, units in ((1000.0, "m"), (0.001, "mm")):
+            scaled = workpiece.mesh.copy()
+            scaled.apply_scale(factor)
+            if np.all(trimesh.proximity.closest_point(scaled, pts)[1] <= tol):
+                hint = (f"; every joint lies on the part {factor:g} times {'larger' if factor > 1 else 'smaller'}: "
+                        f"check workpiece.mesh_units (the mesh looks to be in {units})")
+                break
+    k = int(off[np.argmax(dist[off])])
+    joint = joints[k]
+    raise r.fail(f"{joint.key}.position_mm", f"expected a point on the part (within workpiece.joint_tolerance_mm "
+                 f"{tol * 1000:g} mm): joint {joint.id} is {dist[k] * 1000:.1f} mm from its surface"
+                 + (f" ({len(off)} joints are off it)" if len(off) > 1 else "") + hint)
 
 
 def _mesh_scale(r: _Reader, m: dict, key: str) -> float:

@@ -117,6 +117,7 @@ class Workpiece:
     mesh_path: Path
     pose: np.ndarray
     mesh: trimesh.Trimesh = field(repr=False)  # in the workpiece frame, metres
+    joint_tolerance: float = 0.005  # m, farthest a weld joint may lie from the part's surface
 
 
 @dataclass(frozen=True)
