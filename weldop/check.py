@@ -65,7 +65,11 @@ def format_report(cell: Cell, robots: list[Robot], reports: list[JointReport],
         else:
             state = "clear" if rep.fixture_clearance >= safety else "TOO CLOSE"
             fix = f"fixtures {state} ({rep.fixture_clearance * 1000:.1f} mm to {rep.nearest_fixture})"
-        lines.append(f"joint {j.id:>3}  pose {j.pose:>2}  at [{x:.1f}, {y:.1f}, {z:.1f}] mm  {fix}")
+        name = f" ({j.label})" if j.label else ""
+        lines.append(f"joint {j.id:>3}{name}  pose {j.pose:>2}  at [{x:.1f}, {y:.1f}, {z:.1f}] mm  {fix}")
+        if j.normal_from_mesh:
+            n = ", ".join(f"{v:.3f}" for v in j.normal)
+            lines.append(f"    normal [{n}] from the part mesh (the list gives no direction): check its side")
         for p in rep.poses:
             head = f"    {p.task} pose {p.tong_pose:>2}: "
             if not p.reachable:
@@ -81,6 +85,10 @@ def format_report(cell: Cell, robots: list[Robot], reports: list[JointReport],
                 f"{math.degrees(margin):.1f} deg (axis {axis + 1}), arm clearance {clear * 1000:.1f} mm"
             )
             lines.append("        confdata " + conf_text)
+    from_mesh = [r.joint.id for r in reports if r.joint.normal_from_mesh]
+    if from_mesh:
+        lines.append(f"normals of {len(from_mesh)} joints taken from the part mesh (the weld-point list gives none): "
+                     + " ".join(str(i) for i in from_mesh))
     bad = [r.joint.id for r in reports if not r.reachable]
     if bad:
         lines.append(f"UNREACHABLE by any robot in an allowed pose: {', '.join(str(b) for b in bad)}")

@@ -306,7 +306,7 @@ def _row_changes(old: TaskOutput, new: TaskOutput, tol_s: float, tol_mm: float) 
         x, y = _number(a, "clearance_mm"), _number(r, "clearance_mm")
         if x is not None and y is not None and abs(y - x) > max(tol_mm, 0.05):
             notes.append(f"clearance {x:.1f} -> {y:.1f} mm")
-        for key in ("kind", "joint_id", "pose", "quadrant_boundary"):
+        for key in ("kind", "joint_id", "pose", "quadrant_boundary", "joint_label"):
             if a.get(key) != r.get(key):
                 notes.append(f"{key} {a.get(key)!r} -> {r.get(key)!r}")
         if notes:

@@ -23,7 +23,7 @@ from weldop.units import deg, mm, quat
 CSV_COLUMNS = [
     "step", "kind", "joint_id", "target", "x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz",
     "q1_deg", "q2_deg", "q3_deg", "q4_deg", "q5_deg", "q6_deg", "cf1", "cf4", "cf6", "cfx",
-    "pose", "t_start_s", "t_end_s", "clearance_mm", "quadrant_boundary",
+    "pose", "t_start_s", "t_end_s", "clearance_mm", "quadrant_boundary", "joint_label",
 ]
 BOUNDARY = math.radians(0.01)  # an axis 1/4/6 this close to a multiple of 90 deg: its confdata digit may flip
 
@@ -49,7 +49,7 @@ def sequence_csv(rp: RobotPlan) -> str:
             + [deg(v) for v in s.q]
             + list(s.conf)
             + ["" if s.tong_pose is None else s.tong_pose, f"{s.t_start:.3f}", f"{s.t_end:.3f}",
-               f"{s.clearance * 1000.0:.1f}", "" if s.kind == "home" else quadrant_boundary(s.q)]
+               f"{s.clearance * 1000.0:.1f}", "" if s.kind == "home" else quadrant_boundary(s.q), s.label]
         )
     return buf.getvalue()
 
@@ -101,7 +101,7 @@ def _step(s: Step) -> dict:
             "q_deg": [math.degrees(v) for v in s.q], "conf": list(s.conf), "move": s.move, "speed": s.speed,
             "zone": s.zone, "t_start_s": s.t_start, "t_end_s": s.t_end, "weld_time_s": s.weld_time,
             "tong_pose": s.tong_pose, "length_mm": s.length * 1000.0, "clearance_mm": _mm_or_none(s.clearance),
-            "reversal": s.reversal, "interlocks": list(s.interlocks)}
+            "reversal": s.reversal, "interlocks": list(s.interlocks), "label": s.label}
 
 
 def plan_summary(plan: Plan, postprocessor: str) -> dict:
@@ -180,7 +180,8 @@ def plan_from_json(data: dict) -> Plan:
         steps = tuple(Step(s["kind"], s["target"], s["joint_id"], _pose(s), np.radians(np.asarray(s["q_deg"], float)),
                            tuple(int(c) for c in s["conf"]), s["move"], s["speed"], s["zone"], float(s["t_start_s"]),
                            float(s["t_end_s"]), float(s["weld_time_s"]), s["tong_pose"], s["length_mm"] / 1000.0,
-                           _metres(s["clearance_mm"]), bool(s["reversal"]), tuple(s["interlocks"]))
+                           _metres(s["clearance_mm"]), bool(s["reversal"]), tuple(s["interlocks"]),
+                           str(s.get("label", "")))
                       for s in r["steps"])
         robots.append(RobotPlan(r["task"], _pose(r["base_frame"]), np.radians(np.asarray(r["home_deg"], float)), tool,
                                 Gun(**r["gun"]), tuple(r["joints"]), steps, r["path_length_mm"] / 1000.0,

@@ -225,7 +225,11 @@ def load_cell(path: str | Path) -> Cell:
         problem = getattr(exc, "problem", None) or str(exc)
         raise InputError(str(file), where, f"YAML syntax error: {problem}") from None
     r = _Reader(file)
-    top = r.mapping(doc, "", ("name", "robots", "workpiece", "weld_joints"), ("seed", "process", "fixtures"))
+    top = r.mapping(doc, "", ("name", "robots", "workpiece"),
+                    ("seed", "process", "fixtures", "weld_joints", "weld_joints_file", "weld_joints_frame"))
+    if ("weld_joints" in top) == ("weld_joints_file" in top):
+        raise r.fail("weld_joints", "expected exactly one of weld_joints (a list in the file) and weld_joints_file "
+                     "(a weld-point list: CSV or tab-separated)")
     name = r.string(top["name"], "name")
     seed = r.integer(top.get("seed", 1), "seed")
     if seed < 0:
@@ -234,14 +238,49 @@ def load_cell(path: str | Path) -> Cell:
     robots = _robots(r, top["robots"], process.weld_routine, process.io)
     workpiece = _workpiece(r, top["workpiece"])
     fixtures = _fixtures(r, top.get("fixtures", []))
-    joints = _joints(r, top["weld_joints"])
+    spots_path = None
+    if "weld_joints" in top:
+        joints = _joints(r, top["weld_joints"])
+    else:
+        spots_path = r.path(top["weld_joints_file"], "weld_joints_file")
+        joints = _list_joints(r, spots_path, top.get("weld_joints_frame", "workpiece"), workpiece)
     cycle = {k: v for k, v in (("start_input", process.cycle_start_input),
                                ("part_present_input", process.part_present_input),
                                ("done_output", process.cycle_done_output)) if v}
     _check_names(r, robots, cycle, len({j.weld_time_s for j in joints}))
     _check_bounds(r, process, workpiece, joints)
     _check_on_part(r, workpiece, joints)
-    return Cell(name, file, seed, process, robots, workpiece, fixtures, joints)
+    return Cell(name, file, seed, process, robots, workpiece, fixtures, joints, spots_path)
+
+
+def _list_joints(r: _Reader, path: Path, frame: Any, workpiece: Workpiece) -> tuple[WeldJoint, ...]:
+    """The joints of a weld-point list (weldop.cell.spots), in the workpiece frame: as
+    listed, or from world (``weld_joints_frame: world``); a row without a direction takes
+    the normal of the part mesh's nearest triangle."""
+    import trimesh
+
+    from weldop.cell.spots import read_spots, spot_ids
+
+    if frame not in ("workpiece", "world"):
+        raise r.fail("weld_joints_frame", f"expected workpiece or world, got {_kind(frame)}")
+    spots = read_spots(path)
+    if len(spots) > MAX_JOINTS:
+        raise InputError(str(path), f"line {spots[MAX_JOINTS].line}", f"expected at most {MAX_JOINTS} weld points")
+    ids = spot_ids(spots, path, MAX_JOINT_ID)
+    inv = np.linalg.inv(workpiece.pose) if frame == "world" else np.eye(4)
+    positions = np.array([inv[:3, :3] @ (s.position_mm * MM) + inv[:3, 3] for s in spots])
+    need = [k for k, s in enumerate(spots) if s.normal is None]
+    mesh_normals = {}
+    if need and len(workpiece.mesh.faces):
+        _, _, tri = trimesh.proximity.closest_point(workpiece.mesh, positions[need])
+        mesh_normals = dict(zip(need, workpiece.mesh.face_normals[tri]))
+    out = []
+    for k, (s, (jid, label)) in enumerate(zip(spots, ids)):
+        normal = inv[:3, :3] @ s.normal if s.normal is not None else np.asarray(mesh_normals[k], dtype=float)
+        out.append(WeldJoint(id=jid, position=positions[k], normal=normal / np.linalg.norm(normal), pose=s.pose,
+                             weld_time_s=s.weld_time_s, key=f"weld_joints_file[{k}]", label=label,
+                             normal_from_mesh=s.normal is None))
+    return tuple(out)
 
 
 MAX_GRID_CELLS = 3e8  # the part's obstacle grid and free-space mask (bytes each)

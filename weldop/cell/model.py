@@ -153,6 +153,8 @@ class WeldJoint:
     weld_time_s: float
     tong_x: np.ndarray | None = None
     key: str = ""
+    label: str = ""  # the weld-point list's name of a joint whose name is not its id
+    normal_from_mesh: bool = False  # the list gave no direction: the part mesh's normal there
 
 
 @dataclass(frozen=True)
@@ -194,11 +196,13 @@ class Cell:
     workpiece: Workpiece
     fixtures: tuple[Fixture, ...]
     joints: tuple[WeldJoint, ...]
+    spots_path: Path | None = None  # the weld-point list the joints came from (weld_joints_file)
 
     def input_files(self) -> list[Path]:
         """Every file the plan reads: the cell file, the URDFs and the meshes."""
         files = [self.path] + [f for r in self.robots for f in (r.urdf, *r.urdf_meshes)] + [self.workpiece.mesh_path]
-        return files + [f.mesh_path for f in self.fixtures if f.mesh_path is not None]
+        files += [f.mesh_path for f in self.fixtures if f.mesh_path is not None]
+        return files + ([self.spots_path] if self.spots_path is not None else [])
 
     def joint(self, joint_id: int) -> WeldJoint:
         for j in self.joints:

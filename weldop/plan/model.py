@@ -37,6 +37,7 @@ class Step:
     clearance: float = float("inf")  # m, smallest whole-arm clearance over the motion into this target
     reversal: bool = False  # the tong reverses here (a transition point between two tong poses)
     interlocks: tuple[str, ...] = ()  # WaitSyncTask names to pass before moving into this step
+    label: str = ""  # the joint's name in the weld-point list, when it is not its id
 
 
 @dataclass(frozen=True)

@@ -594,7 +594,8 @@ def robot_plans(cell: Cell, run: Coordinated) -> tuple[RobotPlan, ...]:
     for program, timeline in zip(run.programs, run.timelines):
         robot, order, curve, raws = program.robot, program.order, program.curve, program.raws
         lengths = tcp_lengths(np.array([r.pose[:3, 3] for r in raws]))
-        steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks)
+        steps = to_steps(robot, raws, timeline.times(), lengths, timeline.interlocks,
+                         {j.id: j.label for j in cell.joints if j.label})
         weld_total = float(sum(s.weld_time for s in steps))
         length = float(sum(s.length for s in steps))
         reversals = sum(1 for s in steps if s.reversal)

@@ -372,11 +372,13 @@ def seed_for(seed: int, a: int | None, b: int | None) -> int:
 
 
 def to_steps(robot: Robot, raws: list[Raw], times: list[tuple[float, float]], lengths: list[float],
-             interlocks: dict | None = None) -> list[Step]:
-    interlocks = interlocks or {}
+             interlocks: dict | None = None, labels: dict | None = None) -> list[Step]:
+    """The plain-data steps; ``labels``: joint id -> its weld-point list name, if any."""
+    interlocks, labels = interlocks or {}, labels or {}
     return [
         Step(kind=r.kind, target=r.target, joint_id=r.joint_id, pose=r.pose, q=np.array(r.q), conf=confdata(robot, r.q),
              move=r.move, speed=r.speed, zone=r.zone, t_start=t0, t_end=t1, weld_time=r.dwell, tong_pose=r.tong,
-             length=length, clearance=r.clearance, reversal=r.reversal, interlocks=tuple(interlocks.get(k, ())))
+             length=length, clearance=r.clearance, reversal=r.reversal, interlocks=tuple(interlocks.get(k, ())),
+             label=labels.get(r.joint_id, "") if r.joint_id is not None else "")
         for k, (r, (t0, t1), length) in enumerate(zip(raws, times, lengths))
     ]
