@@ -145,6 +145,13 @@ def cmd_bench_cells(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_cycle(args: argparse.Namespace) -> int:
+    from weldop.bench.cycle import run
+
+    print(run(args.cells))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="weldop", description="Offline programming of dual-robot welding cells.")
     parser.add_argument("--version", action="version", version=f"weldop {__version__}")
@@ -203,6 +210,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--samples", type=int, default=5, help="cells per size for --quality")
     b.add_argument("--quiet", action="store_true")
     b.set_defaults(func=cmd_bench_cells)
+    b = bsub.add_parser("cycle", help="each robot's planned cycle against the jerk-limited bound of its weld order")
+    b.add_argument("cells", nargs="*", default=["cells/whitebody_dual_irb2400/cell.yaml"], help="cell files")
+    b.set_defaults(func=cmd_bench_cycle)
     return parser
 
 

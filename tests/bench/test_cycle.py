@@ -1,0 +1,35 @@
+"""The cycle bound: air moves replaced by direct jerk-limited rest-to-rest moves, the rest
+of the program as planned."""
+
+import numpy as np
+import pytest
+
+from weldop.bench.cycle import robot_bound
+from weldop.plan.jerk import rest_to_rest_time
+from weldop.plan.model import Step
+
+
+def step(kind, q, t0, t1):
+    return Step(kind, "x", None, np.eye(4), np.radians(q), (0, 0, 0, 0), "joint", "air", "fine", t0, t1)
+
+
+def test_direct_air_moves_meet_the_bound_and_vias_are_cut_out(sample_robots):
+    robot = sample_robots[0]
+    home, app, weld = [0, -30, 0, 0, 60, 0], [20, 10, 5, 0, 50, 10], [20, 12, 6, 0, 48, 10]
+
+    def r2r(a, b):
+        return float(np.max(rest_to_rest_time(np.abs(np.radians(b) - np.radians(a)), robot.velocity,
+                                              robot.spec.accel_limits, robot.spec.jerk_limits)))
+    t1 = r2r(home, app)
+    steps = [step("home", home, 0, 0), step("approach", app, t1, t1), step("weld", weld, t1 + 0.2, t1 + 0.7),
+             step("retract", app, t1 + 0.9, t1 + 0.9)]
+    t2 = t1 + 0.9 + r2r(app, home)
+    steps.append(step("home", home, t2, t2))
+    bound, air_plan, air_bound = robot_bound(steps, robot)
+    assert bound == pytest.approx(t2) and air_plan == pytest.approx(air_bound)
+    # the same program with a detour through a via point: the bound is the direct move's
+    via = [60, 0, 0, 0, 60, 0]
+    slow = steps[:1] + [step("via", via, 1.0, 1.0)] + [
+        step(s.kind, np.degrees(s.q), s.t_start + 3.0, s.t_end + 3.0) for s in steps[1:]]
+    bound2, air_plan2, air_bound2 = robot_bound(slow, robot)
+    assert bound2 == pytest.approx(bound) and air_plan2 == pytest.approx(air_plan + 3.0)
