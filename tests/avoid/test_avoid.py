@@ -183,3 +183,13 @@ def test_a_mesh_fixture_measures_like_the_primitive_it_was_made_from(tmp_path):
     prim, mesh = cell.fixtures
     pts = np.array([0.175, 0.37, 0.405]) + np.random.default_rng(1).uniform(-0.3, 0.3, (200, 3))
     np.testing.assert_allclose(fixture_distance(mesh, pts), fixture_distance(prim, pts), atol=1e-9)
+
+
+def test_no_route_into_the_part(tmp_path):
+    """An air move ending inside the part has no route: method "none", and the cost it
+    carries is prohibitive (100 x the straight length)."""
+    ctx = make_context(wall_cell(tmp_path))
+    s, e = np.array([-0.1, 0.0, 0.1]), np.array([0.0, 0.0, 0.1])
+    res = air_path(ctx, s, e, seed=3)
+    assert res.method == "none" and res.points == () and res.length == pytest.approx(100.0, rel=1e-9)
+    assert grid_route(ctx, s, e, seed=3) is None

@@ -65,7 +65,8 @@ def test_rapid_shape(sample_plan_dir):
     assert all((len(ln) - len(ln.lstrip(" "))) % 4 == 0 for ln in lines)
 
 
-def test_deterministic_and_golden(tmp_path, sample_plan_dir):
+@pytest.mark.slow
+def test_one_process_plans_the_same_bytes(tmp_path, sample_plan_dir):
     import os
 
     # one process (WELDOP_JOBS=1) gives the same bytes as the two robots side by side
@@ -74,6 +75,9 @@ def test_deterministic_and_golden(tmp_path, sample_plan_dir):
                      env={**os.environ, "WELDOP_JOBS": "1"})
     assert res.returncode == 0, res.stderr
     assert tree_bytes(again) == tree_bytes(sample_plan_dir)
+
+
+def test_golden(tmp_path, sample_plan_dir):
     # the committed golden output: regenerate with
     #   weldop plan cells/whitebody_dual_irb2400/cell.yaml --out samples/whitebody_dual_irb2400 --force --no-report
     # plan.json's full-precision "plan" key is compared to 1e-9: its last bits follow the

@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from ruckig import InputParameter, Result, Ruckig, Trajectory
+from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
 
 from weldop.kinematics import Robot, fk_tcp
 
@@ -76,7 +76,10 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max):
     if minimum is not None:
         inp.minimum_duration = float(minimum)
     traj = Trajectory(6)
-    res = otg.calculate(inp, traj)
+    try:
+        res = otg.calculate(inp, traj)
+    except RuckigError as exc:  # input Ruckig refuses (e.g. a state beyond the limits): a failure like the others
+        res = str(exc).strip()
     if res not in (Result.Working, Result.Finished):
         if np.any(va) or np.any(vb):
             return None  # a fly-by state Ruckig cannot join: the caller stops there instead
