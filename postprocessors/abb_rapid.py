@@ -117,6 +117,18 @@ def spotdata_name(gun, schedule: int) -> str:
     return f"{gun.spotdata}_{schedule}"
 
 
+def sync_timeout(plan: Plan) -> float:
+    """The rendezvous timeout (s): the cell's, or twice the longest wait the plan has at a
+    rendezvous plus 10 s if that is longer (a speed override stretches the waits too)."""
+    longest = 0.0
+    for rp in plan.robots:
+        for k, step in enumerate(rp.steps[:-1]):
+            if rp.steps[k + 1].interlocks:  # waits before moving on: counted to this step's time
+                longest = max(longest, step.t_end - step.t_start)
+        longest = max(longest, plan.makespan - rp.end_time)  # at syncEnd
+    return max(plan.process.sync_timeout_s, math.ceil(2.0 * longest + 10.0))
+
+
 def home_check(rp: RobotPlan) -> list[str]:
     """FUNC AtHome: every axis within homeTolerance (deg) of jHome."""
     axes = [f"Abs(jNow.robax.rax_{k} - jHome.robax.rax_{k}) <= homeTolerance" for k in range(1, 7)]
@@ -139,7 +151,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     mine = [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
     numbers = schedules(plan)
     used = sorted({numbers[s.weld_time] for s in rp.steps if s.kind == "weld"})
-    timeout = num(proc.sync_timeout_s)
+    timeout = num(sync_timeout(plan))
     lines = [f"MODULE {module_name(rp.task)}"]
     add = lambda text="", level=1: lines.append(INDENT * level + text if text else "")  # noqa: E731
     add(f"! weldop {__version__} - cell {comment(plan.cell_name)} - task {rp.task}")
@@ -252,6 +264,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         add(f'ErrWrite "weldop: interlock timeout", "{rp.task}: no partner task for {timeout} s at" '
             "\\RL2:=syncPoint;", 3)
         add("Stop;", 3)
+        add("ResetRetryCount;", 3)  # the operator may restart any number of times
         add("RETRY;", 3)
         add("ENDIF", 2)
     add("ENDPROC")

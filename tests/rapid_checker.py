@@ -49,6 +49,7 @@ INSTRUCTIONS = {
     "ErrWrite": ([STR, STR], {"W": None, "I": None, "RL2": STR, "RL3": STR, "RL4": STR}),
     "Stop": ([], {"NoRegain": None, "AllMoveTasks": None}),
     "RETRY": ([], {}),
+    "ResetRetryCount": ([], {}),
     "WaitTime": ([NUM], {}),
     "SetDO": (["signaldo", NUM], {}),
     "WaitDI": (["signaldi", NUM], {"MaxTime": NUM}),

@@ -227,3 +227,26 @@ def test_full_prints_every_changed_statement(tmp_path):
     full = format_diff(SAMPLE_OUTPUT, changed, diff_outputs(SAMPLE_OUTPUT, changed, full=True))
     assert "(--full shows them)" in short and "--full" not in full
     assert full.count("+main: WeldSpot 0.7") == 13 and short.count("+main: WeldSpot 0.7") < 13
+
+
+def test_an_output_of_an_older_weldop_differs_only_in_what_it_has(tmp_path):
+    """An older output lacks the CSV's joint_label column and plan.json's any-timing clearance:
+    nothing is reported for what only the newer one has."""
+    import csv
+    import json
+
+    from weldop.diff import diff_outputs
+
+    old = tmp_path / "old"
+    shutil.copytree(SAMPLE_OUTPUT, old)
+    for task in ("T_ROB1", "T_ROB2"):
+        f = old / task / "sequence.csv"
+        with f.open(newline="") as fh:
+            rows = list(csv.reader(fh))
+        assert rows[0][-1] == "joint_label"
+        with f.open("w", newline="") as fh:
+            csv.writer(fh, lineterminator="\n").writerows([r[:-1] for r in rows])
+    summary = json.loads((old / "plan.json").read_text())
+    summary.pop("robot_clearance_any_timing_mm")
+    (old / "plan.json").write_text(json.dumps(summary))
+    assert diff_outputs(old, SAMPLE_OUTPUT) == []

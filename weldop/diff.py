@@ -307,7 +307,7 @@ def _row_changes(old: TaskOutput, new: TaskOutput, tol_s: float, tol_mm: float) 
         if x is not None and y is not None and abs(y - x) > max(tol_mm, 0.05):
             notes.append(f"clearance {x:.1f} -> {y:.1f} mm")
         for key in ("kind", "joint_id", "pose", "quadrant_boundary", "joint_label"):
-            if a.get(key) != r.get(key):
+            if key in a and key in r and a.get(key) != r.get(key):  # older outputs lack the newer columns
                 notes.append(f"{key} {a.get(key)!r} -> {r.get(key)!r}")
         if notes:
             out.append(f"row {r.get('step')} {r.get('target')}: " + ", ".join(notes))
@@ -382,7 +382,7 @@ def diff_outputs(old_dir, new_dir, *, tol_mm: float = 0.01, tol_deg: float = 0.0
         a, b = so.get(key), sn.get(key)
         if isinstance(a, (int, float)) and isinstance(b, (int, float)) and abs(a - b) > tol_mm:
             changes.append(("plan", f"{key}: {a:.1f} -> {b:.1f}"))
-        elif (a is None) != (b is None):
+        elif (a is None) != (b is None) and key in so and key in sn:  # not a key an older plan.json lacks
             changes.append(("plan", f"{key}: {a} -> {b}"))
     for ln in _changed_lines(old.signals, new.signals):
         changes.append(("I/O", f"signal {'added' if ln[0] == '+' else 'removed'}: {ln[1:]}"))

@@ -61,10 +61,10 @@ class Helper:
     it). ``side_by_side(fn, argsets)`` runs fn(state, *argsets[0]) in the helper and the
     others here."""
 
-    def __init__(self, build: Callable, args: tuple) -> None:
+    def __init__(self, build: Callable, args: tuple, wanted: bool = True) -> None:
         self.state = None
         self.pool = None
-        self.method = start_method()
+        self.method = start_method() if wanted else None  # not wanted: every job here
         if self.method not in (None, "fork"):
             self._start((build, args))
 
@@ -89,7 +89,11 @@ class Helper:
         if self.pool is None or len(argsets) < 2:
             return [fn(self.state, *a) for a in argsets]
         first = self.pool.submit(_run, fn, argsets[0])
-        rest = [fn(self.state, *a) for a in argsets[1:]]
+        try:
+            rest = [fn(self.state, *a) for a in argsets[1:]]
+        except Exception:  # the first job's error comes first, as in one process
+            first.result()
+            raise
         return [first.result()] + rest
 
     def close(self) -> None:

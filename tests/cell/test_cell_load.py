@@ -145,6 +145,11 @@ def test_yaml_syntax_error(tmp_path):
          "process.advanced.sequencing.exact_up_to", "<= 12"),
         (lambda d: d["process"].update(advanced={"ant_colony": {"ants": 0}}), "process.advanced.ant_colony.ants",
          ">= 1"),
+        (lambda d: d["process"].update(advanced={"assignment": {"quick_population": 1}}),
+         "process.advanced.assignment.quick_population", ">= 2"),
+        (lambda d: d["process"].update(advanced={"ant_colony": {"ants": 5000, "iterations": 5000}}),
+         "process.advanced.ant_colony", "limit"),
+        (lambda d: d.update(weld_joints_frame="world"), "weld_joints_frame", "only with weld_joints_file"),
         (lambda d: d["process"].update(home_speed_mm_s=-1), "process.home_speed_mm_s", "> 0"),
         (lambda d: (d["process"].update(weld_routine="spotware"), [r["gun"].update(
             spotdata="spotDataOfTheLeftRobotGunAbcdef", gundata="g", spotdata_value="[{schedule}]", gundata_value="[1]")

@@ -96,12 +96,20 @@ def test_world_frame_lists_are_moved_into_the_workpiece_frame(tmp_path):
     ("name,x,y,z,pose\n1,-500,330,150,2\n", "line 2, column pose", "1, -1 or 0"),
     ("name,x,y,z,nx,ny,nz\n1,-500,330,150,0,0,0\n", "line 2, column nx", "non-zero"),
     ("name,x,y,z\n", "line 2", "at least one weld point"),
+    ("name,x,y,z\n\n\n1,-500,330,150\n2,-400,330,oops\n", "line 5, column z", "finite number"),  # blank lines
+    ("name,x,y,z\n1,-500,330,150,extra\n", "line 2", "at most 4 fields"),
+    ("name,x,y,z\nA,-500,330,150\nA,-400,330,150\n", "line 3", "unique name"),
 ])
 def test_bad_rows_are_refused_naming_the_line_and_column(tmp_path, text, where, expected):
     with pytest.raises(InputError) as info:
         load_cell(spot_cell(tmp_path, text, "bad.csv"))
     assert info.value.file == str(tmp_path / "bad.csv") and info.value.key == where
     assert expected in info.value.expected
+
+
+def test_only_plain_digits_are_ids(tmp_path):
+    cell = load_cell(spot_cell(tmp_path, "name,x,y,z\n10,-500,330,150\n1_0,-400,330,150\n", "ids.csv"))
+    assert [(j.id, j.label) for j in cell.joints] == [(10, ""), (1, "1_0")]  # 1_0 is a name, not 10
 
 
 def test_the_cell_gives_exactly_one_source_of_joints(tmp_path):

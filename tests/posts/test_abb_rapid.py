@@ -79,7 +79,7 @@ def test_interlocks_wait_with_a_timeout_and_name_the_partner(tmp_path):
     for mod in mods.values():  # a timeout stops the program with the interlock's name, start retries
         handler = mod.routine("main").error
         assert len(handler) == 1 and isinstance(handler[0], If)
-        assert [c.routine for c in handler[0].then] == ["ErrWrite", "Stop", "RETRY"]
+        assert [c.routine for c in handler[0].then] == ["ErrWrite", "Stop", "ResetRetryCount", "RETRY"]
         assert handler[0].then[0].args[2].value == Ref("syncPoint", handler[0].then[0].line)
 
 

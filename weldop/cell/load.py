@@ -227,6 +227,9 @@ def load_cell(path: str | Path) -> Cell:
     r = _Reader(file)
     top = r.mapping(doc, "", ("name", "robots", "workpiece"),
                     ("seed", "process", "fixtures", "weld_joints", "weld_joints_file", "weld_joints_frame"))
+    if "weld_joints_frame" in top and "weld_joints_file" not in top:
+        raise r.fail("weld_joints_frame", "expected weld_joints_frame only with weld_joints_file (weld_joints are "
+                     "in the workpiece frame)")
     if ("weld_joints" in top) == ("weld_joints_file" in top):
         raise r.fail("weld_joints", "expected exactly one of weld_joints (a list in the file) and weld_joints_file "
                      "(a weld-point list: CSV or tab-separated)")
@@ -276,9 +279,13 @@ def _list_joints(r: _Reader, path: Path, frame: Any, workpiece: Workpiece) -> tu
         mesh_normals = dict(zip(need, workpiece.mesh.face_normals[tri]))
     out = []
     for k, (s, (jid, label)) in enumerate(zip(spots, ids)):
-        normal = inv[:3, :3] @ s.normal if s.normal is not None else np.asarray(mesh_normals[k], dtype=float)
+        normal = inv[:3, :3] @ s.normal if s.normal is not None else np.asarray(mesh_normals.get(k, np.zeros(3)),
+                                                                                  dtype=float)
+        if not np.linalg.norm(normal) > 1e-9:
+            raise InputError(str(path), f"line {s.line}", "expected a direction (NX/NY/NZ or RX/RY/RZ): the part "
+                             "mesh has no normal there (a degenerate triangle)")
         out.append(WeldJoint(id=jid, position=positions[k], normal=normal / np.linalg.norm(normal), pose=s.pose,
-                             weld_time_s=s.weld_time_s, key=f"weld_joints_file[{k}]", label=label,
+                             weld_time_s=s.weld_time_s, key=f"weld_joints_file line {s.line}", label=label,
                              normal_from_mesh=s.normal is None))
     return tuple(out)
 
@@ -424,6 +431,14 @@ def _advanced(r: _Reader, node: Any) -> dict[str, dict[str, float]]:
                 span = ("> " if strict else ">= ") + f"{low:g}" + ("" if math.isinf(high) else f" and <= {high:g}")
                 raise r.fail(where, f"expected {'an integer' if kind is int else 'a number'} {span}, got {x:g}")
             out[name][key] = x
+    from weldop.plan.options import WORK, planner_options
+
+    options = planner_options(out)
+    for (name, a, b), limit in WORK.items():
+        sec = getattr(options, name)
+        if getattr(sec, a) * getattr(sec, b) > limit:
+            raise r.fail(f"process.advanced.{name}", f"{a} x {b} = {getattr(sec, a) * getattr(sec, b):g} "
+                         f"(limit {limit:g}); expected less work")
     return out
 
 
@@ -751,7 +766,8 @@ def _check_on_part(r: _Reader, workpiece: Workpiece, joints) -> None:
                 break
     k = int(off[np.argmax(dist[off])])
     joint = joints[k]
-    raise r.fail(f"{joint.key}.position_mm", f"expected a point on the part (within workpiece.joint_tolerance_mm "
+    where = f"{joint.key}.position_mm" if joint.key.startswith("weld_joints[") else joint.key
+    raise r.fail(where, f"expected a point on the part (within workpiece.joint_tolerance_mm "
                  f"{tol * 1000:g} mm): joint {joint.id} is {dist[k] * 1000:.1f} mm from its surface"
                  + (f" ({len(off)} joints are off it)" if len(off) > 1 else "") + hint)
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -109,8 +110,10 @@ def read_spots(path: Path) -> list[Spot]:
     if any(f in cols for f in ("rx", "ry", "rz")) and not all(f in cols for f in ("rx", "ry", "rz")):
         raise InputError(str(path), "line 1", "expected all of RX, RY, RZ (deg) for the point frame, or none")
     spots = []
-    for k, row in enumerate(reader):
-        line = k + 2
+    for row in reader:
+        line = reader.line_num
+        if None in row:
+            raise InputError(str(path), f"line {line}", f"expected at most {len(header)} fields (the header's)")
         if not any((v or "").strip() for v in row.values()):
             continue  # a blank line
 
@@ -145,12 +148,16 @@ def spot_ids(spots: list[Spot], path: Path, max_id: int) -> list[tuple[int, str]
     smallest unused ids in list order and keep the name as the label."""
     ids: list[int | None] = []
     used: dict[int, int] = {}
+    labels: dict[str, int] = {}
     for s in spots:
-        try:
-            jid = int(s.name)
-        except ValueError:
+        if not re.fullmatch(r"[0-9]+", s.name):
+            if s.name in labels:
+                raise InputError(str(path), f"line {s.line}", f"expected a unique name, {s.name!r} is also on line "
+                                 f"{labels[s.name]}")
+            labels[s.name] = s.line
             ids.append(None)
             continue
+        jid = int(s.name)
         if not 0 <= jid <= max_id:
             raise InputError(str(path), f"line {s.line}", f"expected an id from 0 to {max_id}, got {jid}")
         if jid in used:

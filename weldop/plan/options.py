@@ -49,6 +49,9 @@ FILE_UNITS = {
 ZERO_ALLOWED = {"kicks", "kick_max_joints", "rechecks", "shortcut_passes", "joint_space_pairs", "config_retries",
                 "exact_up_to", "retries", "alpha", "beta", "sync_cost", "goal_bias"}
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12}  # held_karp's table grows as 2^n n
+AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with
+INT_MOST = 100_000  # any count: larger asks for hours (the products are checked at load too)
+WORK = {("assignment", "quick_population", "quick_iterations"): 2e6, ("ant_colony", "ants", "iterations"): 2e6}
 
 
 def _schema() -> dict[str, dict[str, tuple[str, type, float, float, float, bool]]]:
@@ -62,9 +65,9 @@ def _schema() -> dict[str, dict[str, tuple[str, type, float, float, float, bool]
                 continue
             key, factor = FILE_UNITS.get((f.name, g.name), (g.name, 1.0))
             kind = int if isinstance(g.default, int) else float
-            low = 0.0 if g.name in ZERO_ALLOWED or kind is float else 1.0
-            keys[key] = (g.name, kind, factor, low, AT_MOST.get(g.name, math.inf),
-                         kind is float and g.name not in ZERO_ALLOWED)
+            low = AT_LEAST.get(g.name, 0.0 if g.name in ZERO_ALLOWED or kind is float else 1.0)
+            high = AT_MOST.get(g.name, INT_MOST if kind is int else math.inf)
+            keys[key] = (g.name, kind, factor, low, high, kind is float and g.name not in ZERO_ALLOWED)
         out[f.name] = keys
     return out
 

@@ -615,7 +615,7 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     (``coordinate_assignment``), and the result as plain data."""
     seed = cell.seed if seed is None else seed
     options = planner_options(cell.process.advanced)
-    with Helper(helper_stages, (cell, seed)) as helper:  # a spawned helper builds its Stages meanwhile
+    with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
         env = prepare(cell, robots, seed, options, progress)
         env.helper = helper
         helper.ready(env)

@@ -32,7 +32,7 @@ PREDEFINED_ROUTINES = frozenset(
     ["MoveJ", "MoveL", "MoveC", "MoveAbsJ", "MoveJDO", "MoveLDO", "ConfJ", "ConfL", "SingArea", "WaitSyncTask",
      "SyncMoveOn", "SyncMoveOff", "WaitTime", "WaitDI", "WaitDO", "SetDO", "Set", "Reset", "PulseDO", "TPWrite",
      "TPErase", "Stop", "EXIT", "SpotL", "SpotJ", "SpotML", "VelSet", "AccSet", "Offs", "RelTool", "CRobT",
-     "CJointT", "ErrWrite", "Abs", "RETRY"]
+     "CJointT", "ErrWrite", "Abs", "RETRY", "ResetRetryCount"]
 )
 PREDEFINED_TYPES = frozenset(
     ["num", "dnum", "bool", "string", "robtarget", "jointtarget", "tooldata", "wobjdata", "speeddata",

@@ -180,6 +180,7 @@ MODULE Weld_T_ROB1
         IF ERRNO = ERR_WAITSYNCTASK THEN
             ErrWrite "weldop: interlock timeout", "T_ROB1: no partner task for 120 s at" \RL2:=syncPoint;
             Stop;
+            ResetRetryCount;
             RETRY;
         ENDIF
     ENDPROC

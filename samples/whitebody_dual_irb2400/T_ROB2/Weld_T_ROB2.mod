@@ -229,6 +229,7 @@ MODULE Weld_T_ROB2
         IF ERRNO = ERR_WAITSYNCTASK THEN
             ErrWrite "weldop: interlock timeout", "T_ROB2: no partner task for 120 s at" \RL2:=syncPoint;
             Stop;
+            ResetRetryCount;
             RETRY;
         ENDIF
     ENDPROC
