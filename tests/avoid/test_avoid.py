@@ -193,3 +193,17 @@ def test_no_route_into_the_part(tmp_path):
     res = air_path(ctx, s, e, seed=3)
     assert res.method == "none" and res.points == () and res.length == pytest.approx(100.0, rel=1e-9)
     assert grid_route(ctx, s, e, seed=3) is None
+
+
+def test_the_gun_body_context_is_made_once_and_keeps_the_wider_clearance(sample_cell):
+    """wide_context: the free space with the fixtures kept at the gun body's clearance, a
+    subset of the normal one, made once per context."""
+    from weldop.avoid.route import tool_radius, wide_context
+
+    ctx = make_context(sample_cell)
+    wide = wide_context(ctx)
+    assert wide is wide_context(ctx) and ctx.wide is wide
+    radius = tool_radius(sample_cell)
+    assert radius > sample_cell.process.safety_distance  # the gun body is wider than the electrode's margin
+    assert wide.free.shape == ctx.free.shape and not np.any(wide.free & ~ctx.free)
+    assert wide.free.sum() < ctx.free.sum()

@@ -115,7 +115,12 @@ def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
     b = Raw("approach", "pA001", 1, weld_tcp_pose(jb, cb.tong_pose, d), cb.approach_q, "joint", "air", "approach")
     vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(1, 13, 1), False)
     assert tried[0].startswith("TCP route") and "comes" in tried[0]  # the TCP route fails for the arm
+    # then the route that keeps the fixtures at the gun body's clearance, measured the same way
+    assert any(t.startswith("route with the gun body's clearance to fixtures") for t in tried[1:-1])
     assert tried[-1] == "whole-arm joint-space planner: clear"
+    # without the joint-space planner the move has no attempt left: None, and every attempt's figure
+    none, said = air_move(cell, robot, ac, ctx, a, b, seed_for(1, 13, 1), False, joint_space=False)
+    assert none is None and said[:-1] == tried[:-1] and "not tried again" in said[-1]
     assert vias is not None
     chain = [a.q] + [v.q for v in vias] + [b.q]
     for qa, qb in zip(chain[:-1], chain[1:]):

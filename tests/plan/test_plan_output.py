@@ -161,3 +161,26 @@ def test_advanced_options_change_how_the_plan_is_made(tmp_path):
         made[exact] = plan
         assert any(m.endswith("3 joints, " + ("exact" if exact else "gcpso-ls")) for m in said), said
     assert [r.joints for r in made[8].robots] == [r.joints for r in made[0].robots]
+
+
+@pytest.mark.slow
+def test_the_paper_time_model_plans_end_to_end(tmp_path):
+    """time_model: paper: the sequencer and the assignment minimise the paper's objective; the
+    plan is still timed jerk-limited, and its rows pass the same re-checks."""
+    from conftest import small_doc, write_cell
+    from weldop.cell import load_cell
+    from weldop.kinematics import load_robot
+
+    doc = small_doc()
+    doc["process"]["time_model"] = "paper"
+    path = write_cell(tmp_path, doc)
+    out = tmp_path / "out"
+    res = run_weldop("plan", path, "--out", out, "--quiet", "--no-report")
+    assert res.returncode == 0, res.stderr
+    cell = load_cell(path)
+    robots = [load_robot(r) for r in cell.robots]
+    check_rows(out, cell, robots)
+    check_linkage(out, cell, robots)
+    s = json.loads((out / "plan.json").read_text())
+    assert s["timing_model"] == "ruckig" and s["plan"]["process"]["time_model"] == "paper"
+    assert 0.0 < s["paper_makespan_s"] < s["makespan_s"]

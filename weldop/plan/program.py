@@ -151,7 +151,9 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         air = route_points(context, a, b, seed, allow)
         if air.method == "none":
             tried.append(f"{name}: no collision-free TCP path on the grid")
-        elif (key := tuple(tuple(np.round(p, 9)) for p in air.points)) not in seen:
+        elif (key := tuple(tuple(np.round(p, 9)) for p in air.points)) in seen:
+            tried.append(f"{name} ({air.method}): the same route as before")
+        else:
             seen.add(key)
             b.clearance = b_clearance
             vias, missing = via_targets(robot, wobj, a, b, list(air.points), list(air.kinds), tong_change)
