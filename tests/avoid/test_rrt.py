@@ -93,6 +93,7 @@ def test_shortcut_never_keeps_a_removable_corner():
     assert len(shortcut(path, lambda a, b: np.linalg.norm(b - a) < 0.6)) == 3
 
 
+@pytest.mark.slow
 def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
     from conftest import ROOT
     from weldop.avoid.route import make_context
