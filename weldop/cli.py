@@ -145,6 +145,32 @@ def cmd_bench_cells(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_import_spots(args: argparse.Namespace) -> int:
+    """The list's joints as the cell file's ``weld_joints:`` section, on stdout."""
+    from pathlib import Path
+
+    from weldop.cell.load import list_joints
+    from weldop.units import fixed
+
+    cell, _ = _load(args.cell)
+    path = Path(args.list)
+    if not path.is_file():
+        raise InputError(str(path), "", "expected a weld-point list file (not found)")
+    joints = list_joints(path, args.frame, cell.workpiece)
+    lines = [f"# weld_joints of {path.name} (workpiece frame, mm), for {args.cell}",
+             "weld_joints:"]
+    for j in joints:
+        pos = ", ".join(fixed(v * 1000.0, 3) for v in j.position)
+        nrm = ", ".join(fixed(v, 6) for v in j.normal)
+        note = "  # " + "; ".join(x for x in (j.label and f"name {j.label}",
+                                              j.normal_from_mesh and "normal from the part mesh: check its side")
+                                  if x) if (j.label or j.normal_from_mesh) else ""
+        lines.append(f"  - {{id: {j.id}, position_mm: [{pos}], normal: [{nrm}], pose: {j.pose}, "
+                     f"weld_time_s: {j.weld_time_s:g}}}{note}")
+    print("\n".join(lines))
+    return 0
+
+
 def cmd_bench_cycle(args: argparse.Namespace) -> int:
     from weldop.bench.cycle import run
 
@@ -180,6 +206,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tol-s", type=float, default=0.001, help="cycle time tolerance (s)")
     p.add_argument("--full", action="store_true", help="every changed statement line, not the first 12")
     p.set_defaults(func=cmd_diff)
+
+    p = sub.add_parser("import-spots", help="a weld-point list (CSV / tab-separated) as the cell file's weld_joints")
+    p.add_argument("list", help="the list file (columns: see docs/cell-file.md)")
+    p.add_argument("--cell", required=True, help="the cell whose part the list is for (normals, frame)")
+    p.add_argument("--frame", choices=("workpiece", "world"), default="workpiece",
+                   help="the frame of the list's coordinates")
+    p.set_defaults(func=cmd_import_spots)
 
     bench = sub.add_parser("bench", help="benchmarks that print figures")
     bsub = bench.add_subparsers(dest="bench", required=True)

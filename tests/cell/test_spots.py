@@ -139,3 +139,22 @@ def test_a_process_simulate_list_plans_end_to_end_with_its_names_in_the_report(t
     assert labels == {f"WP{j['id']:03d}" for j in joints}
     steps = [s for r in json.loads((out / "plan.json").read_text())["plan"]["robots"] for s in r["steps"]]
     assert {s["label"] for s in steps if s["label"]} == labels
+
+
+def test_import_spots_writes_the_weld_joints_section(tmp_path):
+    """weldop import-spots LIST --cell CELL: the YAML section, pasted into the cell, gives the
+    joints the list gives (to the printed precision), names and mesh normals noted."""
+    import yaml
+
+    joints = BASE["weld_joints"]
+    path = spot_cell(tmp_path, process_simulate(joints, lambda j: f"WP{j['id']}" if j["id"] > 29 else str(j["id"])))
+    res = run_weldop("import-spots", tmp_path / "spots.txt", "--cell", path)
+    assert res.returncode == 0, res.stderr
+    section = yaml.safe_load(res.stdout)["weld_joints"]
+    assert "# name WP30" in res.stdout and "-0.0" not in res.stdout
+    listed = load_cell(path).joints
+    assert [j["id"] for j in section] == [j.id for j in listed]
+    for got, want in zip(section, listed):
+        np.testing.assert_allclose(np.array(got["position_mm"]) / 1000.0, want.position, atol=5e-7)
+        np.testing.assert_allclose(got["normal"], want.normal, atol=5e-7)
+        assert got["pose"] == want.pose and got["weld_time_s"] == want.weld_time_s

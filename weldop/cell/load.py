@@ -260,12 +260,17 @@ def _list_joints(r: _Reader, path: Path, frame: Any, workpiece: Workpiece) -> tu
     """The joints of a weld-point list (weldop.cell.spots), in the workpiece frame: as
     listed, or from world (``weld_joints_frame: world``); a row without a direction takes
     the normal of the part mesh's nearest triangle."""
+    if frame not in ("workpiece", "world"):
+        raise r.fail("weld_joints_frame", f"expected workpiece or world, got {_kind(frame)}")
+    return list_joints(path, frame, workpiece)
+
+
+def list_joints(path: Path, frame: str, workpiece: Workpiece) -> tuple[WeldJoint, ...]:
+    """The weld joints of a weld-point list file (``weld_joints_file``) for this part."""
     import trimesh
 
     from weldop.cell.spots import read_spots, spot_ids
 
-    if frame not in ("workpiece", "world"):
-        raise r.fail("weld_joints_frame", f"expected workpiece or world, got {_kind(frame)}")
     spots = read_spots(path)
     if len(spots) > MAX_JOINTS:
         raise InputError(str(path), f"line {spots[MAX_JOINTS].line}", f"expected at most {MAX_JOINTS} weld points")
