@@ -158,3 +158,11 @@ def test_import_spots_writes_the_weld_joints_section(tmp_path):
         np.testing.assert_allclose(np.array(got["position_mm"]) / 1000.0, want.position, atol=5e-7)
         np.testing.assert_allclose(got["normal"], want.normal, atol=5e-7)
         assert got["pose"] == want.pose and got["weld_time_s"] == want.weld_time_s
+
+
+def test_a_listed_point_off_the_part_is_refused_naming_the_list_and_its_line(tmp_path):
+    text = "name,x,y,z\n1,-500,330,150\n2,-400,330,400\n"  # the second point hangs 250 mm above the flange
+    with pytest.raises(InputError) as info:
+        load_cell(spot_cell(tmp_path, text, "off.csv"))
+    assert info.value.file == str(tmp_path / "off.csv") and info.value.key == "line 3"
+    assert "joint 2 is 250.0 mm from its surface" in info.value.expected

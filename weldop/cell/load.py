@@ -252,7 +252,7 @@ def load_cell(path: str | Path) -> Cell:
                                ("done_output", process.cycle_done_output)) if v}
     _check_names(r, robots, cycle, len({j.weld_time_s for j in joints}))
     _check_bounds(r, process, workpiece, joints)
-    _check_on_part(r, workpiece, joints)
+    _check_on_part(r, workpiece, joints, spots_path)
     return Cell(name, file, seed, process, robots, workpiece, fixtures, joints, spots_path)
 
 
@@ -747,7 +747,7 @@ def _workpiece(r: _Reader, node: Any) -> Workpiece:
     return Workpiece(path, r.pose(m["pose"], "workpiece.pose"), mesh, tolerance)
 
 
-def _check_on_part(r: _Reader, workpiece: Workpiece, joints) -> None:
+def _check_on_part(r: _Reader, workpiece: Workpiece, joints, spots_path: Path | None = None) -> None:
     """Every weld joint within the tolerance of the part's surface; when none is but all
     would be on the part 1000 times larger or smaller, the message says so (mesh_units)."""
     import trimesh
@@ -771,10 +771,12 @@ def _check_on_part(r: _Reader, workpiece: Workpiece, joints) -> None:
                 break
     k = int(off[np.argmax(dist[off])])
     joint = joints[k]
-    where = f"{joint.key}.position_mm" if joint.key.startswith("weld_joints[") else joint.key
-    raise r.fail(where, f"expected a point on the part (within workpiece.joint_tolerance_mm "
-                 f"{tol * 1000:g} mm): joint {joint.id} is {dist[k] * 1000:.1f} mm from its surface"
-                 + (f" ({len(off)} joints are off it)" if len(off) > 1 else "") + hint)
+    expected = (f"expected a point on the part (within workpiece.joint_tolerance_mm {tol * 1000:g} mm): joint "
+                f"{joint.id} is {dist[k] * 1000:.1f} mm from its surface"
+                + (f" ({len(off)} joints are off it)" if len(off) > 1 else "") + hint)
+    if spots_path is not None:  # a weld-point list's row: its file and line
+        raise InputError(str(spots_path), joint.key.removeprefix("weld_joints_file "), expected)
+    raise r.fail(f"{joint.key}.position_mm", expected)
 
 
 def _mesh_scale(r: _Reader, m: dict, key: str) -> float:
