@@ -22,6 +22,11 @@ def calls(routine):
     return [st for st in statements(routine.body) if isinstance(st, Call)]
 
 
+def first_name(call) -> str:
+    """The name of a RAPID call's first positional argument."""
+    return next(a.value.name for a in call.args if a.name is None)
+
+
 def read_csv(path):
     with open(path, newline="") as fh:
         return list(csv.DictReader(fh))

@@ -16,6 +16,7 @@ import numpy as np
 import trimesh
 
 from weldop.cell.model import Cell
+from weldop.errors import printable
 from weldop.kinematics.robot import Robot
 from weldop.plan.model import Plan
 
@@ -160,8 +161,7 @@ def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.25)
         ax.legend(loc="upper right", fontsize=8)
-    name = "".join(c if c.isprintable() else "?" for c in plan.cell_name)  # a title has one line
-    fig.suptitle(f"{name}: TCP paths (dots: welds, numbers: joint ids)")
+    fig.suptitle(f"{printable(plan.cell_name)}: TCP paths (dots: welds, numbers: joint ids)")  # one line
     fig.savefig(path, dpi=100)
     return path
 

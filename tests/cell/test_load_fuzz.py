@@ -35,11 +35,10 @@ VALUES = st.one_of(
 )
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(path=st.sampled_from(PATHS), delete=st.booleans(), value=VALUES)
-def test_one_mutated_key_loads_or_is_refused_cleanly(tmp_path, path, delete, value):
-    doc = copy.deepcopy(BASE)
+def mutated_cell(tmp_path, base, path, delete, value):
+    """A cell file of ``base`` with the key at ``path`` deleted or given ``value`` (URDFs by
+    absolute path where they are still given)."""
+    doc = copy.deepcopy(base)
     parent = doc
     for k in path[:-1]:
         parent = parent[k]
@@ -50,7 +49,14 @@ def test_one_mutated_key_loads_or_is_refused_cleanly(tmp_path, path, delete, val
     for r in doc.get("robots", []) if isinstance(doc.get("robots"), list) else []:
         if isinstance(r, dict) and "urdf" in r:
             r["urdf"] = str(IRB2400_URDF)
-    cell_file = write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False))
+    return write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False))
+
+
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(path=st.sampled_from(PATHS), delete=st.booleans(), value=VALUES)
+def test_one_mutated_key_loads_or_is_refused_cleanly(tmp_path, path, delete, value):
+    cell_file = mutated_cell(tmp_path, BASE, path, delete, value)
     try:
         load_cell(cell_file)
     except InputError as exc:
@@ -88,18 +94,7 @@ def test_weldop_check_on_a_mutated_cell_ends_in_a_status_not_a_traceback(tmp_pat
     most one line on stderr (the refusal)."""
     from weldop import cli
 
-    doc = copy.deepcopy(_small_base())
-    parent = doc
-    for k in path[:-1]:
-        parent = parent[k]
-    if delete:
-        parent.pop(path[-1])
-    else:
-        parent[path[-1]] = value
-    for r in doc.get("robots", []) if isinstance(doc.get("robots"), list) else []:
-        if isinstance(r, dict) and "urdf" in r:
-            r["urdf"] = str(IRB2400_URDF)
-    cell_file = write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False))
+    cell_file = mutated_cell(tmp_path, _small_base(), path, delete, value)
     capsys.readouterr()
     status = cli.main(["check", str(cell_file)])
     err = capsys.readouterr().err

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from output_checks import calls
+from output_checks import calls, first_name
 from rapid_checker import check_module
 from weldop.plan.jerk import Segment, tcp_peak_speed, time_segment
 from weldop.plan.schedule import Timeline
@@ -94,11 +94,6 @@ def test_interlocks_are_written_into_both_programs(sample_cell, sample_robots, t
         plan.robots[0].gun.close_output, plan.robots[0].gun.open_output)})
     seq = [(c.routine, first_name(c)) for c in calls(mod.routine("main")) if c.routine in ("MoveAbsJ", "WaitSyncTask")]
     assert seq[-3:] == [("MoveAbsJ", "jHome"), ("WaitSyncTask", "syncI2"), ("WaitSyncTask", "syncEnd")]
-
-
-def first_name(call) -> str:
-    """The name of a call's first positional argument."""
-    return next(a.value.name for a in call.args if a.name is None)
 
 
 def brute_minmax(p1, p2):

@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 
-from output_checks import calls, eio_signals
+from output_checks import calls, eio_signals, first_name
 from postprocessors import abb_rapid
 from rapid_checker import check_module
 from weldop.cell.model import Gun, ProcessSettings
@@ -52,11 +52,6 @@ def hand_plan(process=None):
         interlocks=("syncI1",))
 
 
-def first(call) -> str:
-    """The name of a call's first positional argument."""
-    return next(a.value.name for a in call.args if a.name is None)
-
-
 def write(plan, tmp_path):
     abb_rapid.write(plan, tmp_path)
     signals = eio_signals(tmp_path)
@@ -67,14 +62,14 @@ def write(plan, tmp_path):
 def test_interlocks_wait_with_a_timeout_and_name_the_partner(tmp_path):
     mods, _ = write(hand_plan(), tmp_path)
     one = calls(mods["T_ROB1"].routine("main"))
-    wait = next(k for k, c in enumerate(one) if c.routine == "WaitSyncTask" and first(c) == "syncI1")
+    wait = next(k for k, c in enumerate(one) if c.routine == "WaitSyncTask" and first_name(c) == "syncI1")
     assert one[wait + 1].args[0].value.name == "pA012"  # waits before moving into the approach point
     assert any(a.name == "InPos" for a in one[wait].args)
     assert [a.value.name for a in one[wait].args if a.name == "TimeOut"] == ["syncTimeout"]
     text = (tmp_path / "T_ROB1" / "Weld_T_ROB1.mod").read_text()
     assert 'syncPoint := "syncI1: T_ROB2 at the end of its program";' in text
     two = calls(mods["T_ROB2"].routine("main"))
-    names = [first(c) for c in two if c.routine == "WaitSyncTask"]
+    names = [first_name(c) for c in two if c.routine == "WaitSyncTask"]
     assert names == ["syncStart", "syncI1", "syncEnd"]  # T_ROB2 meets T_ROB1 after its last move home
     for mod in mods.values():  # a timeout stops the program with the interlock's name, start retries
         handler = mod.routine("main").error
