@@ -182,9 +182,9 @@ def test_interlocks_keep_the_margin_at_any_speed(pair, sample_robots):
     (a, kinds_a), (b, kinds_b) = program(sample_robots[0], [MID, AWAY]), program(sample_robots[1], [MID, AWAY])
     assert clock_clearance(a, b, pair, MARGIN) < MARGIN
     steps = [[(k, None) for k in kinds] for kinds in (kinds_a, kinds_b)]
-    syncs, _, worst, _ = plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
-    names = write_interlocks(a, b, syncs)
-    assert names and worst >= MARGIN
+    found = plan_syncs([a, b], steps, pair.arms, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
+    names = write_interlocks([a, b], found.meets)
+    assert names and found.clock_clearance >= MARGIN
     flat = [n for v in a.interlocks.values() for n in v] + [n for v in b.interlocks.values() for n in v]
     assert sorted(flat) == sorted(names * 2)  # each interlock in both programs
     at_a = {n: k for k, v in a.interlocks.items() for n in v}
@@ -212,7 +212,7 @@ def test_robots_that_cannot_be_kept_apart_are_refused_naming_the_joints(pair, sa
                                                                "its move to joint 8", "its weld at joint 8",
                                                                "its move home"]
     with pytest.raises(InputError) as err:
-        plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
+        plan_syncs([a, b], steps, pair.arms, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
     assert "cannot be kept apart" in str(err.value) and "joint 7" in str(err.value)
 
 
@@ -248,11 +248,11 @@ def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots
     def plan(options=None):
         (a, ka), (b, kb) = program(sample_robots[0], [qa, qb]), program(sample_robots[1], [stand], dwell=6.0)
         steps = [[(k, None) for k in ka], [(k, None) for k in kb]]
-        return interlock.plan_syncs([a, b], steps, pair, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml",
+        return interlock.plan_syncs([a, b], steps, pair.arms, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml",
                                     options or interlock.InterlockOptions())
 
-    syncs, end, worst, anytime = plan()
-    assert syncs and worst >= MARGIN and anytime >= MARGIN
+    found = plan()
+    assert found.meets and found.clock_clearance >= MARGIN and found.any_timing_clearance >= MARGIN
     with pytest.raises(InputError):  # never a plan whose clock comes closer than the margin
         plan(interlock.InterlockOptions(sweep_joint_step=100.0, sweep_tcp_step=100.0))
 

@@ -484,9 +484,9 @@ def _advanced(r: _Reader, node: Any) -> dict[str, dict[str, float]]:
 def _robots(r: _Reader, node: Any, weld_routine: str = "generic", io: dict | None = None) -> tuple[RobotSpec, ...]:
     if not isinstance(node, list) or not node:
         raise r.fail("robots", f"expected a non-empty list of robots, got {_kind(node)}")
-    if not ROBOTS_PER_CELL[0] <= len(node) <= ROBOTS_PER_CELL[1]:  # robot-robot checks are for two robots
-        raise r.fail("robots", f"expected exactly two robots (MultiMove tasks, e.g. T_ROB1 and T_ROB2), got "
-                     f"{len(node)}: cells with one, three or four robots are not supported yet")
+    if not ROBOTS_PER_CELL[0] <= len(node) <= ROBOTS_PER_CELL[1]:  # MultiMove: up to four robots per controller
+        raise r.fail("robots", f"expected {ROBOTS_PER_CELL[0]} to {ROBOTS_PER_CELL[1]} robots (MultiMove tasks, "
+                     f"e.g. T_ROB1 to T_ROB4), got {len(node)}")
     robots = []
     tasks: set[str] = set()
     tools: set[str] = set()

@@ -25,7 +25,7 @@ KRL_IO_DEFAULTS = {"close_output": 1, "open_output": 2, "closed_input": 1, "open
                    "sync_input": 9, "part_present_input": 17, "start_input": 18, "done_output": 17}
 WELD_ROUTINES = ("generic", "spotware")
 TIME_MODELS = ("ruckig", "paper")  # what the sequencer and the assignment minimise
-ROBOTS_PER_CELL = (2, 2)  # MultiMove tasks: fewest and most the planner coordinates
+ROBOTS_PER_CELL = (2, 4)  # MultiMove tasks: fewest and most the planner coordinates
 
 # mapping -> (required keys, optional keys), in the order the loader's messages list them
 KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {

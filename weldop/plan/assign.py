@@ -6,11 +6,12 @@
    scored by the robots' estimated times (makespan, then total), so two groups that are
    equally near both robots do not both go to the first.
 3. Either-pose joints (0) go to the nearer robot, so the workspaces do not overlap.
-4. Balance: while the robots' times differ, move the movable joint (pose 0, reachable by
-   both) of the slower robot that lies farthest from it to the other robot, re-sequence
-   both, and keep the move only if the makespan improves; stop when it no longer does.
+4. Balance (min-max over all robots): while the robots' times differ, move the movable
+   joint (pose 0, reachable by another robot) of the slowest robot that lies farthest
+   from it to the quickest other robot that reaches it, re-sequence both, and keep the
+   move only if the makespan improves; stop when it no longer does.
    Then (beyond the paper) a local search: the best move of one movable joint either
-   way or swap of two between the robots, while one shortens the makespan; a few seeded
+   way or swap of two between any two robots, while one shortens the makespan; a few seeded
    perturbations of its result (two pairs swapped, local search again) on small cells;
    and the next best mapping of the pose groups balanced the same way.
 Times here are the paper's model (air-path length / TCP speed + weld times + the
@@ -97,7 +98,7 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
         t = next(t for t in tasks if j.id in out[t])
         rule = f"tong pose {j.pose} joints go to one robot" if j.pose != 0 else "either pose: the nearer robot"
         trace.append({"step": len(trace), "joint": j.id, "to": t, "rule": rule})
-    if len(tasks) != 2:
+    if len(tasks) < 2:
         return out, trace
     out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options)
     if len(starts) > 1:
@@ -132,17 +133,17 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
     tried: set[int] = set()
     while True:
         slow = max(tasks, key=lambda t: times[t])
-        fast = [t for t in tasks if t != slow][0]
         movable = [jid for jid in out[slow] if jid not in tried and cell.joint(jid).pose == 0
-                   and fast in reach[jid]]
+                   and any(t != slow for t in reach[jid])]
         if not movable or len(out[slow]) <= 1:
             break
         jid = max(movable, key=lambda k: _distance(cell, specs[slow], cell.joint(k)))
+        fast = min((t for t in reach[jid] if t != slow), key=lambda t: (times[t], tasks.index(t)))
         tried.add(jid)
         new_slow = [k for k in out[slow] if k != jid]
         new_fast = out[fast] + [jid]
         t_slow, t_fast = robot_time(slow, new_slow), robot_time(fast, new_fast)
-        before, after = max(times.values()), max(t_slow, t_fast)
+        before, after = max(times.values()), max({**times, slow: t_slow, fast: t_fast}.values())
         keep = after < before - 1e-6
         trace.append({"step": len(trace), "joint": jid, "from": slow, "to": fast,
                       "rule": "balance: farthest movable joint of the slower robot",
@@ -156,17 +157,19 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
     out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options)
     for rec in records:
         trace.append(dict(rec, step=len(trace)))
-    a, b = tasks
     rng = np.random.default_rng(len(cell.joints))
     kicks = options.kicks if len(cell.joints) <= options.kick_max_joints else 0
+    couples = list(itertools.combinations(tasks, 2))
     for kick in range(kicks):
+        a, b = couples[kick % len(couples)]
         ma = [j for j in out[a] if cell.joint(j).pose == 0 and b in reach[j]]
         mb = [j for j in out[b] if cell.joint(j).pose == 0 and a in reach[j]]
         if len(ma) < 2 or len(mb) < 2:
             break
         ga = [int(j) for j in rng.choice(ma, 2, replace=False)]
         gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
-        start = {a: sorted([j for j in out[a] if j not in ga] + gb), b: sorted([j for j in out[b] if j not in gb] + ga)}
+        start = {**out, a: sorted([j for j in out[a] if j not in ga] + gb),
+                 b: sorted([j for j in out[b] if j not in gb] + ga)}
         t0 = {t: robot_time(t, start[t]) for t in tasks}
         alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time, estimate,
                                                     options)
@@ -188,8 +191,8 @@ def _objective(times: dict) -> tuple[float, float]:
 
 
 def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options):
-    """The best single move of a movable joint either way, or swap of two movable joints
-    between the robots, while one improves ``_objective``; candidates are the movable
+    """The best single move of a movable joint either way, or swap of two movable joints,
+    between any two robots, while one improves ``_objective``; candidates are the movable
     joints nearest the other robot. Returns (assignment, times, trace records)."""
     out = {t: list(v) for t, v in out.items()}
     times = dict(times)
@@ -200,32 +203,33 @@ def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, o
         ids.sort(key=lambda k: _distance(cell, specs[dst], cell.joint(k)))
         return ids[:options.best_move_candidates]
 
-    a, b = tasks
+    couples = list(itertools.combinations(tasks, 2))
     for _ in range(4 * len(cell.joints)):
         best = None
         current = _objective(times)
-        ma, mb = movable(a, b), movable(b, a)
-        changes = [(a, [j], []) for j in ma] + [(b, [j], []) for j in mb]
-        changes += [(a, [ja], [jb]) for ja in ma[:options.swap_candidates] for jb in mb[:options.swap_candidates]]
-        changes = [o for o in changes if len(out[o[0]]) > len(o[1]) or o[2]]
+        moves, swaps = [], []
+        for a, b in couples:
+            ma, mb = movable(a, b), movable(b, a)
+            moves += [(a, b, [j], []) for j in ma] + [(b, a, [j], []) for j in mb]
+            swaps += [(a, b, [ja], [jb]) for ja in ma[:options.swap_candidates] for jb in mb[:options.swap_candidates]]
+        changes = [o for o in moves + swaps if len(out[o[0]]) > len(o[2]) or o[3]]
         batches = [changes]
         if estimate is not None:
             def screened(o):
-                src, give_ids, take_ids = o
-                dst = b if src == a else a
-                return _objective({src: estimate(src, out[src], give_ids, take_ids),
+                src, dst, give_ids, take_ids = o
+                return _objective({**times, src: estimate(src, out[src], give_ids, take_ids),
                                    dst: estimate(dst, out[dst], take_ids, give_ids)})
             ranked = sorted(changes, key=screened)
             size = options.screen
             batches = [ranked[i:i + size] for i in range(0, min(len(ranked), size * options.screen_batches), size)]
         for batch in batches:
-            for src, give_ids, take_ids in batch:
-                dst = b if src == a else a
+            for src, dst, give_ids, take_ids in batch:
                 new_src = [k for k in out[src] if k not in give_ids] + take_ids
                 new_dst = [k for k in out[dst] if k not in take_ids] + give_ids
                 cand = {src: robot_time(src, new_src), dst: robot_time(dst, new_dst)}
-                if _objective(cand) < current and (best is None or _objective(cand) < best[0]):
-                    best = (_objective(cand), src, dst, give_ids, take_ids, new_src, new_dst, cand)
+                score = _objective({**times, **cand})
+                if score < current and (best is None or score < best[0]):
+                    best = (score, src, dst, give_ids, take_ids, new_src, new_dst, cand)
             if best is not None:
                 break
         if best is None:

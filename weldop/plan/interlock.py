@@ -1,4 +1,4 @@
-"""Interlocks between the two robots that hold whatever the timing.
+"""Interlocks between every two robots that hold whatever the timing.
 
 Each robot's program is cut into units at its approach points and retract points (the
 air move to a joint's approach point; the weld: down, weld, retract; the last unit: the
@@ -27,7 +27,8 @@ from weldop.errors import PlanningError
 from weldop.kinematics import fk_tcp
 from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_gap, chunk_boxes, first_close_pair,
                                    sweep)
-from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance
+from weldop.plan import rendezvous
+from weldop.plan.schedule import Timeline, apply_meets, clock_clearance
 
 
 
@@ -125,8 +126,9 @@ def _first_true(row: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost):
-    """f[i, j]: the shortest rest of the plan from the rendezvous (i, j); nxt: the next one.
+def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed):
+    """f[i, j]: the shortest rest of the plan from the rendezvous (i, j) (inf where
+    ``allowed`` is False: a rendezvous that would close a cycle with other robots'); nxt: the next one.
     Blocks from (i, j) to (i2, j2): both run (every unit pair in the block conflict-free:
     j2 <= the first conflict of each of a's rows i..i2-1 from j), or one stands while the
     other runs (its standing pose conflict-free with the other's units). Ties: the first
@@ -161,24 +163,27 @@ def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost):
                     c = pa[i2] - pa[i] + f[i2, j] + sync_cost
                     if c < best:
                         best, bi, bj = c, i2, j
-            f[i, j] = best
+            f[i, j] = best if allowed[i, j] or (i == 0 and j == 0) else np.inf
             nxt[i, j, 0] = bi
             nxt[i, j, 1] = bj
     return f, nxt
 
 
 def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
-                   sync_cost: float = InterlockOptions.sync_cost) -> list[tuple[int, int]] | None:
+                   sync_cost: float = InterlockOptions.sync_cost,
+                   allowed: np.ndarray | None = None) -> list[tuple[int, int]] | None:
     """Rendezvous (unit of a, unit of b) that keep every block of units run side by side
     free of conflicts, with the earliest end on the unit times ``ta``, ``tb`` (s); None
     if there are none. A rendezvous (i, j): a starts unit i and b unit j together (i = Ua:
-    a has ended)."""
+    a has ended). ``allowed`` (Ua + 1, Ub + 1): the rendezvous that may be used (all by default)."""
     ua, ub = conf.units.shape
+    if allowed is None:
+        allowed = np.ones((ua + 1, ub + 1), dtype=np.bool_)
     pa, pb = np.concatenate([[0.0], np.cumsum(ta)]), np.concatenate([[0.0], np.cumsum(tb)])
     first_in_row = np.array([_first_true(r) for r in conf.units], dtype=np.int64).reshape(ua, ub)
     first_a = np.array([_first_true(r) for r in conf.stand_a], dtype=np.int64).reshape(ua + 1, ub)
     first_b = np.array([_first_true(c) for c in conf.stand_b.T], dtype=np.int64).reshape(ub + 1, ua)
-    f, nxt = _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost)
+    f, nxt = _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed)
     if not math.isfinite(f[0, 0]):
         return None
     out, state = [], (0, 0)
@@ -202,47 +207,88 @@ def unit_labels(kinds: list[str], joint_ids: list[int | None]) -> list[str]:
 
 
 
-def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None]]], pair: PairDistance,
+@dataclass(frozen=True)
+class StationSyncs:
+    """The station's rendezvous (``plan_syncs``) and what they give on the clock."""
+
+    meets: list  # (x, step of x, y, step of y) in run order (rendezvous.Meet)
+    end: float  # s, the plan's end with them
+    clock_clearance: float  # m, smallest robot-robot distance on the clock (>= margin)
+    any_timing_clearance: float  # m, smallest over every timing the rendezvous allow
+
+
+def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None]]], arms: list,
                margin: float, tasks: list[str], cell_path: str,
-               options: InterlockOptions = InterlockOptions()) -> tuple[list[tuple[int, int]], float, float, float]:
-    """The rendezvous as (step of a, step of b) pairs (a sync before the move into those
-    steps; the number of steps: after the last), the plan's end with them (s), the
-    smallest robot-robot distance on the clock (m, >= margin) and at any timing the
-    rendezvous allow (m, ``any_timing_minimum``). ``steps``: per robot,
-    the (kind, joint id) of every program step. The timelines are left as they are
-    (``write_interlocks`` sets the chosen rendezvous on them). The clock
-    is checked exactly (``clock_clearance``); should it find the robots closer than the
-    margin between the samples of the sweeps, the units are compared again on a margin
-    widened by the shortfall."""
-    a, b = (copy.copy(t) for t in timelines)  # the waits are tried on copies
+               options: InterlockOptions = InterlockOptions()) -> StationSyncs:
+    """The rendezvous of every pair of robots whose units conflict (``rendezvous``), as meets
+    of two robots' steps (a sync before the move into those steps; the number of steps:
+    after the last), the plan's end with them, the smallest robot-robot distance on the
+    clock (>= margin) and at any timing the rendezvous allow (``any_timing_minimum``).
+    ``steps``: per robot, the (kind, joint id) of every program step; ``arms``: per robot,
+    its collision model. The timelines are left as they are (``write_interlocks`` sets
+    the chosen rendezvous on them). The clock is checked exactly (``clock_clearance``);
+    should it find two robots closer than the margin between the samples of the sweeps,
+    their units are compared again on a margin widened by the shortfall."""
+    n = len(timelines)
+    work = [copy.copy(t) for t in timelines]  # the waits are tried on copies
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
-    sweeps = [sweep(pair, side, unit_samples(pair.arms[side].robot, tl, bd, options))
-              for side, (tl, bd) in enumerate(zip(timelines, bounds))]
-    times = []
-    for tl, bd in zip(timelines, bounds):
-        per = np.array([tl.segments[k].duration + tl.dwell[k] for k in range(len(tl.segments))])
-        times.append(np.array([per[bd[u]:bd[u + 1]].sum() for u in range(len(bd) - 1)]))
-    wide = margin
+    pairs = {(x, y): PairDistance(arms[x], arms[y]) for x in range(n) for y in range(x + 1, n)}
+    sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1,
+                    unit_samples(arms[x].robot, tl, bd, options))
+              for x, (tl, bd) in enumerate(zip(timelines, bounds))]
+    wide = dict.fromkeys(pairs, margin)
+    found: dict = {}  # (pair, margin) -> Conflicts
+
+    def conflicts(p):
+        if (p, wide[p]) not in found:
+            found[(p, wide[p])] = find_conflicts(pairs[p], sweeps[p[0]], sweeps[p[1]], wide[p])
+        return found[(p, wide[p])]
+
+    def unit_times(meets):
+        apply_meets(work, meets)
+        out = []
+        for tl, bd in zip(work, bounds):
+            per = np.array([tl.segments[k].duration + tl.dwell[k] + tl.waits[k] for k in range(len(tl.segments))])
+            out.append(np.array([per[bd[u]:bd[u + 1]].sum() for u in range(len(bd) - 1)]))
+        return out
+
+    def schedule(x, y, allowed, times):
+        return schedule_syncs(conflicts((x, y)), times[x], times[y], options.sync_cost, allowed)
+
+    def refusal(x, y, text):
+        conf = conflicts((x, y))
+        labels = [unit_labels(kinds[r], [j for _, j in steps[r]]) for r in (x, y)]
+        (i, j), (d, part_a, part_b) = min(conf.example.items())
+        return PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} {text} (they conflict e.g. in "
+                             f"{tasks[x]}'s {labels[0][i]} and {tasks[y]}'s {labels[1][j]}: {part_a} / {part_b} "
+                             f"{d * 1000:.1f} mm); check the home poses and the assignment")
+
     for _ in range(options.rechecks + 1):
-        conf = find_conflicts(pair, sweeps[0], sweeps[1], wide)
-        syncs = schedule_syncs(conf, *times, options.sync_cost)
-        if syncs is None:
-            labels = [unit_labels(k, [j for _, j in st]) for k, st in zip(kinds, steps)]
-            (i, j), (d, part_a, part_b) = min(conf.example.items())
-            raise PlanningError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} cannot be kept apart by interlocks: "
-                             "even one robot's whole program run after the other's comes closer than the margin "
-                             f"(they conflict e.g. in {tasks[0]}'s {labels[0][i]} and {tasks[1]}'s {labels[1][j]}: "
-                             f"{part_a} / {part_b} {d * 1000:.1f} mm); check the home poses and the assignment")
-        at_steps = [(bounds[0][i], bounds[1][j]) for i, j in syncs]
-        apply_syncs(a, b, at_steps)
-        worst = clock_clearance(a, b, pair, margin)
-        if worst >= margin:
-            anytime = any_timing_minimum(pair, sweeps[0], sweeps[1], side_by_side_blocks(bounds, at_steps))[0]
-            return at_steps, max(a.end(), b.end()), worst, anytime
-        wide += (margin - worst) + 0.001
-    raise PlanningError(cell_path, "robots", f"{tasks[0]} and {tasks[1]} come {worst * 1000:.1f} mm close on the "
-                     f"planned clock and interlocks chosen on a {wide * 1000:.0f} mm margin did not keep them apart")
+        coupled = [p for p in pairs if conflicts(p).units.any()]
+        coupled.sort(key=lambda p: (-int(conflicts(p).units.sum()), p))  # the most entangled pairs first
+        meets, failed = rendezvous.choose_meets(coupled, n, bounds, schedule, unit_times)
+        if meets is None:
+            x, y = failed
+            if schedule(x, y, None, unit_times([])) is None:
+                raise refusal(x, y, "cannot be kept apart by interlocks: even one robot's whole program run after "
+                              "the other's comes closer than the margin")
+            raise refusal(x, y, "cannot be kept apart by interlocks without the robots of the station waiting "
+                          "for each other in a circle")
+        apply_meets(work, meets)
+        worst = {p: clock_clearance(work[p[0]], work[p[1]], pairs[p], margin) for p in pairs}
+        if min(worst.values()) >= margin:
+            anytime = min(any_timing_minimum(pq, sweeps[x], sweeps[y], side_by_side_blocks(
+                [bounds[x], bounds[y]], [(m[1], m[3]) for m in meets if (m[0], m[2]) == (x, y)]))[0]
+                for (x, y), pq in pairs.items())
+            return StationSyncs(meets, max(t.end() for t in work), min(worst.values()), anytime)
+        for p, d in worst.items():
+            if d < margin:
+                wide[p] += (margin - d) + 0.001
+    (x, y), d = min(worst.items(), key=lambda kv: kv[1])
+    raise PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} come {d * 1000:.1f} mm close on the "
+                        f"planned clock and interlocks chosen on a {wide[(x, y)] * 1000:.0f} mm margin did not keep "
+                        "them apart")
 
 
 def side_by_side_blocks(bounds: list[list[int]], syncs: list[tuple[int, int]]) -> list[tuple[list[int], list[int]]]:
@@ -262,14 +308,14 @@ def side_by_side_blocks(bounds: list[list[int]], syncs: list[tuple[int, int]]) -
     return blocks
 
 
-def write_interlocks(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> list[str]:
-    """Set the rendezvous ``syncs`` (from ``plan_syncs``) on both timelines as named
-    interlocks; returns the names."""
-    apply_syncs(a, b, syncs)
+def write_interlocks(timelines: list[Timeline], meets: list) -> list[str]:
+    """Set the rendezvous ``meets`` (from ``plan_syncs``, in run order) on the robots'
+    timelines as named interlocks, in the order each robot runs them; returns the names."""
+    apply_meets(timelines, meets)
     names = []
-    for k, (ka, kb) in enumerate(syncs):
+    for k, (x, kx, y, ky) in enumerate(meets):
         name = f"syncI{k + 1}"
         names.append(name)
-        a.interlocks.setdefault(ka, []).append(name)
-        b.interlocks.setdefault(kb, []).append(name)
+        timelines[x].interlocks.setdefault(kx, []).append(name)
+        timelines[y].interlocks.setdefault(ky, []).append(name)
     return names

@@ -277,9 +277,9 @@ class RobotProgram:
 
 @dataclass(frozen=True)
 class Syncs:
-    """The rendezvous of two programs (``plan_syncs``), or the error when none keep them apart."""
+    """The rendezvous of the programs (``plan_syncs``), or the error when none keep them apart."""
 
-    at_steps: list | None  # (step of a, step of b) pairs; None with ``error``
+    at_steps: list | None  # meets (x, step of x, y, step of y) in run order; None with ``error``
     end: float  # s
     clock_clearance: float  # m
     any_timing_clearance: float  # m
@@ -381,33 +381,38 @@ def coordinate_assignment(env: Stages, assignment: dict[str, list[int]]) -> Coor
     programs = [RobotProgram(robot, order, curve, ac, b[0].raws)
                 for robot, (order, curve), ac, b in zip(env.robots, orders, env.arms, built)]
     timelines = [b[0].timeline for b in built]
-    env.progress("time: both robots on one clock, interlocks")
-    if len(programs) != 2:
-        return Coordinated(programs, timelines, math.inf, [], trace, max(t.times()[-1][1] for t in timelines))
+    env.progress("time: the robots on one clock, interlocks")
+    if len(programs) == 1:
+        return Coordinated(programs, timelines, math.inf, [], trace, timelines[0].end())
     options = [(orders[1][0], built[1][0])]
     if other is not None:
         options.append((other, built[0][1]))
-    return coordinate_pair(env, programs, timelines, options, trace)
+    return coordinate_robots(env, programs, timelines, options, trace)
 
 
-def _coordinate_job(env: Stages, raws_a: list, timeline_a, raws_b: list, timeline_b) -> Syncs:
-    """The rendezvous of two programs, or the error when no rendezvous keep them apart."""
-    pair = PairDistance(env.arms[0], env.arms[1])
-    steps = [[(r.kind, r.joint_id) for r in rs] for rs in (raws_a, raws_b)]
+def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
+    """The rendezvous of the robots' programs, or the error when no rendezvous keep them apart."""
+    steps = [[(r.kind, r.joint_id) for r in rs] for rs in raws]
     tasks = [r.task for r in env.robots]
     try:
-        return Syncs(*plan_syncs([timeline_a, timeline_b], steps, pair, env.cell.process.clearance_margin, tasks,
-                                 str(env.cell.path), env.options.interlocks))
+        found = plan_syncs(timelines, steps, env.arms, env.cell.process.clearance_margin, tasks,
+                           str(env.cell.path), env.options.interlocks)
+        return Syncs(found.meets, found.end, found.clock_clearance, found.any_timing_clearance)
     except InputError as exc:
         return Syncs(None, math.inf, math.inf, math.inf, exc)
 
 
-def coordinate_pair(env: Stages, programs: list[RobotProgram], timelines: list, options: list[tuple[list, Built]],
-                    trace: list[dict]) -> Coordinated:
-    """The rendezvous of the two robots for each option of the second robot's program
+def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list,
+                      options: list[tuple[list, Built]], trace: list[dict]) -> Coordinated:
+    """The rendezvous of the robots for each option of the second robot's program
     ((order, built): as sequenced, and the other way round when both were built), the
-    earlier plan end kept; the exact robot-robot clearance on the clock of the result."""
-    jobs = [(programs[0].raws, timelines[0], b.raws, b.timeline) for _, b in options]
+    earlier plan end kept; the exact robot-robot clearance (every pair) on the clock of the result."""
+    jobs = []
+    for _, b in options:
+        raws = [p.raws for p in programs]
+        tls = list(timelines)
+        raws[1], tls[1] = b.raws, b.timeline
+        jobs.append((raws, tls))
     results: list[Syncs] = env.side_by_side(_coordinate_job, jobs)
     best = min(range(len(options)), key=lambda k: (results[k].end, k))
     if results[best].at_steps is None:
@@ -419,8 +424,9 @@ def coordinate_pair(env: Stages, programs: list[RobotProgram], timelines: list, 
     order, chosen = options[best]
     programs[1] = dataclasses.replace(programs[1], order=order, raws=chosen.raws)
     timelines[1] = chosen.timeline
-    interlocks = write_interlocks(timelines[0], timelines[1], results[best].at_steps)
-    robot_clear = clock_minimum(timelines[0], timelines[1], PairDistance(programs[0].arm, programs[1].arm))
+    interlocks = write_interlocks(timelines, results[best].at_steps)
+    robot_clear = min(clock_minimum(timelines[x], timelines[y], PairDistance(programs[x].arm, programs[y].arm))
+                      for x in range(len(programs)) for y in range(x + 1, len(programs)))
     return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best].end, None,
                        results[best].any_timing_clearance)
 

@@ -168,15 +168,22 @@ def apply_syncs(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> None:
     same moment, when both are ready (each has finished the step before). An index one
     past the last segment is the end of that program. ``syncs`` must be in the same
     order in both programs (sorted by either index)."""
-    a.waits = [0.0] * len(a.segments)
-    b.waits = [0.0] * len(b.segments)
-    for ka, kb in sorted(syncs):
-        ready_a, ready_b = a.ready(ka), b.ready(kb)
-        go = max(ready_a, ready_b)
-        if ka < len(a.segments):
-            a.waits[ka] += go - ready_a
-        if kb < len(b.segments):
-            b.waits[kb] += go - ready_b
+    apply_meets([a, b], [(0, ka, 1, kb) for ka, kb in sorted(syncs)])
+
+
+def apply_meets(timelines: list[Timeline], meets: list[tuple[int, int, int, int]]) -> None:
+    """Every robot's waits from rendezvous of two robots ``(x, step of x, y, step of y)``,
+    as the controller runs WaitSyncTask: both start the move into their step at the same
+    moment, when both are ready. ``meets`` in an order every robot runs its own in (a
+    robot with several at one step runs them in this order)."""
+    for tl in timelines:
+        tl.waits = [0.0] * len(tl.segments)
+    for x, kx, y, ky in meets:
+        ready_x, ready_y = timelines[x].ready(kx), timelines[y].ready(ky)
+        go = max(ready_x, ready_y)
+        for tl, k, ready in ((timelines[x], kx, ready_x), (timelines[y], ky, ready_y)):
+            if k < len(tl.segments):
+                tl.waits[k] += go - ready
 
 
 def clock_clearance(a: Timeline, b: Timeline, pair: PairDistance, margin: float) -> float:
