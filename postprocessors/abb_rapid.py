@@ -106,6 +106,18 @@ def partners(plan: Plan, rp: RobotPlan) -> dict[str, str]:
     return out
 
 
+def meeting_lists(plan: Plan) -> dict[str, str]:
+    """Per interlock name, the task list its WaitSyncTask names: the cell's taskList when
+    every task meets there (two robots), else the pair's own (taskList13: the first and
+    the third task), declared in both tasks of the pair."""
+    index = {}
+    for k, rp in enumerate(plan.robots):
+        for name in [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks):
+            index.setdefault(name, []).append(k + 1)
+    return {name: TASK_LIST if len(ks) == len(plan.robots) else f"{TASK_LIST}{''.join(map(str, ks))}"
+            for name, ks in index.items()}
+
+
 def schedules(plan: Plan) -> dict[float, int]:
     """SpotWare weld schedules: each distinct weld time of the plan (s) -> its number, 1 up
     in order of time, the same in every task."""
@@ -148,6 +160,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     leader = rp is plan.robots[0]  # runs the cell's cycle handshake, if any
     spot = proc.weld_routine == "spotware"
     meets = partners(plan, rp)
+    lists = meeting_lists(plan)
     mine = [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
     numbers = schedules(plan)
     used = sorted({numbers[s.weld_time] for s in rp.steps if s.kind == "weld"})
@@ -177,10 +190,14 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
     add()
     if multimove:
         add(f"PERS tasks {TASK_LIST}{{{len(tasks)}}} := [" + ",".join(f'["{t}"]' for t in tasks) + "];")
+        for pair in sorted({lists[n] for n in mine} - {TASK_LIST}):
+            members = [tasks[int(k) - 1] for k in pair[len(TASK_LIST):]]
+            add(f"PERS tasks {pair}{{{len(members)}}} := [" + ",".join(f'["{t}"]' for t in members) + "];")
         add("VAR syncident syncStart;")
         add("VAR syncident syncEnd;")
         for name in plan.interlocks:
-            add(f"VAR syncident {name};")
+            if name in mine:
+                add(f"VAR syncident {name};")
         add(f"CONST num syncTimeout := {timeout};")
         add('VAR string syncPoint := "";')
     add(f"TASK PERS tooldata {tool} := {tooldata(plan, rp)};")
@@ -214,7 +231,7 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         if multimove:
             add(f'syncPoint := "{comment(where)[:80]}";', 2)
             switch = "\\InPos, " if inpos else ""
-            add(f"WaitSyncTask {switch}{name}, {TASK_LIST} \\TimeOut:=syncTimeout;", 2)
+            add(f"WaitSyncTask {switch}{name}, {lists.get(name, TASK_LIST)} \\TimeOut:=syncTimeout;", 2)
 
     first, rest = rp.steps[0], rp.steps[1:]
     assert first.kind == "home" and not first.interlocks, "a program starts at home"
@@ -252,7 +269,8 @@ def write_module(plan: Plan, rp: RobotPlan) -> str:
         if step.kind == "weld":
             add(f"{WELD_PROC} {num(step.weld_time)};", 2)
     for name in rp.end_interlocks:
-        add("! interlock: the other robot waits for this task's end", 2)
+        waiting = "the other robot" if len(tasks) == 2 else meets.get(name, "?").split(" ")[0]
+        add(f"! interlock: {waiting} waits for this task's end", 2)
         meet(name, f"{name}: the end of {rp.task}")
     if multimove:
         meet("syncEnd", "syncEnd: every task at home", inpos=False)

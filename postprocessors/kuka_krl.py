@@ -37,6 +37,7 @@ from weldop.plan.model import Plan, RobotPlan, Step
 from weldop.units import fixed
 
 NAME = "kuka_krl"
+MAX_ROBOTS = 2  # the rendezvous handshake is one pair of I/O groups between two controllers
 INDENT = "  "
 AXIS_SIGN = (-1, 1, 1, -1, 1, -1)  # KUKA axis value per ABB axis value
 AXIS_OFFSET_DEG = (0.0, -90.0, 90.0, 0.0, 0.0, 0.0)
@@ -340,6 +341,9 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
 
 def write(plan: Plan, out_dir: Path) -> list[Path]:
     """Write ``out_dir/<task>/weld_<task>.src`` and ``.dat`` for every robot."""
+    if len(plan.robots) > MAX_ROBOTS:
+        raise ValueError(f"it writes at most {MAX_ROBOTS} robots (one rendezvous handshake between two "
+                         f"controllers), the plan has {len(plan.robots)}")
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for rp in plan.robots:

@@ -165,32 +165,62 @@ class LinearMove:
         return self.qa + (self.qb - self.qa) * max(t, 0.0) / self.duration
 
 
-def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5)), rendezvous=True, exact=False):
-    """The robots' smallest distance (m) with each robot's moves and dwells stretched by a
-    factor (a speed override) along the programmed (straight joint) paths, the rendezvous
-    of the written programs run as the controller runs WaitSyncTask (or ignored,
-    ``rendezvous`` False): one figure per factor pair; exact below the margin (a bound
-    above it), or ``exact`` everywhere."""
-    from weldop.collision.pair import PairDistance
-    from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance, clock_minimum
-
-    pair = PairDistance(*arms)
-    at = []
+def controller_meets(plan):
+    """The written rendezvous as the controllers run them, found independently of the
+    planner: every task passes its WaitSyncTask names in program order, and a name
+    fires when both tasks that have it are waiting at it (they fire in the order found).
+    Returns meets (robot x, step of x, robot y, step of y); fails on a deadlock."""
+    programs = []
     for rp in plan.robots:
-        names = {n: k for k, s in enumerate(rp.steps) for n in s.interlocks}
-        names.update({n: len(rp.steps) for n in rp.end_interlocks})
-        at.append(names)
-    syncs = sorted((at[0][n], at[1][n]) for n in at[0])
-    assert set(at[0]) == set(at[1])  # every rendezvous in both programs
+        names = [(k, n) for k, s in enumerate(rp.steps) for n in s.interlocks]
+        programs.append(names + [(len(rp.steps), n) for n in rp.end_interlocks])
+    members = {}
+    for r, prog in enumerate(programs):
+        for k, n in prog:
+            members.setdefault(n, []).append((r, k))
+    assert all(len(m) == 2 for m in members.values()), members  # every rendezvous in two programs
+    nxt = [0] * len(programs)
     out = []
-    for fa, fb in factors:
+    while any(i < len(p) for i, p in zip(nxt, programs)):
+        fired = False
+        for name, ((x, kx), (y, ky)) in members.items():
+            if (nxt[x] < len(programs[x]) and programs[x][nxt[x]] == (kx, name)
+                    and nxt[y] < len(programs[y]) and programs[y][nxt[y]] == (ky, name)):
+                out.append((x, kx, y, ky))
+                nxt[x] += 1
+                nxt[y] += 1
+                fired = True
+        assert fired, "deadlock: every waiting task waits for a task that waits elsewhere"
+    return out
+
+
+def replayed_clearances(plan, arms, factors=((1.0, 1.0), (0.5, 1.0), (1.0, 0.5)), rendezvous=True, exact=False):
+    """The robots' smallest distance (m, over every pair) with each robot's moves and
+    dwells stretched by a factor (a speed override) along the programmed (straight joint)
+    paths, the rendezvous of the written programs run as the controller runs
+    WaitSyncTask (``controller_meets``; or ignored, ``rendezvous`` False): one figure per
+    factor tuple (one factor per robot: the first two given, 1.0 for the others); exact
+    below the margin (a bound above it), or ``exact`` everywhere."""
+    from weldop.collision.pair import PairDistance
+    from weldop.plan.schedule import Timeline, apply_meets, clock_clearance, clock_minimum
+
+    n = len(plan.robots)
+    meets = controller_meets(plan) if rendezvous else []
+    out = []
+    for factor in factors:
+        factor = tuple(factor) + (1.0,) * (n - len(factor))
         tls = []
-        for rp, f in zip(plan.robots, (fa, fb)):
+        for rp, f in zip(plan.robots, factor):
             steps = rp.steps
             segs = [LinearMove(steps[0].q, steps[0].q, 0.0)]
             segs += [LinearMove(a.q, b.q, f * (b.t_start - a.t_end)) for a, b in zip(steps[:-1], steps[1:])]
             tls.append(Timeline(segs, [f * (s.t_end - s.t_start) for s in steps], [0.0] * len(steps)))
-        apply_syncs(tls[0], tls[1], syncs if rendezvous else [])
-        out.append(clock_minimum(tls[0], tls[1], pair) if exact
-                   else clock_clearance(tls[0], tls[1], pair, plan.process.clearance_margin))
+        apply_meets(tls, meets)
+        worst = float("inf")
+        for x in range(n):
+            for y in range(x + 1, n):
+                pair = PairDistance(arms[x], arms[y])
+                worst = min(worst, clock_minimum(tls[x], tls[y], pair) if exact
+                            else clock_clearance(tls[x], tls[y], pair, plan.process.clearance_margin))
+        out.append(worst)
     return out

@@ -1,9 +1,9 @@
 """Pictures of a plan (``DIR/report/``): what an engineer looks at instead of the CSV.
 
-- ``cell.glb``: the cell as a 3-D scene (workpiece, fixtures, both robots at home from
+- ``cell.glb``: the cell as a 3-D scene (workpiece, fixtures, the robots at home from
   their collision primitives, a marker per weld joint, each robot's TCP path);
 - ``paths.png``: the TCP paths from the top and from the side, joint ids, scale in mm;
-- ``timeline.png``: both robots on one clock (travel, approach/retract, weld, waits);
+- ``timeline.png``: the robots on one clock, one row each (travel, approach/retract, weld, waits);
 - ``convergence.png``: the sequencer's best cost per iteration for each robot.
 matplotlib is optional (extra ``plots``); without it the pictures are skipped with a message.
 """
@@ -179,9 +179,12 @@ def _timeline_png(plan: Plan, path: Path) -> Path:
             if move > 1e-9:
                 kind = "approach" if s.kind in ("weld", "retract") else "travel"
                 ax.barh(row, move, left=prev_end, color=KIND_COLOURS[kind], edgecolor="none")
-            dwell = s.t_end - s.t_start
-            if dwell > 1e-9:
-                ax.barh(row, dwell, left=s.t_start, color=KIND_COLOURS["weld"], edgecolor="none")
+            weld = min(s.weld_time, s.t_end - s.t_start) if s.kind == "weld" else 0.0
+            if weld > 1e-9:
+                ax.barh(row, weld, left=s.t_start, color=KIND_COLOURS["weld"], edgecolor="none")
+            if s.t_end - s.t_start - weld > 1e-9:  # standing at the target: an interlock wait
+                ax.barh(row, s.t_end - s.t_start - weld, left=s.t_start + weld, color=KIND_COLOURS["wait"],
+                        edgecolor="none")
             prev_end = s.t_end
     for rp_i, rp in enumerate(plan.robots):
         if rp.waits > 0:
@@ -190,7 +193,8 @@ def _timeline_png(plan: Plan, path: Path) -> Path:
     ax.text(plan.makespan, len(plan.robots) - 0.45, f" makespan {plan.makespan:.2f} s", fontsize=9)
     ax.set_yticks(range(len(plan.robots)))
     ax.set_yticklabels([rp.task for rp in plan.robots])
-    ax.set_xlabel(f"time [s] ({plan.timing_model} timing, both robots on one clock)")
+    ax.set_xlabel(f"time [s] ({plan.timing_model} timing, {'both' if len(plan.robots) == 2 else 'all'} robots on "
+                  "one clock)")
     handles = [Rectangle((0, 0), 1, 1, color=KIND_COLOURS[k]) for k in ("travel", "approach", "weld", "wait")]
     ax.legend(handles, ["travel (air moves)", "approach / retract", "weld", "interlock wait"], ncol=4,
               loc="upper center", bbox_to_anchor=(0.5, -0.35 if len(plan.robots) < 3 else -0.2), fontsize=8)

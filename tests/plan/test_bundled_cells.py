@@ -23,7 +23,7 @@ def load(name):
 def test_the_library_covers_the_cell_classes():
     assert len(PLANNED) >= 5
     assert {"sideframe_upright_irb2400", "floorpan_rotated_riser_irb2400", "rocker_same_side_irb2400",
-            "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400"} <= set(PLANNED)
+            "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400", "underbody_triple_irb2400"} <= set(PLANNED)
 
 
 @pytest.fixture(scope="module")
@@ -60,17 +60,27 @@ def test_bundled_cell_plans_and_passes_the_re_checks(planned, name):
     from weldop.collision.arm import build_arm_collision
 
     arms = [build_arm_collision(cell, r) for r in robots]
-    for d in replayed_clearances(plan, arms):
+    n = len(robots)
+    slowed = [tuple(0.5 if k == r else 1.0 for k in range(n)) for r in range(n)]  # each robot at half speed
+    for d in replayed_clearances(plan, arms, [(1.0,) * n] + slowed):
         assert d >= cell.process.clearance_margin - 1e-4
     # any timing the rendezvous allow: at least the margin, and at most what one timing of the
     # programmed paths gives exactly (up to the 5 mm / 1 deg sampling of the sweeps)
     assert plan.robot_clearance_any_timing >= cell.process.clearance_margin - 1e-9
-    one_timing = replayed_clearances(plan, arms, ((1.0, 1.0),), exact=True)[0]
+    one_timing = replayed_clearances(plan, arms, ((1.0,) * n,), exact=True)[0]
     assert plan.robot_clearance_any_timing <= one_timing + 0.005
     if name == "rocker_same_side_irb2400":  # the check bites: without the rendezvous the robots collide
         assert plan.interlocks
         free = replayed_clearances(plan, arms, ((0.5, 1.0), (1.0, 0.5), (0.7, 1.0), (1.0, 0.7)), rendezvous=False)
         assert min(free) < cell.process.clearance_margin
+    if n > 2:  # a station: rendezvous of more than one pair, each WaitSyncTask naming its two tasks
+        from output_checks import controller_meets
+
+        pairs = {(x, y) for x, _, y, _ in controller_meets(plan)}
+        assert len(pairs) >= 2
+        for x, y in pairs:
+            text = (out / robots[x].task / f"Weld_{robots[x].task}.mod").read_text()
+            assert f'PERS tasks taskList{x + 1}{y + 1}{{2}} := [["{robots[x].task}"],["{robots[y].task}"]];' in text
     assert all(r.joints for r in plan.robots)  # no robot idle
 
 
@@ -138,6 +148,11 @@ def test_bundled_cell_krl_passes_the_checks_and_kuka_kinematics(planned, name, t
     from test_kuka_krl import arm_lengths, kuka_fk, kuka_status_turn, pose_of
 
     cell, robots, plan, _ = planned(name)
+    if len(robots) > kuka_krl.MAX_ROBOTS:  # one handshake between two controllers: refused, not half written
+        with pytest.raises(ValueError, match="at most 2 robots"):
+            kuka_krl.write(plan, tmp_path)
+        assert not any(tmp_path.iterdir())
+        return
     kuka_krl.write(plan, tmp_path)
     g = arm_lengths()
     meets = []

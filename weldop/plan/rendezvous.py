@@ -10,7 +10,7 @@ in a circle (a deadlock): a rendezvous of x and y is only allowed where neither 
 next rendezvous leads, through the others already chosen, back to the other robot's
 earlier ones (``allowed_meets``), so the rendezvous graph stays acyclic and the station
 runs them in one order (``meet_order``). A pair whose programme finds no allowed
-rendezvous is chosen first on the next try.
+rendezvous is chosen first on the next try, then every order of the pairs is tried.
 
 A meet is ``(x, step of x, y, step of y)`` with x < y: both robots start the move into
 their step together (the number of steps: at the end of the program).
@@ -19,6 +19,7 @@ their step together (the number of steps: at the end of the program).
 from __future__ import annotations
 
 import heapq
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -107,29 +108,45 @@ def choose_meets(pairs: list[tuple[int, int]], robots: int, bounds: list[list[in
     """Every pair's rendezvous, pair after pair, each allowed only where it closes no
     circle with the pairs' before it: ``schedule(x, y, allowed, times)`` gives a pair's
     rendezvous as (unit of x, unit of y) (None if there are none), ``times`` the units'
-    times with the waits of the meets so far (``unit_times(meets in run order)``).
-    Returns (the meets in run order, None) or (None, the last pair that found none: alone
-    when it was chosen first)."""
-    pairs = list(pairs)
+    times with the waits of the meets so far (``unit_times(meets in run order)``). The
+    pairs go in the given order; a pair that finds no allowed rendezvous goes first on
+    the next try, and then every other order is tried (at most 6 pairs: 720 orders).
+    Returns (the meets in run order, None) or (None, the pair that found none: alone
+    when it was chosen first, else the last to fail)."""
+    tried: set[tuple] = set()
+    order = list(pairs)
     failed = None
-    for _ in range(max(1, len(pairs))):
-        meets: list[Meet] = []
-        failed = None
-        for x, y in pairs:
-            order = meet_order(meets, robots)
-            assert order is not None  # every meet was allowed
-            allowed = allowed_meets(meets, robots, order, x, y, bounds[x], bounds[y])
-            syncs = schedule(x, y, allowed, unit_times([meets[k] for k in order]))
-            if syncs is None:
-                failed = (x, y)
-                break
-            meets += [(x, bounds[x][i], y, bounds[y][j]) for i, j in syncs]
-        if failed is None:
-            order = meet_order(meets, robots)
-            assert order is not None
-            return [meets[k] for k in order], None
-        if failed == pairs[0]:
+    candidates = itertools.chain([order], itertools.permutations(pairs))
+    while True:
+        key = tuple(order)
+        if key not in tried:
+            tried.add(key)
+            meets, failed = _meets_in_order(order, robots, bounds, schedule, unit_times)
+            if failed is None:
+                return meets, None
+            if failed == order[0]:  # no rendezvous keep this pair apart even alone
+                return None, failed
+            if failed in order:  # try it first next
+                order = [failed] + [p for p in order if p != failed]
+                if tuple(order) not in tried:
+                    continue
+        nxt = next(candidates, None)
+        if nxt is None:
             return None, failed
-        pairs.remove(failed)
-        pairs.insert(0, failed)
-    return None, failed
+        order = list(nxt)
+
+
+def _meets_in_order(pairs, robots, bounds, schedule, unit_times):
+    """(meets in run order, None), or (None, the first pair that found no allowed rendezvous)."""
+    meets: list[Meet] = []
+    for x, y in pairs:
+        order = meet_order(meets, robots)
+        assert order is not None  # every meet was allowed
+        allowed = allowed_meets(meets, robots, order, x, y, bounds[x], bounds[y])
+        syncs = schedule(x, y, allowed, unit_times([meets[k] for k in order]))
+        if syncs is None:
+            return None, (x, y)
+        meets += [(x, bounds[x][i], y, bounds[y][j]) for i, j in syncs]
+    order = meet_order(meets, robots)
+    assert order is not None
+    return [meets[k] for k in order], None

@@ -61,5 +61,6 @@ EMITTED_NAMES = frozenset(
     ["main", "taskList", "syncStart", "syncEnd", "wobjPart", "vAir", "vApproach", "vHome", "zAir", "zApproach",
      "jHome", "jNow", "AtHome", "homeTolerance", "syncTimeout", "syncPoint", "WeldSpot", "weldTime"]
 )
-# ... and its target, interlock and smaller-zone names: pA001, pW012, pR003, pV001_002_1, pT..., syncI3, zAir5
-EMITTED_PATTERN = re.compile(r"(p[AWRVT](\d{3,}|H)(_.*)?|syncI\d+|zAir\d+)", re.IGNORECASE)
+# ... and its target, interlock, pair task list and smaller-zone names: pA001, pW012, pR003, pV001_002_1, pT...,
+# syncI3, taskList13, zAir5
+EMITTED_PATTERN = re.compile(r"(p[AWRVT](\d{3,}|H)(_.*)?|syncI\d+|taskList\d+|zAir\d+)", re.IGNORECASE)
