@@ -69,6 +69,7 @@ class PairDistance:
 CHUNK = 8  # consecutive samples bounded together by one box per part
 
 
+NEAR_BATCH = 512  # chunk pairs whose sample pairs are bounded together (any_timing_minimum)
 PROBES = 4  # sample pairs with the nearest boxes checked with coal before the separating-axis test
 
 
@@ -149,6 +150,29 @@ def obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
     return apart
 
 
+def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
+    """A lower bound (m) of the distance between oriented boxes (as ``obb_apart``): the
+    largest gap between their projections on the 15 separating axes (0 where none
+    separates them)."""
+    rat = ra.transpose(0, 2, 1)
+    r = rat @ rb  # a_i . b_j
+    t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
+    ar = np.abs(r) + 1e-9  # rounding counted against the gap
+    gap = np.max(np.abs(t) - ha - (ar @ hb[:, :, None])[:, :, 0], axis=1)
+    gap = np.maximum(gap, np.max(np.abs((t[:, None, :] @ r)[:, 0, :]) - (ha[:, None, :] @ ar)[:, 0, :] - hb, axis=1))
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
+            rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
+                   + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
+            length = np.sqrt(np.maximum(1.0 - r[:, i, j] ** 2, 0.0))  # |a_i x b_j|
+            edge = np.where(length > 1e-6, (lhs - rhs) / np.maximum(length, 1e-6), 0.0)
+            gap = np.maximum(gap, edge)
+    return np.maximum(gap, 0.0)
+
+
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
            margin: float) -> tuple[float, str, str] | None:
     """The first pair of samples and parts of the two chunked sample sets found closer
@@ -212,22 +236,23 @@ def standing_sample(sw: Sweep, code: int) -> np.ndarray:
     return sw.unit[k][:1] if k < len(sw.unit) else sw.unit[-1][-1:]
 
 
-def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep,
-                       blocks: list[tuple[list[int], list[int]]]) -> tuple[float, str, str]:
+def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tuple[list[int], list[int]]],
+                       below: float = math.inf) -> tuple[float, str, str]:
     """The smallest distance (m) between the two robots' links and tools over every pair of
     sampled configurations that can occur at the same moment in some timing (units of one
     block of ``side_by_side_blocks``), with the two parts: exact coal distances, branch and
-    bound on the boxes (a pair is computed only where its boxes are nearer than the best so far)."""
-    best = [math.inf, "", ""]
+    bound on the boxes (a pair is computed only where its boxes are nearer than the best so far).
+    Only distances under ``below`` (m) are looked for: (inf, "", "") if there is none."""
+    best = [below, "", ""]
     pairs = []
-    for ua, ub in blocks:
-        for i in ua:
-            for j in ub:
-                ca = a.chunks[i] if i >= 0 else chunk_boxes(a, standing_sample(a, i))
-                cb = b.chunks[j] if j >= 0 else chunk_boxes(b, standing_sample(b, j))
-                gap = box_gap(ca[2].min(axis=0)[:, None], ca[3].max(axis=0)[:, None],
-                               cb[2].min(axis=0)[None], cb[3].max(axis=0)[None]).min()
-                pairs.append((float(gap), ca, cb))
+    for ua, ub in blocks:  # every unit (or standing pose) of a against every one of b in the block
+        ca = [a.chunks[i] if i >= 0 else chunk_boxes(a, standing_sample(a, i)) for i in ua]
+        cb = [b.chunks[j] if j >= 0 else chunk_boxes(b, standing_sample(b, j)) for j in ub]
+        lo_a, hi_a = np.array([c[2].min(axis=0) for c in ca]), np.array([c[3].max(axis=0) for c in ca])
+        lo_b, hi_b = np.array([c[2].min(axis=0) for c in cb]), np.array([c[3].max(axis=0) for c in cb])
+        gap = box_gap(lo_a[:, None, :, None], hi_a[:, None, :, None], lo_b[None, :, None], hi_b[None, :, None])
+        gap = gap.min(axis=(2, 3))  # (units of a, units of b): their nearest parts' boxes
+        pairs += [(float(gap[i, j]), ca[i], cb[j]) for i in range(len(ca)) for j in range(len(cb))]
     pairs.sort(key=lambda g: g[0])
 
     def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
@@ -239,20 +264,33 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep,
         chunk_gap = box_gap(ca[2][:, :, None, None], ca[3][:, :, None, None], cb[2][None, None], cb[3][None, None])
         cand = np.argwhere(~beyond(chunk_gap))
         cand = cand[np.argsort(chunk_gap[tuple(cand.T)], kind="stable")]
-        for ka, pa, kb, pb in cand:
-            if beyond(chunk_gap[ka, pa, kb, pb]):
+        off = np.arange(CHUNK)
+        for start in range(0, len(cand), NEAR_BATCH):  # chunk pairs, nearest boxes first
+            part = cand[start:start + NEAR_BATCH]
+            if beyond(chunk_gap[tuple(part[0])]):
                 break
-            si = ca[0][ka] + np.arange(ca[1][ka])
-            sj = cb[0][kb] + np.arange(cb[1][kb])
-            si, sj = np.repeat(si, len(sj)), np.tile(sj, len(si))
-            g = box_gap(a.lo[si, pa], a.hi[si, pa], b.lo[sj, pb], b.hi[sj, pb])
+            ka, pa, kb, pb = part.T
+            si = np.minimum(ca[0][ka][:, None] + off, len(a.lo) - 1)  # (n, CHUNK) sample indices
+            sj = np.minimum(cb[0][kb][:, None] + off, len(b.lo) - 1)
+            valid = (off < ca[1][ka][:, None])[:, :, None] & (off < cb[1][kb][:, None])[:, None, :]
+            g = box_gap(a.lo[si, pa[:, None]][:, :, None], a.hi[si, pa[:, None]][:, :, None],
+                        b.lo[sj, pb[:, None]][:, None], b.hi[sj, pb[:, None]][:, None])
+            g = np.where(valid, g, np.inf).reshape(-1)
+            near = np.nonzero(~beyond(g))[0]  # the parts' oriented boxes bound the distance more tightly
+            n, r = divmod(near, CHUNK * CHUNK)
+            i, j, qa, qb = si[n, r // CHUNK], sj[n, r % CHUNK], pa[n], pb[n]
+            g[near] = np.maximum(g[near], obb_gap(a.obb_centre[i, qa], a.rot[i, qa], a.half[qa],
+                                                  b.obb_centre[j, qb], b.rot[j, qb], b.half[qb]))
             for k in np.argsort(g, kind="stable"):
                 if beyond(g[k]):
                     break
-                i, j = si[k], sj[k]
-                d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]),
-                                  pair.parts[1][pb][1], coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req,
+                n, r = divmod(int(k), CHUNK * CHUNK)
+                i, j, qa, qb = si[n, r // CHUNK], sj[n, r % CHUNK], pa[n], pb[n]
+                d = coal.distance(pair.parts[0][qa][1], coal.Transform3s(a.rot[i, qa], a.pos[i, qa]),
+                                  pair.parts[1][qb][1], coal.Transform3s(b.rot[j, qb], b.pos[j, qb]), req,
                                   coal.DistanceResult())
                 if d < best[0]:
-                    best = [float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]]
+                    best = [float(d), pair.arms[0].robot_names[qa], pair.arms[1].robot_names[qb]]
+    if not best[1]:
+        return math.inf, "", ""
     return best[0], best[1], best[2]

@@ -278,9 +278,11 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         apply_meets(work, meets)
         worst = {p: clock_clearance(work[p[0]], work[p[1]], pairs[p], margin) for p in pairs}
         if min(worst.values()) >= margin:
-            anytime = min(any_timing_minimum(pq, sweeps[x], sweeps[y], side_by_side_blocks(
-                [bounds[x], bounds[y]], [(m[1], m[3]) for m in meets if (m[0], m[2]) == (x, y)]))[0]
-                for (x, y), pq in pairs.items())
+            anytime = math.inf  # the pairs nearest on the clock first: the others only where they come nearer still
+            for x, y in sorted(pairs, key=lambda p: (worst[p], p)):
+                blocks = side_by_side_blocks([bounds[x], bounds[y]],
+                                             [(m[1], m[3]) for m in meets if (m[0], m[2]) == (x, y)])
+                anytime = min(anytime, any_timing_minimum(pairs[(x, y)], sweeps[x], sweeps[y], blocks, anytime)[0])
             return StationSyncs(meets, max(t.end() for t in work), min(worst.values()), anytime)
         for p, d in worst.items():
             if d < margin:
