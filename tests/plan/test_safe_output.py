@@ -54,6 +54,19 @@ def test_unknown_postprocessor(tmp_path, small_cell):
     assert not (tmp_path / "o").exists()
 
 
+def test_a_post_that_writes_two_robots_refuses_a_station_of_three_before_planning(tmp_path):
+    from conftest import ROOT
+
+    res = run_weldop("plan", ROOT / "cells" / "underbody_triple_irb2400" / "cell.yaml", "--out", tmp_path / "o",
+                     "--postprocessor", "kuka_krl")
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    errors = [x for x in res.stderr.splitlines() if x.startswith("weldop: error:")]
+    assert len(errors) == 1 and "cell.yaml: robots: the kuka_krl post-processor writes cells of at most 2 robots" \
+        in errors[0]
+    assert "reach:" not in res.stderr  # refused before any planning
+    assert not (tmp_path / "o").exists()
+
+
 @pytest.mark.slow
 def test_postprocessor_by_name(tmp_path, small_cell):
     res = run_weldop("plan", small_cell, "--out", tmp_path / "o", "--postprocessor", "abb_rapid", "--quiet")
