@@ -197,7 +197,8 @@ def plan_many(cells: list[str], out: str | Path, *, seeds: str | None = None, be
     def done(o: Outcome) -> None:
         count[0] += 1
         if progress is not None:
-            what = (f"makespan {o.makespan:.3f} s, {o.interlocks} interlocks" if o.status == "planned"
+            plural = "" if o.interlocks == 1 else "s"
+            what = (f"makespan {o.makespan:.3f} s, {o.interlocks} interlock{plural}" if o.status == "planned"
                     else f"failed: {o.error}")
             progress(f"[{count[0]}/{len(tasks)}] {o.task.name} seed {o.seed if o.seed >= 0 else '?'}: {what} "
                      f"({o.wall:.1f} s)")
