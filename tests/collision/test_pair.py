@@ -32,3 +32,34 @@ def test_oriented_box_bounds_against_exact_distances():
     assert np.median(gap[apart] / exact[apart]) > 0.5  # a useful bound, not just zero
     # the test is exact for touching/penetrating boxes: never "apart" when they overlap
     assert not np.any(obb_apart(ca, ra, ha, cb, rb, hb) & ~apart)
+
+
+def rotation(axis, angle):
+    """Rodrigues: the rotation by ``angle`` (rad) about ``axis``."""
+    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
+    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * kx + (1 - np.cos(angle)) * kx @ kx
+
+
+def test_the_gap_bound_holds_for_nearly_parallel_edges():
+    # boxes edge to edge, turned 1e-7..1e-4 rad against each other, rotations with
+    # rounding noise as forward kinematics leaves them: the edge axes' normalisation
+    # must not inflate the gap (1 - r^2 cancels; the computed cross product does not)
+    rng = np.random.default_rng(5)
+    req = coal.DistanceRequest()
+    worst = -np.inf
+    for _ in range(1500):
+        ha, hb = rng.uniform(0.005, 0.3, 3), rng.uniform(0.005, 0.3, 3)
+        base = random_rotations(rng, 1)[0]
+        tilt = rotation([0, 1, 1], 10 ** rng.uniform(-7, -4))
+        ra, rb = base, base @ tilt
+        diag = np.array([0, 1, 1]) / np.sqrt(2)
+        local = np.array([0, ha[1], ha[2]]) + rng.uniform(0.01, 1.0) * diag + tilt @ np.array([0, hb[1], hb[2]])
+        ca = rng.uniform(-2, 2, 3)
+        cb = ca + ra @ local
+        noisy = [m + rng.normal(0, 1e-15, (3, 3)) for m in (ra, rb)]
+        gap = obb_gap(ca[None], noisy[0][None], ha[None], cb[None], noisy[1][None], hb[None])[0]
+        exact = coal.distance(coal.Box(*(2 * ha)), coal.Transform3s(ra, ca), coal.Box(*(2 * hb)),
+                              coal.Transform3s(rb, cb), req, coal.DistanceResult())
+        worst = max(worst, gap - exact)
+    assert worst < 1e-6

@@ -152,30 +152,38 @@ def test_a_meet_that_would_close_a_circle_is_not_allowed():
         assert allowed[i, j] == (meet_order(meets + [(0, i, 2, j)], 3) is not None), (i, j)
 
 
+def end_meets_case():
+    """Robot 2 meets robot 0 and then robot 1 at its end: robot 1 must wait for robot 0's
+    end too (found by review: the clock had robot 1 start 0.44 s early)."""
+    return [2, 2, 1], [np.array([1.65, 2.58]), np.array([1.21, 1.78]), np.array([0.77])], \
+        [(0, 1, 2, 1), (1, 1, 2, 1)]
+
+
 def test_the_clock_matches_an_event_simulation_of_the_meets():
     rng = np.random.default_rng(7)
-    for _ in range(20):
+    cases = [end_meets_case()]
+    for _ in range(40):
         units, conflicts, times = random_station(rng, 3)
         meets, _ = plan_station(units, conflicts, times)
-        if meets is None:
-            continue
+        if meets is not None:
+            cases.append((units, times, meets))
+    for _units, times, meets in cases:
         q = np.zeros(6)
         tls = [Timeline([Segment(q, q, float(t), None) for t in ts], [0.0] * len(ts), [0.0] * len(ts))
                for ts in times]  # segment k: unit k
         apply_meets(tls, meets)
-        # event simulation: a robot starts unit k at the latest of its own finish and its meets there
+        # event simulation: a robot runs its units and meets in program order; a meet starts
+        # both robots' next units together; a robot's end is when it finishes its last unit
         clock = [0.0] * 3
         pos = [0] * 3  # next unit
-        pending = list(meets)
-        while pending:
-            x, kx, y, ky = pending.pop(0)
+        ends = [None] * 3
+        for x, kx, y, ky in meets:
             for r, k in ((x, kx), (y, ky)):
                 while pos[r] < k:
                     clock[r] += times[r][pos[r]]
                     pos[r] += 1
-            go = max(clock[x], clock[y])
-            for r, k in ((x, kx), (y, ky)):
-                if k < len(times[r]):  # a robot at its end has ended: its partner waits for it
-                    clock[r] = go
-        ends = [clock[r] + float(np.sum(times[r][pos[r]:])) for r in range(3)]
+                if pos[r] == len(times[r]) and ends[r] is None:
+                    ends[r] = clock[r]
+            clock[x] = clock[y] = max(clock[x], clock[y])
+        ends = [e if e is not None else clock[r] + float(np.sum(times[r][pos[r]:])) for r, e in enumerate(ends)]
         assert [tl.end() for tl in tls] == pytest.approx(ends)

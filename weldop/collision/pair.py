@@ -167,22 +167,30 @@ def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
             lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
             rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
                    + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
-            length = np.sqrt(np.maximum(1.0 - r[:, i, j] ** 2, 0.0))  # |a_i x b_j|
+            length = np.hypot(r[:, i1, j], r[:, i2, j])  # |a_i x b_j|, from the entries lhs and rhs use
             edge = np.where(length > 1e-6, (lhs - rhs) / np.maximum(length, 1e-6), 0.0)
             gap = np.maximum(gap, edge)
     return np.maximum(gap, 0.0)
 
 
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
-           margin: float) -> tuple[float, str, str] | None:
+                     margin: float, parts: np.ndarray | None = None) -> tuple[float, str, str] | None:
     """The first pair of samples and parts of the two chunked sample sets found closer
     than the margin, as (distance, part of a, part of b), or None if none is: the
     chunks' boxes, the samples' boxes, the parts' oriented boxes grown by half the margin
-    each (apart: at least the margin apart), then coal on what is left, nearest first."""
+    each (apart: at least the margin apart), then coal on what is left, nearest first.
+    ``parts`` (K, 2): the only part pairs whose boxes may come that close (all by default)."""
     lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
-    gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
-    cand = np.argwhere(gap < margin)
-    cand = cand[np.argsort(gap[tuple(cand.T)], kind="stable")]
+    if parts is None:
+        gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
+        cand = np.argwhere(gap < margin)
+        cand = cand[np.argsort(gap[tuple(cand.T)], kind="stable")]
+    else:  # the same candidates in the same order, from the given part pairs only
+        pa, pb = parts[:, 0], parts[:, 1]
+        gap = box_gap(lo_a[:, None, pa], hi_a[:, None, pa], lo_b[None, :, pb], hi_b[None, :, pb])  # (Ca, Cb, K)
+        ka, kb, k = np.nonzero(gap < margin)
+        cand = np.stack([ka, pa[k], kb, pb[k]], axis=1)
+        cand = cand[np.lexsort((cand[:, 3], cand[:, 2], cand[:, 1], cand[:, 0], gap[ka, kb, k]))]
     start, size = 0, 16
     while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
         hit = _close_samples(pair, a, chunks_a, b, chunks_b, cand[start:start + size], margin)

@@ -165,7 +165,7 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
         ma = [j for j in out[a] if cell.joint(j).pose == 0 and b in reach[j]]
         mb = [j for j in out[b] if cell.joint(j).pose == 0 and a in reach[j]]
         if len(ma) < 2 or len(mb) < 2:
-            break
+            continue
         ga = [int(j) for j in rng.choice(ma, 2, replace=False)]
         gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
         start = {**out, a: sorted([j for j in out[a] if j not in ga] + gb),

@@ -92,12 +92,14 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
     """Every unit pair whose sweeps come closer than ``margin`` (m), and the standing poses
     that do (only unit pairs whose boxes come that close are looked at)."""
     ua, ub = len(a.unit), len(b.unit)
-    gaps = box_gap(a.unit_lo[:, :, None, None], a.unit_hi[:, :, None, None],
-                    b.unit_lo[None, None], b.unit_hi[None, None]).min(axis=(1, 3))
+    part_gaps = box_gap(a.unit_lo[:, :, None, None], a.unit_hi[:, :, None, None],
+                        b.unit_lo[None, None], b.unit_hi[None, None])  # (Ua, parts, Ub, parts)
+    gaps = part_gaps.min(axis=(1, 3))
     units = np.zeros((ua, ub), dtype=bool)
     example = {}
     for i, j in zip(*np.nonzero(gaps < margin)):
-        hit = first_close_pair(pair, a, a.chunks[i], b, b.chunks[j], margin)
+        near = np.argwhere(part_gaps[i, :, j, :] < margin)  # only these parts' chunks can come that close
+        hit = first_close_pair(pair, a, a.chunks[i], b, b.chunks[j], margin, near)
         if hit is not None:
             units[i, j] = True
             example[(int(i), int(j))] = hit

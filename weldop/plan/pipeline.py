@@ -468,8 +468,8 @@ def _trapped(cell: Cell, robots: list[Robot], history: list) -> tuple[str, str] 
 
 def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
                   assignment: dict[str, list[int]]) -> dict[str, list[int]] | None:
-    """The assignment with every movable joint (either pose, reached by both) given to the
-    robot whose base is nearer, the others as they are: the split that keeps the robots
+    """The assignment with every movable joint (either pose, reached by another robot) given
+    to the robot whose base is nearest of those that reach it, the others as they are: the split that keeps the robots
     in their own halves. None when it equals ``assignment``."""
     tasks = [r.task for r in robots]
     out = {t: [] for t in tasks}
@@ -477,9 +477,10 @@ def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
         for jid in assignment[task]:
             joint = cell.joint(jid)
             to = task
-            if joint.pose == 0 and all(candidates[(u, jid)] for u in tasks):
+            reachers = [u for u in tasks if candidates[(u, jid)]]
+            if joint.pose == 0 and len(reachers) > 1:
                 p = (cell.workpiece.pose @ np.append(joint.position, 1.0))[:3]
-                to = min(tasks, key=lambda u: float(np.linalg.norm(p - cell.robots[tasks.index(u)].base[:3, 3])))
+                to = min(reachers, key=lambda u: float(np.linalg.norm(p - cell.robots[tasks.index(u)].base[:3, 3])))
             out[to].append(jid)
     out = {t: sorted(v) for t, v in out.items()}
     if all(not v for v in out.values()) or out == {t: sorted(v) for t, v in assignment.items()}:
@@ -584,6 +585,11 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
     return run
 
 
+def timing_note(robots: int) -> str:
+    """plan.json's note on what makespan_s is, for a cell of ``robots`` robots."""
+    return TIMING_NOTE.replace("both robots", "both robots" if robots == 2 else "all robots")
+
+
 TIMING_NOTE = ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "
                "retract point, via and transition points passed without stopping (the controller's zone "
                "blending is not modelled), TCP speed held to the move's speeddata, both robots on one clock "
@@ -625,12 +631,12 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
         env = prepare(cell, robots, seed, options, progress)
         env.helper = helper
         helper.ready(env)
-        progress("assign: the paper's principles, then balance the two robots' times")
+        progress("assign: the paper's principles, then balance the robots' times")
         estimate_times(env)
         assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
                                           env.robot_time.estimate, options.assignment)
         run = best_coordinated(env, assignment, trace)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
-                input_hash(cell), (), (TIMING_NOTE,), tuple(run.interlocks), run.robot_clear, tuple(trace),
+                input_hash(cell), (), (timing_note(len(robots)),), tuple(run.interlocks), run.robot_clear, tuple(trace),
                 run.robot_clear_any_timing)

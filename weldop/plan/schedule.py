@@ -175,15 +175,23 @@ def apply_meets(timelines: list[Timeline], meets: list[tuple[int, int, int, int]
     """Every robot's waits from rendezvous of two robots ``(x, step of x, y, step of y)``,
     as the controller runs WaitSyncTask: both start the move into their step at the same
     moment, when both are ready. ``meets`` in an order every robot runs its own in (a
-    robot with several at one step runs them in this order)."""
+    robot with several at one step runs them in this order; at its end too: its end
+    time stays the end of its last step, the meets after it wait on from there)."""
     for tl in timelines:
         tl.waits = [0.0] * len(tl.segments)
+    after_end: dict[int, float] = {}  # s, when a robot has passed its meets at its end so far
     for x, kx, y, ky in meets:
-        ready_x, ready_y = timelines[x].ready(kx), timelines[y].ready(ky)
-        go = max(ready_x, ready_y)
-        for tl, k, ready in ((timelines[x], kx, ready_x), (timelines[y], ky, ready_y)):
+        ready = []
+        for r, k in ((x, kx), (y, ky)):
+            tl = timelines[r]
+            ready.append(after_end.get(r, tl.end()) if k >= len(tl.segments) else tl.ready(k))
+        go = max(ready)
+        for (r, k), t in zip(((x, kx), (y, ky)), ready):
+            tl = timelines[r]
             if k < len(tl.segments):
-                tl.waits[k] += go - ready
+                tl.waits[k] += go - t
+            else:
+                after_end[r] = go
 
 
 def clock_clearance(a: Timeline, b: Timeline, pair: PairDistance, margin: float) -> float:
