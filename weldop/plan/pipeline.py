@@ -26,6 +26,7 @@ from weldop.collision.motion import check_motion
 from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
 from weldop.kinematics import load_robot
+from weldop import warmup
 from weldop.parallel import Helper
 from weldop.plan.assign import AssignOptions, assign_joints
 from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
@@ -627,15 +628,20 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     (``coordinate_assignment``), and the result as plain data."""
     seed = cell.seed if seed is None else seed
     options = planner_options(cell.process.advanced)
-    with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
-        env = prepare(cell, robots, seed, options, progress)
-        env.helper = helper
-        helper.ready(env)
-        progress("assign: the paper's principles, then balance the robots' times")
-        estimate_times(env)
-        assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
-                                          env.robot_time.estimate, options.assignment)
-        run = best_coordinated(env, assignment, trace)
+    compiling = warmup.start()  # first run on this machine: the kernels compile beside the plan
+    try:
+        with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
+            env = prepare(cell, robots, seed, options, progress)
+            warmup.finish(compiling)  # the helper forked next finds every kernel compiled
+            env.helper = helper
+            helper.ready(env)
+            progress("assign: the paper's principles, then balance the robots' times")
+            estimate_times(env)
+            assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
+                                              env.robot_time.estimate, options.assignment)
+            run = best_coordinated(env, assignment, trace)
+    finally:
+        warmup.stop(compiling)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
                 input_hash(cell), (), (timing_note(len(robots)),), tuple(run.interlocks), run.robot_clear, tuple(trace),

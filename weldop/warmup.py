@@ -1,0 +1,111 @@
+"""Compile the numba kernels on two cores on the first run (they are cached after it).
+
+numba compiles each kernel on its first call and caches the machine code on disk
+(``cache=True``: beside the module, or numba's per-user cache where that is not
+writable, or ``NUMBA_CACHE_DIR``). On a fresh install that is seconds before the first
+plan can go on, and the plan's helper process (forked once the plan's state is built)
+would compile the same kernels again beside this one. So when some kernel has no cache
+yet (``cold``), ``start`` compiles the sequencer's and the interlocks' kernels in a
+process of its own while the plan builds its state; the plan compiles the grid's
+kernels itself (``compile_grid``), waits for that process (``finish``), and only then
+forks its helper, which finds every kernel compiled or cached (numba writes its cache
+files atomically). The kernels are compiled through small calls with the types the
+planner passes, so the cached signatures are the ones the plan looks up. Compiling
+changes no result: the plan is the same bytes either way.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+from pathlib import Path
+
+
+def _kernels() -> list:
+    """Every top-level kernel the planner calls, in the order a plan first needs them."""
+    from weldop.avoid import aco
+    from weldop.plan import interlock
+    from weldop.sequence import kernels
+
+    return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, kernels.population_cost,
+            kernels.random_velocities, kernels.move_particles, kernels.local_search, interlock._rendezvous_dp]
+
+
+def cold() -> bool:
+    """Whether some kernel has no cache file yet (it would be compiled on its first call)."""
+    try:
+        return any(not Path(k._cache._cache_file._index_path).exists() for k in _kernels())
+    except AttributeError:  # another numba's cache layout: just compile as the plan goes
+        return False
+
+
+def compile_search() -> None:
+    """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
+    import numpy as np
+
+    from weldop.plan.interlock import Conflicts, schedule_syncs
+    from weldop.sequence import Problem, solve
+
+    conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
+    schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
+    pts = np.random.default_rng(0).random((12, 2))
+    cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+    solve(Problem(cost, cost[0].copy(), cost[0].copy()), "gcpso-ls", 10, 5, np.random.default_rng(0))
+
+
+def compile_grid() -> None:
+    """The grid's kernels (routes, detours, dilation), through a tiny grid."""
+    import numpy as np
+
+    from weldop.avoid.aco import ACOOptions, aco_path, shortest_grid_path
+    from weldop.avoid.grid import dilate
+    from weldop.avoid.route import segment_mask_check
+
+    free = np.ones((8, 8, 8), dtype=bool)
+    start, goal = np.array([1, 1, 1], dtype=np.int64), np.array([6, 6, 6], dtype=np.int64)
+    aco_path(free, start, goal, 1, ACOOptions(iterations=1, ants=1))
+    shortest_grid_path(free, start, goal)
+    segment_mask_check(free, np.zeros(3, dtype=np.int64), np.zeros(3), 0.005, np.zeros(3), np.full(3, 0.01), 0.0025)
+    occupied = np.zeros((5, 5, 5), dtype=bool)
+    occupied[2, 2, 2] = True
+    dilate(occupied, 1.5)
+
+
+def compile_kernels() -> None:
+    """Every kernel, in one process."""
+    compile_search()
+    compile_grid()
+
+
+def _run() -> None:
+    try:
+        compile_search()
+    except Exception:  # noqa: BLE001 - a failed warm-up only means the plan compiles for itself
+        pass
+
+
+def start():
+    """The process compiling the sequencer's and the interlocks' kernels when some kernel
+    is not cached yet (else None); ``finish`` waits for it. None when planning in one
+    process (WELDOP_JOBS=1)."""
+    from weldop.parallel import start_method
+
+    method = start_method()
+    if method is None or not cold():
+        return None
+    proc = mp.get_context(method).Process(target=_run, name="weldop-warmup", daemon=True)
+    proc.start()
+    return proc
+
+
+def finish(proc) -> None:
+    """Compile the grid's kernels here, then wait for the process (before the helper forks)."""
+    if proc is not None:
+        compile_grid()
+        proc.join()
+
+
+def stop(proc) -> None:
+    """End the process if the plan failed before ``finish`` (its cache files are whole or absent)."""
+    if proc is not None and proc.is_alive():
+        proc.terminate()
+        proc.join()
