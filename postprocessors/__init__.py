@@ -4,7 +4,7 @@ A post-processor module defines::
 
     NAME: str                                    # how cells and the CLI choose it
     def write(plan: Plan, out_dir: Path) -> list[Path]   # write out_dir/<task>/...
-    MAX_ROBOTS: int                              # optional: the most robots its programs coordinate
+    def cell_refusal(cell) -> tuple[str, str] | None   # optional: (key, expected) it cannot write, before planning
 
 abb_rapid (RAPID modules, MultiMove) and kuka_krl (KRL .src/.dat) are the two; a Fanuc TP
 writer would be one new module here.

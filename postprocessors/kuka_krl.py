@@ -17,11 +17,16 @@ cycle is then longer than the plan's); a LIN passes its point within ``$APO.CDIS
 where the ABB program has the approach zone. Outputs are set after an advance-run
 stop (``WAIT SEC 0``), so with the robot at the point.
 
-Interlocks are an I/O handshake between the two controllers: each robot shows the
+Interlocks are an I/O handshake between two controllers: each robot shows the
 number of the rendezvous it has reached on an 8-bit output group (``SYNC_OUT``),
 wired to the partner's input group (``SYNC_IN``), and waits until the partner shows
 the same number or the next one; rendezvous 1 is the start, the last the end of the
-cycle, the same sequence as the ABB program's WaitSyncTask.
+cycle, the same sequence as the ABB program's WaitSyncTask. In a station of three or
+four robots every robot has one such pair of groups per partner (``SYNC_OUT_3``,
+``SYNC_IN_3``, ``MEET_3``: towards robot 3), the k-th partner's (in task order) at
+``sync_output`` / ``sync_input`` + 8 k, numbered by that pair's own rendezvous; a robot
+meets its partners at the start and at the end in task order, so the pairs' start and
+end rendezvous follow one order and cannot wait for each other in a circle.
 """
 
 from __future__ import annotations
@@ -32,12 +37,11 @@ from pathlib import Path
 import numpy as np
 
 from weldop import __version__
-from weldop.cell.schema import KEYS, KRL_IO_DEFAULTS, first_overlap
+from weldop.cell.schema import KEYS, KRL_IO_DEFAULTS, MAX_KRL_IO, first_overlap
 from weldop.plan.model import Plan, RobotPlan, Step
 from weldop.units import fixed
 
 NAME = "kuka_krl"
-MAX_ROBOTS = 2  # the rendezvous handshake is one pair of I/O groups between two controllers
 INDENT = "  "
 AXIS_SIGN = (-1, 1, 1, -1, 1, -1)  # KUKA axis value per ABB axis value
 AXIS_OFFSET_DEG = (0.0, -90.0, 90.0, 0.0, 0.0, 0.0)
@@ -138,14 +142,27 @@ def point_names(rp: RobotPlan) -> dict[str, str]:
     return out
 
 
-def rendezvous(plan: Plan, rp: RobotPlan) -> dict[str, int]:
-    """Number of every rendezvous of the cycle: 1 the start, the interlocks in program
-    order, the last the end; the same sequence for every robot."""
-    seq = [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
-    for other in plan.robots:
-        theirs = [n for s in other.steps for n in s.interlocks] + list(other.end_interlocks)
-        if theirs != seq:
-            raise ValueError(f"{rp.task} and {other.task} pass their interlocks in different orders")
+def partners(plan: Plan, rp: RobotPlan) -> list[tuple[RobotPlan, str]]:
+    """The robot's partners in task order, with the suffix of their handshake's names
+    ("" with two robots: SYNC_OUT; else the partner's robot number: SYNC_OUT_3)."""
+    others = [(k, o) for k, o in enumerate(plan.robots) if o is not rp]
+    return [(o, "" if len(plan.robots) == 2 else f"_{k + 1}") for k, o in others]
+
+
+def _interlocks(rp: RobotPlan) -> list[str]:
+    return [n for s in rp.steps for n in s.interlocks] + list(rp.end_interlocks)
+
+
+def rendezvous(plan: Plan, rp: RobotPlan, other: RobotPlan | None = None) -> dict[str, int]:
+    """Number of every rendezvous of the cycle of ``rp`` and ``other`` (default: its only
+    partner): 1 the start, their interlocks in program order, the last the end; the
+    same sequence for both robots."""
+    if other is None:
+        other = partners(plan, rp)[0][0]
+    theirs = set(_interlocks(other))
+    seq = [n for n in _interlocks(rp) if n in theirs]
+    if [n for n in _interlocks(other) if n in set(seq)] != seq:
+        raise ValueError(f"{rp.task} and {other.task} pass their interlocks in different orders")
     numbers = {"START": 1, **{n: k + 2 for k, n in enumerate(seq)}, "END": max(len(seq) + 2, MIN_RENDEZVOUS)}
     if numbers["END"] >= 2 ** SYNC_BITS:
         raise ValueError(f"{len(seq)} interlocks do not fit the {SYNC_BITS}-bit rendezvous numbers")
@@ -163,9 +180,10 @@ def signals(plan: Plan, rp: RobotPlan) -> list[tuple[str, str, int, int]]:
         out.append(("GUN_CLOSED", "$IN", io["closed_input"], io["closed_input"]))
     if gun.opened_input:
         out.append(("GUN_OPENED", "$IN", io["opened_input"], io["opened_input"]))
-    if len(plan.robots) > 1:
-        out += [("SYNC_OUT", "$OUT", io["sync_output"], io["sync_output"] + SYNC_BITS - 1),
-                ("SYNC_IN", "$IN", io["sync_input"], io["sync_input"] + SYNC_BITS - 1)]
+    for k, (_, suffix) in enumerate(partners(plan, rp) if len(plan.robots) > 1 else []):
+        first_out, first_in = io["sync_output"] + SYNC_BITS * k, io["sync_input"] + SYNC_BITS * k
+        out += [(f"SYNC_OUT{suffix}", "$OUT", first_out, first_out + SYNC_BITS - 1),
+                (f"SYNC_IN{suffix}", "$IN", first_in, first_in + SYNC_BITS - 1)]
     if rp is plan.robots[0]:  # the cycle handshake with the cell's PLC
         for given, name, kind, key in ((proc.part_present_input, "PART_PRESENT", "$IN", "part_present_input"),
                                        (proc.cycle_start_input, "CYCLE_START", "$IN", "start_input"),
@@ -177,6 +195,33 @@ def signals(plan: Plan, rp: RobotPlan) -> list[tuple[str, str, int, int]]:
         if found is not None:
             raise ValueError(f"{found[0][2]} and {found[1][2]} share {kind}[{found[1][0]}]")
     return out
+
+
+def cell_refusal(cell) -> tuple[str, str] | None:
+    """(key path, what is expected) when the I/O numbers the programs use cannot hold the
+    robots' handshakes (one group of 8 per partner), checked before planning; else None."""
+    io = {**DEFAULT_IO, **cell.process.krl_io}
+    proc, guns = cell.process, [r.gun for r in cell.robots]
+    optional = (("closed_input", any(g.closed_input for g in guns)),
+                ("opened_input", any(g.opened_input for g in guns)),
+                ("part_present_input", proc.part_present_input), ("start_input", proc.cycle_start_input),
+                ("done_output", proc.cycle_done_output))
+    used = {"close_output", "open_output", "sync_output", "sync_input"} | {k for k, given in optional if given}
+    groups = SYNC_BITS * (len(cell.robots) - 1)
+    for suffix in ("_output", "_input"):
+        spans = [(io[k], io[k] + (groups - 1 if k.startswith("sync") else 0), k) for k in io
+                 if k.endswith(suffix) and k in used]
+        top = max(spans)
+        if top[1] > MAX_KRL_IO:
+            return (f"process.krl_io.{top[2]}", f"{top[2]} {top[0]}..{top[1]} for {len(cell.robots)} robots (8 per "
+                    f"partner) past {MAX_KRL_IO}; expected a lower first number")
+        found = first_overlap(spans)
+        if found is not None:
+            (a0, b0, k0), (a1, b1, k1) = found
+            return (f"process.krl_io.{k1}", f"{k1} {a1} overlaps {k0} ({a0}..{b0} and {a1}..{b1}, with "
+                    f"{len(cell.robots)} robots each robot's handshakes take 8 per partner); expected numbers "
+                    "of their own")
+    return None
 
 
 def signal_line(name: str, kind: str, first: int, last: int) -> str:
@@ -195,8 +240,10 @@ def write_dat(plan: Plan, rp: RobotPlan) -> str:
              f"DECL REAL HOME_TOL={fixed(math.degrees(proc.home_tolerance), 4)}",
              f"DECL FRAME TOOL_W={{{frame(tool_frame(rp))}}}",
              f"DECL LOAD LOAD_W={load(rp)}",
-             f"DECL FRAME BASE_W={{{frame(plan.wobj)}}}",
-             f"DECL INT SYNC_LAST={rendezvous(plan, rp)['END']}"]
+             f"DECL FRAME BASE_W={{{frame(plan.wobj)}}}"]
+    if len(plan.robots) > 1:
+        lines += [f"DECL INT SYNC_LAST{suffix}={rendezvous(plan, rp, other)['END']}"
+                  for other, suffix in partners(plan, rp)]
     lines += [signal_line(*sig) for sig in signals(plan, rp)]
     declared = set()
     for step in rp.steps:
@@ -217,7 +264,9 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     io = io_numbers(plan)
     gun = rp.gun
     multi = len(plan.robots) > 1
-    numbers = rendezvous(plan, rp) if multi else {}
+    mates = partners(plan, rp) if multi else []
+    numbers = {suffix: rendezvous(plan, rp, other) for other, suffix in mates}
+    meet_of = {n: suffix for suffix, nums in numbers.items() for n in nums if n not in ("START", "END")}
     lines = ["&ACCESS RVP", "&REL 1", f"DEF {name}( )"]
     add = lambda text, level=1: lines.append(INDENT * level + text)  # noqa: E731
     add(f"; weldop {__version__} - cell {comment(plan.cell_name)} - robot {rp.task} (KR C4/C5, KSS 8)")
@@ -227,9 +276,17 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     add(f"; gun: $OUT[{io['close_output']}] close, $OUT[{io['open_output']}] open"
         + (f", $IN[{io['closed_input']}] closed" if gun.closed_input else "")
         + (f", $IN[{io['opened_input']}] opened" if gun.opened_input else ""))
-    if multi:
-        add(f"; interlocks: rendezvous number on $OUT[{io['sync_output']}..{io['sync_output'] + SYNC_BITS - 1}], "
-            f"the partner's on $IN[{io['sync_input']}..{io['sync_input'] + SYNC_BITS - 1}] (wired crosswise)")
+    for k, (other, suffix) in enumerate(mates):
+        o, i = io["sync_output"] + SYNC_BITS * k, io["sync_input"] + SYNC_BITS * k
+        if not suffix:
+            add(f"; interlocks: rendezvous number on $OUT[{o}..{o + SYNC_BITS - 1}], the partner's on "
+                f"$IN[{i}..{i + SYNC_BITS - 1}] (wired crosswise)")
+            continue
+        mine = [m for m, _ in partners(plan, other)].index(rp)  # this robot's slot on the partner's controller
+        po, pi = io["sync_output"] + SYNC_BITS * mine, io["sync_input"] + SYNC_BITS * mine
+        add(f"; interlocks with {other.task}: rendezvous number on $OUT[{o}..{o + SYNC_BITS - 1}] (wired to its "
+            f"$IN[{pi}..{pi + SYNC_BITS - 1}]), its number on $IN[{i}..{i + SYNC_BITS - 1}] (from its "
+            f"$OUT[{po}..{po + SYNC_BITS - 1}])")
     add("; generated: change the cell file and plan again rather than editing this program")
     add("DECL BOOL AT_HOME")
     add("DECL INT AXIS_NR")
@@ -253,9 +310,9 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     add(f"$APO.CDIS = {fixed(proc.approach_zone * 1000.0, 3)}")
     if "CYCLE_DONE" in used:
         add("CYCLE_DONE = FALSE")
-    if multi:  # a number left from a cycle that did not end is withdrawn; a finished cycle's stays for the partner
-        add("IF SYNC_OUT <> SYNC_LAST THEN")
-        add("SYNC_OUT = 0", 2)
+    for _, suffix in mates:  # a number left from a cycle that did not end is withdrawn; a finished cycle's stays
+        add(f"IF SYNC_OUT{suffix} <> SYNC_LAST{suffix} THEN")
+        add(f"SYNC_OUT{suffix} = 0", 2)
         add("ENDIF")
     add("; start: every axis within HOME_TOL deg of XHOME_W, else stop; then home at reduced speed")
     add("AT_HOME = TRUE")
@@ -276,14 +333,15 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     for name in ("PART_PRESENT", "CYCLE_START"):
         if name in used:
             add(f"WAIT FOR {name}")
-    if multi:
+    for other, suffix in mates:  # the partners in task order: every robot meets them in one order
         # before this robot shows 1 the partner cannot have passed the start: a 2 is left from a cycle it did not end
-        add("WAIT FOR SYNC_IN <> 2 ; not a number left from the partner's unfinished cycle")
-        add("MEET(1) ; rendezvous START")
+        add(f"WAIT FOR SYNC_IN{suffix} <> 2 ; not a number left from the partner's unfinished cycle")
+        add(f"MEET{suffix}(1) ; rendezvous START" + (f" with {other.task}" if suffix else ""))
     speed = None
     for step in rp.steps[1:]:
         for n in step.interlocks:
-            add(f"MEET({numbers[n]}) ; rendezvous {n}")
+            suffix = meet_of[n]
+            add(f"MEET{suffix}({numbers[suffix][n]}) ; rendezvous {n}")
         if step.kind == "home":
             add("PTP XHOME_W")
             continue
@@ -301,10 +359,13 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
         if step.kind == "weld":
             add(f"WELD_SPOT({fixed(step.weld_time, 3)})")
     for n in rp.end_interlocks:
-        add(f"MEET({numbers[n]}) ; rendezvous {n}")
-    if multi:
-        for k in range(len(numbers) - 1, numbers["END"]):  # the end, and the extra ones of a short cycle
-            add(f"MEET({k + 1}) ; rendezvous END" + ("" if k + 1 == numbers["END"] else " (short cycle: one more)"))
+        suffix = meet_of[n]
+        add(f"MEET{suffix}({numbers[suffix][n]}) ; rendezvous {n}")
+    for other, suffix in mates:
+        nums = numbers[suffix]
+        for k in range(len(nums) - 1, nums["END"]):  # the end, and the extra ones of a short cycle
+            add(f"MEET{suffix}({k + 1}) ; rendezvous END" + (f" with {other.task}" if suffix else "")
+                + ("" if k + 1 == nums["END"] else " (short cycle: one more)"))
     if "CYCLE_DONE" in used:
         add("WAIT SEC 0")
         add("CYCLE_DONE = TRUE")
@@ -323,27 +384,25 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     if gun.opened_input:
         add("WAIT FOR GUN_OPENED")
     lines.append("END")
-    if multi:
-        lines += ["", "DEF MEET(NR:IN)"]
-        add("; show rendezvous NR, wait until the partner shows NR or the next one")
+    for other, suffix in mates:
+        lines += ["", f"DEF MEET{suffix}(NR:IN)"]
+        add("; show rendezvous NR, wait until the partner shows NR or the next one"
+            + (f" (the partner: {other.task})" if suffix else ""))
         add("DECL INT NR")
         add("DECL INT NEXT_NR")
         add("WAIT SEC 0 ; advance-run stop: the robot is at the point before the rendezvous")
-        add("SYNC_OUT = NR")
+        add(f"SYNC_OUT{suffix} = NR")
         add("NEXT_NR = NR + 1")
-        add("IF NEXT_NR > SYNC_LAST THEN")
+        add(f"IF NEXT_NR > SYNC_LAST{suffix} THEN")
         add("NEXT_NR = 1", 2)
         add("ENDIF")
-        add("WAIT FOR (SYNC_IN == NR) OR (SYNC_IN == NEXT_NR)")
+        add(f"WAIT FOR (SYNC_IN{suffix} == NR) OR (SYNC_IN{suffix} == NEXT_NR)")
         lines.append("END")
     return "\n".join(lines) + "\n"
 
 
 def write(plan: Plan, out_dir: Path) -> list[Path]:
     """Write ``out_dir/<task>/weld_<task>.src`` and ``.dat`` for every robot."""
-    if len(plan.robots) > MAX_ROBOTS:
-        raise ValueError(f"it writes at most {MAX_ROBOTS} robots (one rendezvous handshake between two "
-                         f"controllers), the plan has {len(plan.robots)}")
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     for rp in plan.robots:

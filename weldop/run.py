@@ -42,11 +42,9 @@ def plan_to_folder(cell_file: str | Path, out_dir: str | Path, *, seed: int | No
     else:
         name = cell.process.postprocessor
         post = postprocessors.get(name, source=str(cell.path), key="process.postprocessor")
-    most = getattr(post, "MAX_ROBOTS", None)
-    if most is not None and len(cell.robots) > most:  # refused before the planning, not after
-        raise InputError(str(cell.path), "robots", f"the {name} post-processor writes cells of at most {most} robots, "
-                         f"this one has {len(cell.robots)}; expected at most {most} robots or another post-processor "
-                         "(abb_rapid: up to 4 MultiMove tasks)")
+    refusal = getattr(post, "cell_refusal", None)
+    if refusal is not None and (found := refusal(cell)) is not None:  # refused before the planning, not after
+        raise InputError(str(cell.path), found[0], f"the {name} post-processor: {found[1]}")
     plan = plan_cell(cell, robots, seed=seed, progress=progress)
     with staged_output(out_dir, force) as tmp:
         progress(f"write {name} programs and reports")

@@ -132,12 +132,17 @@ def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planne
     assert all(r.joints for r in plan.robots)
 
 
+def _names(rp):
+    return [x for s in rp.steps for x in s.interlocks] + list(rp.end_interlocks)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", PLANNED)
 def test_bundled_cell_krl_passes_the_checks_and_kuka_kinematics(planned, name, tmp_path):
     """The same plan through the KUKA post: the KRL check, every E6POS on the TCP a
     KUKA-convention forward kinematics gives for the planned solution (1 um) with its
-    Status and Turn, and both robots passing the same rendezvous in the same order."""
+    Status and Turn, every pair of robots passing their rendezvous in the same order,
+    and the handshakes of a station run without a deadlock."""
     import sys
 
     import numpy as np
@@ -148,11 +153,6 @@ def test_bundled_cell_krl_passes_the_checks_and_kuka_kinematics(planned, name, t
     from test_kuka_krl import arm_lengths, kuka_fk, kuka_status_turn, pose_of
 
     cell, robots, plan, _ = planned(name)
-    if len(robots) > kuka_krl.MAX_ROBOTS:  # one handshake between two controllers: refused, not half written
-        with pytest.raises(ValueError, match="at most 2 robots"):
-            kuka_krl.write(plan, tmp_path)
-        assert not any(tmp_path.iterdir())
-        return
     kuka_krl.write(plan, tmp_path)
     g = arm_lengths()
     meets = []
@@ -170,6 +170,26 @@ def test_bundled_cell_krl_passes_the_checks_and_kuka_kinematics(planned, name, t
             assert np.abs(step.pose[:3, 3] - tcp[:3, 3]).max() < 1e-6
             fields = prog.points[step.target][1]
             assert (fields["S"], fields["T"]) == kuka_status_turn(axes, g), step.target
-        meets.append([int(a) for n, a in prog.calls if n == "MEET"])
-    # the start, every interlock, the end (a cycle meets at least three times)
-    assert meets[0] == meets[1] == list(range(1, max(len(plan.interlocks) + 2, 3) + 1))
+        meets.append([(n, int(a)) for n, a in prog.calls if n.startswith("MEET")])
+    n = len(robots)
+    routine = {(x, y): "MEET" if n == 2 else f"MEET_{y + 1}" for x in range(n) for y in range(n) if x != y}
+    for x in range(n):
+        for y in range(x + 1, n):  # each pair: the start, its interlocks, the end (at least three), the same in both
+            shared = set(_names(plan.robots[x])) & set(_names(plan.robots[y]))
+            mine = [k for r, k in meets[x] if r == routine[(x, y)]]
+            assert mine == [k for r, k in meets[y] if r == routine[(y, x)]]
+            assert mine == list(range(1, max(len(shared) + 2, 3) + 1))
+    # the controllers run every robot's handshakes in program order without waiting in a circle
+    pending = [[(r, k) for r, k in m] for m in meets]
+    while any(pending):
+        fired = False
+        for x in range(n):
+            if not pending[x]:
+                continue
+            r, k = pending[x][0]
+            y = next(y for y in range(n) if y != x and routine[(x, y)] == r)
+            if pending[y] and pending[y][0] == (routine[(y, x)], k):
+                pending[x].pop(0)
+                pending[y].pop(0)
+                fired = True
+        assert fired, "the KRL handshakes wait for each other in a circle"

@@ -54,15 +54,24 @@ def test_unknown_postprocessor(tmp_path, small_cell):
     assert not (tmp_path / "o").exists()
 
 
-def test_a_post_that_writes_two_robots_refuses_a_station_of_three_before_planning(tmp_path):
+def test_krl_io_too_small_for_a_station_is_refused_before_planning(tmp_path):
+    import yaml
+
     from conftest import ROOT
 
-    res = run_weldop("plan", ROOT / "cells" / "underbody_triple_irb2400" / "cell.yaml", "--out", tmp_path / "o",
-                     "--postprocessor", "kuka_krl")
+    src = ROOT / "cells" / "underbody_triple_irb2400"
+    doc = yaml.safe_load((src / "cell.yaml").read_text())
+    for r in doc["robots"]:
+        r["urdf"] = str((src / r["urdf"]).resolve())
+    doc["workpiece"]["mesh"] = str(src / "part.stl")
+    doc["process"]["krl_io"] = {"close_output": 20}  # clear of two robots' 9..16, not of three robots' 9..24
+    cell = tmp_path / "cell.yaml"
+    cell.write_text(yaml.safe_dump(doc, sort_keys=False))
+    res = run_weldop("plan", cell, "--out", tmp_path / "o", "--postprocessor", "kuka_krl")
     assert res.returncode == 2 and "Traceback" not in res.stderr
     errors = [x for x in res.stderr.splitlines() if x.startswith("weldop: error:")]
-    assert len(errors) == 1 and "cell.yaml: robots: the kuka_krl post-processor writes cells of at most 2 robots" \
-        in errors[0]
+    assert len(errors) == 1 and "cell.yaml: process.krl_io.close_output: the kuka_krl post-processor: " \
+        "close_output 20 overlaps sync_output (9..24" in errors[0]
     assert "reach:" not in res.stderr  # refused before any planning
     assert not (tmp_path / "o").exists()
 
