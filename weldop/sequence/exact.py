@@ -91,3 +91,34 @@ def two_robot_minmax(p1: Problem, p2: Problem, allowed1: np.ndarray | None = Non
     worst = np.maximum(t1, t2[full ^ masks])
     best = int(np.argmin(worst))
     return float(worst[best]), best
+
+
+def minmax_assignment(problems: list[Problem], allowed: list[int] | None = None) -> float:
+    """Exact min-max over any number of robots: the smallest max over robots of their
+    best paths, over every assignment of the n joints (all problems order the same n
+    joints; ``allowed`` bit masks rule out joints a robot cannot weld). Robot by robot,
+    F(M) = min over submasks S of M of max(F_before(M without S), T_robot(S)): 3^n steps
+    per robot, for oracles on small cells."""
+    n = problems[0].n
+    full = (1 << n) - 1
+    masks = np.arange(1 << n)
+    tables = []
+    for k, p in enumerate(problems):
+        t = subset_path_costs(p)
+        if allowed is not None:
+            t = np.where((masks & ~int(allowed[k])) == 0, t, np.inf)
+        tables.append(t)
+    best = tables[0].copy()
+    for t in tables[1:]:
+        nxt = np.full(1 << n, np.inf)
+        for m in range(1 << n):
+            sub = m
+            while True:  # every submask of m for this robot, the rest for those before
+                v = max(best[m ^ sub], t[sub])
+                if v < nxt[m]:
+                    nxt[m] = v
+                if sub == 0:
+                    break
+                sub = (sub - 1) & m
+        best = nxt
+    return float(best[full])
