@@ -23,11 +23,12 @@ from pathlib import Path
 def _kernels() -> list:
     """Every top-level kernel the planner calls, in the order a plan first needs them."""
     from weldop.avoid import aco
-    from weldop.plan import interlock
+    from weldop.plan import costs, interlock
     from weldop.sequence import kernels
 
-    return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, kernels.population_cost,
-            kernels.random_velocities, kernels.move_particles, kernels.local_search, interlock._rendezvous_dp]
+    return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
+            kernels.population_cost, kernels.random_velocities, kernels.move_particles, kernels.local_search,
+            interlock._rendezvous_dp]
 
 
 def cold() -> bool:
@@ -39,9 +40,10 @@ def cold() -> bool:
 
 
 def compile_search() -> None:
-    """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
+    """The sequencer's, the cost matrices' and the interlocks' kernels, through a tiny problem of each."""
     import numpy as np
 
+    from weldop.plan.costs import quickest_pairs
     from weldop.plan.interlock import Conflicts, schedule_syncs
     from weldop.sequence import Problem, solve
 
@@ -50,6 +52,7 @@ def compile_search() -> None:
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     solve(Problem(cost, cost[0].copy(), cost[0].copy()), "gcpso-ls", 10, 5, np.random.default_rng(0))
+    quickest_pairs(np.zeros((2, 2, 6)), 0, np.array([1], dtype=np.int64), np.ones(6), np.ones(6), np.ones(6))
 
 
 def compile_grid() -> None:

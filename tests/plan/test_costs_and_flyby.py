@@ -209,3 +209,25 @@ def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):
         pos = np.array([p for s in found[0] for p in sample_positions(s, 0.002)])
         assert np.all(pos <= robot.upper + 1e-4) and np.all(pos >= robot.lower - 1e-4)
     assert flew >= 20
+
+
+def test_the_straight_legs_kernel_gives_numpys_closed_form_to_the_bit():
+    """The cost matrix's straight legs: the kernel's shortlist, timed by numpy, equals the
+    numpy closed form over every candidate pair (bit for bit, so plans do not change)."""
+    from weldop.plan.costs import quickest_pairs
+    from weldop.plan.jerk import rest_to_rest_time
+
+    rng = np.random.default_rng(0)
+    v, a, j = np.radians([150, 150, 150, 360, 360, 450.0]), np.radians([600, 600, 600, 1500, 1500, 2000.0]), \
+        np.radians([3000, 3000, 3000, 8000, 8000, 10000.0])
+    for scale in (1e-4, 1e-3, 0.05, 0.5, 1.0):  # every branch: jerk-, acceleration- and velocity-limited
+        big = rng.uniform(-3, 3, (30, 8, 6)) * scale
+        big[:, 5:] = big[:, :1]  # padded as the cost matrix pads (the first candidate repeated)
+        ks = np.array([k for k in range(30) if k != 3], dtype=np.int64)
+        dq = big[ks][:, None, :, :] - big[3][None, :, None, :]
+        expected = rest_to_rest_time(dq, v, a, j).min(axis=(1, 2))
+        near = np.argwhere(quickest_pairs(big, 3, ks, v, a, j))
+        got = np.full(len(ks), np.inf)
+        np.minimum.at(got, near[:, 0], rest_to_rest_time(big[ks[near[:, 0]], near[:, 2]] - big[3, near[:, 1]], v, a, j))
+        assert np.array_equal(got, expected)
+        assert len(near) < 3 * len(ks)  # a shortlist, not every pair

@@ -23,6 +23,7 @@ estimate.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from weldop.avoid.route import AirPath, AvoidContext, air_path
 from weldop.cell.model import Cell
@@ -159,8 +160,49 @@ def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: l
                 keys.append(key)
         if not ks:
             continue
-        dq = big_q[ks][:, None, :, :] - big_q[i][None, :, None, :]
-        t = rest_to_rest_time(dq, v, a, jerk)
         length = np.linalg.norm(p[ks] - p[i], axis=1)
-        t = np.maximum(t, (TCP_PEAK_RATIO * length / tcp_speed)[:, None, None]).min(axis=(1, 2))
+        ks = np.array(ks, dtype=np.int64)
+        # the kernel shortlists each joint's quickest candidate pairs (its cube root is not
+        # numpy's to the last bit); numpy's closed form then times just those, as before
+        near = np.argwhere(quickest_pairs(big_q, i, ks, v, a, jerk))
+        dq = big_q[ks[near[:, 0]], near[:, 2]] - big_q[i, near[:, 1]]
+        best = np.full(len(ks), np.inf)
+        np.minimum.at(best, near[:, 0], rest_to_rest_time(dq, v, a, jerk))
+        t = np.maximum(best, TCP_PEAK_RATIO * length / tcp_speed)
         memo.update(zip(keys, t.tolist()))
+
+
+SHORTLIST = 1e-9  # relative: candidate pairs this close to the quickest are timed exactly
+
+
+@njit(cache=True)
+def quickest_pairs(big_q, i, ks, v, a, j):
+    """(len(ks), width, width) bool: per joint ks[m], the candidate pairs (big_q[i, ca],
+    big_q[ks[m], cb]) whose ``rest_to_rest_time`` (the same closed form, axis by axis, the
+    slowest axis) is within SHORTLIST of the quickest pair's."""
+    width, axes = big_q.shape[1], big_q.shape[2]
+    times = np.empty((width, width))
+    out = np.zeros((len(ks), width, width), dtype=np.bool_)
+    for m in range(len(ks)):
+        best = np.inf
+        for ca in range(width):
+            for cb in range(width):
+                worst = 0.0
+                for x in range(axes):
+                    d = abs(big_q[ks[m], cb, x] - big_q[i, ca, x])
+                    a_v = min(a[x], np.sqrt(v[x] * j[x]))
+                    ramp = v[x] / a_v + a_v / j[x]
+                    if d >= v[x] * ramp:
+                        t = d / v[x] + ramp
+                    else:
+                        r = a[x] * a[x] / j[x]
+                        vp = 0.5 * (-r + np.sqrt(r * r + 4.0 * a[x] * d))
+                        t = 2.0 * (vp / a[x] + a[x] / j[x]) if vp >= r else 4.0 * np.cbrt(d / (2.0 * j[x]))
+                    worst = max(worst, t)
+                times[ca, cb] = worst
+                best = min(best, worst)
+        limit = best * (1.0 + SHORTLIST) + 1e-12
+        for ca in range(width):
+            for cb in range(width):
+                out[m, ca, cb] = times[ca, cb] <= limit
+    return out
