@@ -130,47 +130,49 @@ def box_gap(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:
     return np.sqrt(np.sum(d * d, axis=-1))
 
 
-def obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
-    """Separating-axis test of oriented boxes (centres (N, 3), axes as the columns of
-    (N, 3, 3), half extents (N, 3)): True where the 15 axes find them apart."""
+def _separating_axes(ca, ra, ha, cb, rb, hb):
+    """The 15 separating axes of pairs of oriented boxes (centres (N, 3), axes as the
+    columns of (N, 3, 3), half extents (N, 3)): per axis (centre offset projected,
+    the boxes' projected radii summed, the axis's length), the lengths those two use
+    (face axes 1, edge axes |a_i x b_j| as computed); rounding is counted against a gap."""
     rat = ra.transpose(0, 2, 1)
     r = rat @ rb  # a_i . b_j
     t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
     ar = np.abs(r) + 1e-9
-    apart = np.any(np.abs(t) > ha + (ar @ hb[:, :, None])[:, :, 0], axis=1)
-    apart |= np.any(np.abs((t[:, None, :] @ r)[:, 0, :]) > (ha[:, None, :] @ ar)[:, 0, :] + hb, axis=1)
-    for i in range(3):
+    one = np.ones(len(t))
+    for i in range(3):  # a's faces
+        yield np.abs(t[:, i]), ha[:, i] + (ar[:, i, :] * hb).sum(axis=1), one
+    tb = (t[:, None, :] @ r)[:, 0, :]
+    rb_sum = (ha[:, None, :] @ ar)[:, 0, :]
+    for j in range(3):  # b's faces
+        yield np.abs(tb[:, j]), rb_sum[:, j] + hb[:, j], one
+    for i in range(3):  # edge pairs
         i1, i2 = (i + 1) % 3, (i + 2) % 3
         for j in range(3):
             j1, j2 = (j + 1) % 3, (j + 2) % 3
             lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
             rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
                    + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
-            apart |= lhs > rhs
+            yield lhs, rhs, np.hypot(r[:, i1, j], r[:, i2, j])
+
+
+def obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
+    """Separating-axis test of oriented boxes (as ``_separating_axes``): True where one
+    of the 15 axes finds them apart."""
+    apart = np.zeros(len(ca), dtype=bool)
+    for lhs, rhs, _ in _separating_axes(ca, ra, ha, cb, rb, hb):
+        apart |= lhs > rhs
     return apart
 
 
 def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
-    """A lower bound (m) of the distance between oriented boxes (as ``obb_apart``): the
-    largest gap between their projections on the 15 separating axes (0 where none
-    separates them)."""
-    rat = ra.transpose(0, 2, 1)
-    r = rat @ rb  # a_i . b_j
-    t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
-    ar = np.abs(r) + 1e-9  # rounding counted against the gap
-    gap = np.max(np.abs(t) - ha - (ar @ hb[:, :, None])[:, :, 0], axis=1)
-    gap = np.maximum(gap, np.max(np.abs((t[:, None, :] @ r)[:, 0, :]) - (ha[:, None, :] @ ar)[:, 0, :] - hb, axis=1))
-    for i in range(3):
-        i1, i2 = (i + 1) % 3, (i + 2) % 3
-        for j in range(3):
-            j1, j2 = (j + 1) % 3, (j + 2) % 3
-            lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
-            rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
-                   + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
-            length = np.hypot(r[:, i1, j], r[:, i2, j])  # |a_i x b_j|, from the entries lhs and rhs use
-            edge = np.where(length > 1e-6, (lhs - rhs) / np.maximum(length, 1e-6), 0.0)
-            gap = np.maximum(gap, edge)
-    return np.maximum(gap, 0.0)
+    """A lower bound (m) of the distance between oriented boxes: the largest gap between
+    their projections on the 15 separating axes (0 where none separates them; edge axes
+    of nearly parallel edges, under 1e-6 long, left out)."""
+    gap = np.zeros(len(ca))
+    for lhs, rhs, length in _separating_axes(ca, ra, ha, cb, rb, hb):
+        gap = np.maximum(gap, np.where(length > 1e-6, (lhs - rhs) / np.maximum(length, 1e-6), 0.0))
+    return gap
 
 
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
