@@ -266,19 +266,25 @@ def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None
     return pts
 
 
+def point_key(p: np.ndarray) -> tuple:
+    """A point's part of ``air_path``'s cache key: its coordinates to 1 nm (tolist: the
+    same values as Python floats, half the cost of a numpy tuple)."""
+    return tuple(np.asarray(p, dtype=float).round(9).tolist())
+
+
 def air_path(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None = 0, label: str = "",
-             allow_transition: bool = True) -> AirPath:
+             allow_transition: bool = True, keys: tuple | None = None) -> AirPath:
     """The TCP path for an air move s -> e (workpiece frame, m); cached per (s, e, quick).
 
     ``seed`` None gives the quick estimate (A* on the same grid instead of the ant
     colony) that fills the sequencer's cost matrix; the programmed moves use the ants.
     ``allow_transition`` False skips the fixture transition point (for an arm that
     cannot follow it). When no path is found the method is "none", with the estimate's
-    prohibitive length and no points."""
-    # the cache key: the ends to 1 nm (tolist: the same values as Python floats, half the cost of a numpy tuple)
-    ks, ke = tuple(np.asarray(s, dtype=float).round(9).tolist()), tuple(np.asarray(e, dtype=float).round(9).tolist())
+    prohibitive length and no points. ``keys``: the ends' ``point_key`` when the caller
+    has them (a cost matrix asks for every pair of the same points)."""
+    ks, ke = keys if keys is not None else (point_key(s), point_key(e))
     if ke < ks:  # routes are symmetric: b -> a is a -> b reversed (so costs are symmetric too)
-        rev = air_path(ctx, e, s, seed, label, allow_transition)
+        rev = air_path(ctx, e, s, seed, label, allow_transition, (ke, ks))
         return AirPath(rev.points[::-1], rev.kinds[::-1], rev.length, rev.method)
     key = (ks, ke, seed is None) if allow_transition else (ks, ke, seed is None, "no transition")
     if key in ctx.cache:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from weldop.avoid.route import AirPath, AvoidContext, air_path
+from weldop.avoid.route import AirPath, AvoidContext, air_path, point_key
 from weldop.cell.model import Cell
 from weldop.kinematics import Robot
 from weldop.plan.configs import Candidate
@@ -103,13 +103,15 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
 
     memo = {} if memo is None else memo
 
+    pt_keys = {None: point_key(home_p), **{j: point_key(p) for j, p in zip(joint_ids, pts)}}
+
     def leg(a, b, pa, pb):
         air = exact.get((a, b))
         if air is None and (b, a) in exact:  # the route found the other way, walked a -> b
             rev = exact[(b, a)]
             air = AirPath(rev.points[::-1], rev.kinds[::-1], rev.length, rev.method)
         if air is None:
-            air = air_path(ctx, pa, pb, None)
+            air = air_path(ctx, pa, pb, None, keys=(pt_keys[a], pt_keys[b]))
         key = (model, a, b, air.method, round(air.length, 9))
         if key not in memo:
             memo[key] = leg_time(a, b, pa, pb, air)
@@ -128,7 +130,7 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
         return ruckig_leg(robot, qa, qb, piece_lengths(air, pa, pb), v)
 
     if model == "ruckig" and n > 1:
-        _straight_legs(robot, ctx, joint_ids, pts, qs, exact, memo, v)
+        _straight_legs(robot, ctx, joint_ids, pts, qs, exact, memo, v, [pt_keys[j] for j in joint_ids])
     for i, a in enumerate(joint_ids):
         for k, b in enumerate(joint_ids):
             if i != k:
@@ -139,7 +141,7 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
 
 
 def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: list[np.ndarray], qs: dict,
-                   exact: dict, memo: dict, tcp_speed: float) -> None:
+                   exact: dict, memo: dict, tcp_speed: float, point_keys: list[tuple]) -> None:
     """``ruckig_leg`` of every straight joint-to-joint leg not yet in ``memo``, one row of
     the matrix at a time (numpy over the other joints and all candidate pairs): the
     cost matrix of a few hundred joints is otherwise seconds of Python calls."""
@@ -153,7 +155,7 @@ def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: l
         for k, jb in enumerate(joint_ids):
             if k == i or (ja, jb) in exact or (jb, ja) in exact:
                 continue
-            air = air_path(ctx, p[i], p[k], None)
+            air = air_path(ctx, p[i], p[k], None, keys=(point_keys[i], point_keys[k]))
             key = ("ruckig", ja, jb, air.method, round(air.length, 9))
             if air.method == "straight" and key not in memo:
                 ks.append(k)
