@@ -12,6 +12,9 @@ programmed joint paths (the controller's corner zones at via points are not mode
 dynamic programme over (unit of a, unit of b): the shortest plan on the nominal Ruckig
 times among the safe ones, the fewest rendezvous on ties. This is the coordination
 diagram of O'Donnell and Lozano-Perez (1989) at the resolution of air moves and welds.
+In a station of three or four robots every pair whose units conflict gets its own
+rendezvous from this programme, chosen so that the pairs' rendezvous never wait for
+each other in a circle (``weldop.plan.rendezvous``).
 """
 
 from __future__ import annotations
