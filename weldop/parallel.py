@@ -20,7 +20,7 @@ from concurrent.futures import ProcessPoolExecutor
 _STATE: object = None  # this process's state, for the jobs the helper runs
 
 
-def _worker_signals() -> None:
+def worker_signals() -> None:
     """The worker leaves Ctrl-C and SIGTERM to the parent, which cleans up and ends it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
@@ -29,7 +29,7 @@ def _worker_signals() -> None:
 
 def _init(build: Callable | None, args: tuple) -> None:
     global _STATE
-    _worker_signals()
+    worker_signals()
     if build is not None:  # spawned: build the state here (a fork inherited the parent's)
         try:
             _STATE = build(*args)

@@ -80,6 +80,9 @@ def compile_kernels() -> None:
 
 
 def _run() -> None:
+    from weldop.parallel import worker_signals
+
+    worker_signals()  # Ctrl-C and SIGTERM are the plan's: it ends this process (stop)
     try:
         compile_search()
     except Exception:  # noqa: BLE001 - a failed warm-up only means the plan compiles for itself
