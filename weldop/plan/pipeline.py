@@ -3,7 +3,7 @@ stages: home checks -> reach (every IK candidate of every joint, with a clean li
 approach) -> avoid (the part's grid, fixture distances) -> time estimates -> assign
 -> per assignment ``coordinate_assignment``: order (sequencer on a cost matrix that
 includes detours and reversals), configuration choice and program (routed air
-moves, whole-arm checked motions), timing, and the two robots' rendezvous -> the
+moves, whole-arm checked motions), timing, and the rendezvous of every pair of robots -> the
 better of the balanced and the nearest-robot split -> the plain-data Plan. Each
 stage is a function of its own module; this one wires them (``Stages`` holds what
 the stages after the assignment share) and reports progress.
@@ -588,7 +588,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
 
 def timing_note(robots: int) -> str:
     """plan.json's note on what makespan_s is, for a cell of ``robots`` robots."""
-    return TIMING_NOTE.replace("both robots", "both robots" if robots == 2 else "all robots")
+    return TIMING_NOTE if robots == 2 else TIMING_NOTE.replace("both robots", "all robots")
 
 
 TIMING_NOTE = ("makespan_s: Ruckig jerk-limited joint-space segments, at rest at every weld, approach and "

@@ -1,4 +1,4 @@
-"""Both robots on one clock: Ruckig-timed programs (``time_program``), the robot-robot
+"""The robots on one clock: Ruckig-timed programs (``time_program``), the robot-robot
 distance (``PairDistance``, ``clock_clearance``), and the rendezvous (``WaitSyncTask``)
 as the controller runs them (``apply_syncs``); ``weldop.plan.interlock`` chooses them.
 """
