@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from weldop import __version__
-from weldop.cell.schema import KEYS, KRL_IO_DEFAULTS, MAX_KRL_IO, first_overlap
+from weldop.cell.schema import KEYS, KRL_IO_DEFAULTS, MAX_KRL_IO, first_overlap, krl_io_overlap
 from weldop.plan.model import Plan, RobotPlan, Step
 from weldop.units import fixed
 
@@ -180,7 +180,7 @@ def signals(plan: Plan, rp: RobotPlan) -> list[tuple[str, str, int, int]]:
         out.append(("GUN_CLOSED", "$IN", io["closed_input"], io["closed_input"]))
     if gun.opened_input:
         out.append(("GUN_OPENED", "$IN", io["opened_input"], io["opened_input"]))
-    for k, (_, suffix) in enumerate(partners(plan, rp) if len(plan.robots) > 1 else []):
+    for k, (_, suffix) in enumerate(partners(plan, rp)):
         first_out, first_in = io["sync_output"] + SYNC_BITS * k, io["sync_input"] + SYNC_BITS * k
         out += [(f"SYNC_OUT{suffix}", "$OUT", first_out, first_out + SYNC_BITS - 1),
                 (f"SYNC_IN{suffix}", "$IN", first_in, first_in + SYNC_BITS - 1)]
@@ -208,19 +208,16 @@ def cell_refusal(cell) -> tuple[str, str] | None:
                 ("done_output", proc.cycle_done_output))
     used = {"close_output", "open_output", "sync_output", "sync_input"} | {k for k, given in optional if given}
     groups = SYNC_BITS * (len(cell.robots) - 1)
-    for suffix in ("_output", "_input"):
-        spans = [(io[k], io[k] + (groups - 1 if k.startswith("sync") else 0), k) for k in io
-                 if k.endswith(suffix) and k in used]
-        top = max(spans)
-        if top[1] > MAX_KRL_IO:
-            return (f"process.krl_io.{top[2]}", f"{top[2]} {top[0]}..{top[1]} for {len(cell.robots)} robots (8 per "
-                    f"partner) past {MAX_KRL_IO}; expected a lower first number")
-        found = first_overlap(spans)
-        if found is not None:
-            (a0, b0, k0), (a1, b1, k1) = found
-            return (f"process.krl_io.{k1}", f"{k1} {a1} overlaps {k0} ({a0}..{b0} and {a1}..{b1}, with "
-                    f"{len(cell.robots)} robots each robot's handshakes take 8 per partner); expected numbers "
-                    "of their own")
+    for key in ("sync_output", "sync_input"):  # every other number is within range by the loader
+        if io[key] + groups - 1 > MAX_KRL_IO:
+            return (f"process.krl_io.{key}", f"{key} {io[key]}..{io[key] + groups - 1} for {len(cell.robots)} robots "
+                    f"(8 per partner) past {MAX_KRL_IO}; expected a lower first number")
+    found = krl_io_overlap(io, used, groups)
+    if found is not None:
+        (a0, b0, k0), (a1, b1, k1) = found
+        return (f"process.krl_io.{k1}", f"{k1} {a1} overlaps {k0} ({a0}..{b0} and {a1}..{b1}, with "
+                f"{len(cell.robots)} robots each robot's handshakes take 8 per partner); expected numbers "
+                "of their own")
     return None
 
 
@@ -241,9 +238,8 @@ def write_dat(plan: Plan, rp: RobotPlan) -> str:
              f"DECL FRAME TOOL_W={{{frame(tool_frame(rp))}}}",
              f"DECL LOAD LOAD_W={load(rp)}",
              f"DECL FRAME BASE_W={{{frame(plan.wobj)}}}"]
-    if len(plan.robots) > 1:
-        lines += [f"DECL INT SYNC_LAST{suffix}={rendezvous(plan, rp, other)['END']}"
-                  for other, suffix in partners(plan, rp)]
+    lines += [f"DECL INT SYNC_LAST{suffix}={rendezvous(plan, rp, other)['END']}"
+              for other, suffix in partners(plan, rp)]
     lines += [signal_line(*sig) for sig in signals(plan, rp)]
     declared = set()
     for step in rp.steps:
@@ -263,8 +259,7 @@ def write_src(plan: Plan, rp: RobotPlan) -> str:
     proc = plan.process
     io = io_numbers(plan)
     gun = rp.gun
-    multi = len(plan.robots) > 1
-    mates = partners(plan, rp) if multi else []
+    mates = partners(plan, rp)
     numbers = {suffix: rendezvous(plan, rp, other) for other, suffix in mates}
     meet_of = {n: suffix for suffix, nums in numbers.items() for n in nums if n not in ("START", "END")}
     lines = ["&ACCESS RVP", "&REL 1", f"DEF {name}( )"]

@@ -19,7 +19,7 @@ from weldop.cell.model import (Cell, Fixture, Gun, Primitive, ProcessSettings, R
                                default_gun)
 from weldop.cell.schema import (KRL_GROUP_BITS, KRL_IO_DEFAULTS, MAX_APPROACH_MM, MAX_JOINT_ID, MAX_JOINTS,
                                 MAX_KRL_IO, MAX_NUMBER, MAX_WELD_TIME, PROCESS_NON_NEGATIVE, PROCESS_POSITIVE,
-                                ROBOTS_PER_CELL, TIME_MODELS, WELD_ROUTINES, first_overlap, keys)
+                                ROBOTS_PER_CELL, TIME_MODELS, WELD_ROUTINES, keys, krl_io_overlap)
 from weldop.errors import InputError
 from weldop.geometry import quat_to_matrix, rpy_to_matrix, transform
 from weldop.rapid.names import EMITTED_NAMES, EMITTED_PATTERN, identifier_problem
@@ -441,15 +441,13 @@ def _check_krl_io(r: _Reader, given: dict[str, int]) -> None:
     """No two of kuka_krl's outputs (or inputs) share a number: the rendezvous number's
     eight would otherwise switch a gun signal."""
     io = {**KRL_IO_DEFAULTS, **given}
-    for suffix in ("_output", "_input"):
-        found = first_overlap((io[k], io[k] + (KRL_GROUP_BITS - 1 if k.startswith("sync") else 0), k) for k in io
-                              if k.endswith(suffix))
-        if found is not None:
-            (a0, b0, k0), (a1, b1, k1) = found
-            key = k1 if k1 in given else k0
-            other = k0 if key == k1 else k1
-            raise r.fail(f"process.krl_io.{key}", f"{key} {io[key]} overlaps {other} ({a0}..{b0} and {a1}..{b1}"
-                         f"{'' if other in given else ', its default'}); expected numbers of their own")
+    found = krl_io_overlap(io, io)
+    if found is not None:
+        (a0, b0, k0), (a1, b1, k1) = found
+        key = k1 if k1 in given else k0
+        other = k0 if key == k1 else k1
+        raise r.fail(f"process.krl_io.{key}", f"{key} {io[key]} overlaps {other} ({a0}..{b0} and {a1}..{b1}"
+                     f"{'' if other in given else ', its default'}); expected numbers of their own")
 
 
 def _advanced(r: _Reader, node: Any) -> dict[str, dict[str, float]]:

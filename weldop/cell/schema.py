@@ -75,6 +75,18 @@ def first_overlap(spans) -> tuple[tuple, tuple] | None:
     return None
 
 
+def krl_io_overlap(io: dict[str, int], keys, sync_width: int = KRL_GROUP_BITS) -> tuple[tuple, tuple] | None:
+    """Of kuka_krl's I/O numbers ``io`` named in ``keys``, the first two outputs, else
+    inputs, that share a number (``first_overlap``; a sync group is ``sync_width``
+    numbers wide), or None."""
+    for suffix in ("_output", "_input"):
+        found = first_overlap((io[k], io[k] + (sync_width - 1 if k.startswith("sync") else 0), k) for k in keys
+                              if k.endswith(suffix))
+        if found is not None:
+            return found
+    return None
+
+
 def keys(mapping: str) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """(required, optional) keys of one of the cell file's mappings."""
     return KEYS[mapping]
