@@ -114,26 +114,23 @@ def choose_meets(pairs: list[tuple[int, int]], robots: int, bounds: list[list[in
     Returns (the meets in run order, None) or (None, the pair that found none: alone
     when it was chosen first, else the last to fail)."""
     tried: set[tuple] = set()
-    order = list(pairs)
+    order: tuple | None = tuple(pairs)
     failed = None
-    candidates = itertools.chain([order], itertools.permutations(pairs))
-    while True:
-        key = tuple(order)
-        if key not in tried:
-            tried.add(key)
+    others = itertools.permutations(pairs)
+    while order is not None:
+        if order not in tried:
+            tried.add(order)
             meets, failed = _meets_in_order(order, robots, bounds, schedule, unit_times)
             if failed is None:
                 return meets, None
             if failed == order[0]:  # no rendezvous keep this pair apart even alone
                 return None, failed
-            if failed in order:  # try it first next
-                order = [failed] + [p for p in order if p != failed]
-                if tuple(order) not in tried:
-                    continue
-        nxt = next(candidates, None)
-        if nxt is None:
-            return None, failed
-        order = list(nxt)
+            first = (failed, *(p for p in order if p != failed))  # try it first next
+            if first not in tried:
+                order = first
+                continue
+        order = next(others, None)
+    return None, failed
 
 
 def _meets_in_order(pairs, robots, bounds, schedule, unit_times):
