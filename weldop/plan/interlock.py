@@ -239,6 +239,7 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
     pairs = {(x, y): PairDistance(arms[x], arms[y]) for x in range(n) for y in range(x + 1, n)}
+    # a robot's sweep needs only its own arm: that side of any pair holding it
     sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1,
                     unit_samples(arms[x].robot, tl, bd, options))
               for x, (tl, bd) in enumerate(zip(timelines, bounds))]
