@@ -148,11 +148,14 @@ def _edit(path, old, new, count=1):
 
 
 def _edit_csv(path, row, column, value):
+    """Change one cell of a sequence.csv: ``row`` counts data rows from 0, or names the row's target."""
     import csv
 
     with path.open(newline="") as fh:
         rows = list(csv.reader(fh))
     col = rows[0].index(column)
+    if isinstance(row, str):
+        row = next(i for i, r in enumerate(rows[1:]) if r[rows[0].index("target")] == row)
     rows[row + 1][col] = value(rows[row + 1][col]) if callable(value) else value
     with path.open("w", newline="") as fh:
         csv.writer(fh, lineterminator="\n").writerows(rows)
@@ -167,6 +170,7 @@ def _edit_json(path, change):
 
 
 T1 = "T_ROB1/Weld_T_ROB1.mod"
+T1_CSV = "T_ROB1/sequence.csv"
 MUTATIONS = {  # name: (mutation of a copy of the golden output, what the diff must say)
     "weld target moved": (lambda d: _edit(d / T1, "pW027 := [[150.000,", "pW027 := [[155.000,"),
                           ["joint 27: target pW027 moved 5.000 mm (dx +5.000 dy +0.000 dz +0.000)"]),
@@ -174,8 +178,8 @@ MUTATIONS = {  # name: (mutation of a copy of the golden output, what the diff m
                                  "[-1,-1,0,1]", "pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,"
                                  "0.500000],[-1,-1,0,0]"),
                  ["joint 27: target pR027 confdata [-1,-1,0,1] -> [-1,-1,0,0]"]),
-    "wrist flip": (lambda d: (_edit_csv(d / "T_ROB1/sequence.csv", 5, "q4_deg", lambda v: f"{float(v) + 180:.4f}"),
-                              _edit_csv(d / "T_ROB1/sequence.csv", 5, "q6_deg", lambda v: f"{float(v) - 180:.4f}")),
+    "wrist flip": (lambda d: (_edit_csv(d / T1_CSV, "pR028", "q4_deg", lambda v: f"{float(v) + 180:.4f}"),
+                              _edit_csv(d / T1_CSV, "pR028", "q6_deg", lambda v: f"{float(v) - 180:.4f}")),
                    ["joint 28: wrist flip at pR028"]),
     "interlock added": (lambda d: (_edit(d / T1, "VAR syncident syncEnd;",
                                          "VAR syncident syncEnd;\n    VAR syncident syncI9;"),

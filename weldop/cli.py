@@ -115,10 +115,11 @@ def cmd_bench_ik(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_tsp(args: argparse.Namespace) -> int:
-    from weldop.bench.tsp import run
+    from weldop.bench.tsp import DEFAULT_INSTANCES, run
 
-    print(run(args.instances, args.algorithms.split(","), args.runs, args.pop, args.iters, args.seed,
-              args.optimum, args.json, args.plot, _progress(args.quiet)))
+    instances = args.instances if args.instances is not None else [] if args.random else list(DEFAULT_INSTANCES)
+    print(run(instances, args.algorithms.split(","), args.runs, args.pop, args.iters, args.seed,
+              args.optimum, args.json, args.plot, _progress(args.quiet), args.random or []))
     return 0
 
 
@@ -238,9 +239,13 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=cmd_bench_ik)
     from weldop.bench.tsp import DEFAULT_INSTANCES
 
-    b = bsub.add_parser("tsp", help="the paper's sequencer comparison on TSPLIB instances")
-    b.add_argument("--instances", nargs="+", default=list(DEFAULT_INSTANCES),
-                   help="TSPLIB files, or names of the bundled ones (default: all five bundled)")
+    b = bsub.add_parser("tsp", help="the paper's sequencer comparison on TSPLIB instances, and on random ones")
+    b.add_argument("--instances", nargs="+", default=None,
+                   help="TSPLIB files, or names of the bundled ones (default: " + ", ".join(DEFAULT_INSTANCES)
+                        + ", or none with --random; pr1002 is bundled too)")
+    b.add_argument("--random", type=int, nargs="+", default=None, metavar="N",
+                   help="also random uniform instances of N nodes (from --seed), measured against their "
+                        "Held-Karp lower bound")
     b.add_argument("--algorithms", default="gcpso,gcpso-ls,pso,ga,gpso,cpso", help="comma-separated")
     b.add_argument("--runs", type=int, default=30)
     b.add_argument("--pop", type=int, default=100)

@@ -24,11 +24,11 @@ def _kernels() -> list:
     """Every top-level kernel the planner calls, in the order a plan first needs them."""
     from weldop.avoid import aco
     from weldop.plan import costs, interlock
-    from weldop.sequence import kernels
+    from weldop.sequence import ils, kernels
 
     return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
-            kernels.population_cost, kernels.random_velocities, kernels.move_particles, kernels.local_search,
-            interlock._rendezvous_dp]
+            kernels.population_cost, kernels.random_velocities, kernels.move_particles, ils.local_optimum,
+            ils.iterated_local_search, interlock._rendezvous_dp]
 
 
 def cold() -> bool:

@@ -313,10 +313,13 @@ def test_weldop_diff_reads_krl_output(krl_dir, sample_plan_dir, tmp_path):
     text = dat.read_bytes().decode("latin-1")
     line = next(ln for ln in text.split("\r\n") if ln.startswith("DECL E6POS pW027="))
     x = float(line.split("X ")[1].split(",")[0])
+    meet = "  MEET(1) ; rendezvous START\r\n"
+    after = src.read_bytes().decode("latin-1").split(meet)[1].split("\r\n")
+    k = next(i for i, ln in enumerate(after) if not ln.strip().startswith(";"))
+    first = "\r\n".join(after[:k + 1])  # up to the first statement after the rendezvous
     cases = [(dat, line, line.replace(f"X {x:.4f}", f"X {x + 2.0:.4f}"), "target pW027 moved 2.000 mm (dx +2.000"),
              (dat, line, line.replace(",S 6,", ",S 2,"), "target pW027 confdata [6,50] -> [2,50]"),
-             (src, "  MEET(1) ; rendezvous START\r\n  PTP pVH_028_1", "  PTP pVH_028_1\r\n  MEET(1) ; rendezvous START",
-              "program flow: 2 statement lines differ"),
+             (src, meet + first, first + "\r\n" + meet[:-2], "program flow: 2 statement lines differ"),
              (src, "WELD_SPOT(0.500)", "WELD_SPOT(0.600)", "WELD_SPOT(0.600)")]
     for path, old, new, expected in cases:
         new_dir = tmp_path / "new"

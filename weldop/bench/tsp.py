@@ -1,8 +1,12 @@
-"""``weldop bench tsp``: the paper's comparison on TSPLIB instances.
+"""``weldop bench tsp``: the paper's comparison on TSPLIB instances, and on random ones.
 
 Every algorithm runs ``runs`` times per instance with the seeds ``seed + run`` (the
 same seeds for every algorithm). Prints, per instance and algorithm, the best, mean
-and standard deviation of the gap to the optimum and the mean seconds per run;
+and standard deviation of the gap to the reference and the mean and median seconds
+per run. The reference is the optimum where the file gives it (``--optimum``
+otherwise); for a generated random instance (``--random N``, whose optimum nobody
+knows) it is the Held-Karp lower bound, which lies at or below the optimum, so the
+gap printed is at least the true gap (on random uniform instances about 0.7 % more);
 ``--json`` keeps one record per run with its convergence curve, ``--plot`` draws the
 mean convergence curves (the paper's Fig. 2). Compilation of the kernels happens in a
 warm-up run before any timing.
@@ -18,8 +22,10 @@ from pathlib import Path
 import numpy as np
 
 from weldop.errors import InputError
-from weldop.sequence import ALGORITHMS, Problem, solve
-from weldop.sequence.tsplib import bundled, read_tsplib
+from weldop.sequence import ALGORITHMS, Problem, nearest_neighbour, solve
+from weldop.sequence.bound import held_karp_bound
+from weldop.sequence.gcpso import improve
+from weldop.sequence.tsplib import Instance, bundled, random_uniform, read_tsplib
 
 PAPER_INSTANCES = ("eil51", "berlin52", "st70", "eil76")
 DEFAULT_INSTANCES = PAPER_INSTANCES + ("kroA100",)
@@ -33,21 +39,35 @@ def warm_up(algorithms: list[str]) -> None:
         solve(p, a, 6, 3, 0)
 
 
+def reference(inst: Instance, optimum: float | None) -> tuple[float, str]:
+    """(length the gaps are measured against, what it is)."""
+    if optimum is not None:
+        return optimum, "optimum"
+    if inst.optimum is not None:
+        return inst.optimum, "optimum"
+    problem = Problem(inst.cost)
+    _, upper = improve(problem, nearest_neighbour(problem))
+    return held_karp_bound(inst.cost, upper), "HK bound"
+
+
 def run(instances: list[str], algorithms: list[str], runs: int, population: int, iterations: int, seed: int,
         optimum: float | None = None, json_out: str | None = None, plot_out: str | None = None,
-        progress=lambda msg: None) -> str:
+        progress=lambda msg: None, random_sizes: list[int] = ()) -> str:
     unknown = [a for a in algorithms if a not in ALGORITHMS]
     if unknown:
         raise InputError("--algorithms", "", f"expected names from {', '.join(ALGORITHMS)}, got {', '.join(unknown)}")
+    bad = [n for n in random_sizes if not 5 <= n <= 5000]
+    if bad:
+        raise InputError("--random", "", f"expected numbers of nodes from 5 to 5000 (a full cost matrix), got {bad[0]}")
     paths = [Path(i) if Path(i).suffix else bundled(i) for i in instances]
-    insts = [read_tsplib(p) for p in paths]
+    insts = [read_tsplib(p) for p in paths] + [random_uniform(n, seed) for n in random_sizes]
     for inst in insts:
-        if optimum is None and inst.optimum is None:
+        if optimum is None and inst.optimum is None and inst.path is not None:
             raise InputError(str(inst.path), "COMMENT", "expected 'optimal tour length N' in a comment, or --optimum")
     warm_up(algorithms)
     records = []
     for inst in insts:
-        opt = optimum if optimum is not None else inst.optimum
+        opt, kind = reference(inst, optimum if inst.path is not None else None)
         problem = Problem(inst.cost)
         for alg in algorithms:
             for r in range(runs):
@@ -57,7 +77,7 @@ def run(instances: list[str], algorithms: list[str], runs: int, population: int,
                 records.append({
                     "instance": inst.name, "algorithm": alg, "run": r, "seed": seed + r,
                     "length": res.cost, "gap_pct": 100.0 * (res.cost - opt) / opt, "seconds": dt,
-                    "optimum": opt, "curve": [float(v) for v in res.curve],
+                    "reference": opt, "reference_kind": kind, "curve": [float(v) for v in res.curve],
                 })
             progress(f"{inst.name} {alg}: {runs} runs")
     table = format_table(records, population, iterations, runs)
@@ -70,9 +90,10 @@ def run(instances: list[str], algorithms: list[str], runs: int, population: int,
 
 
 def format_table(records: list[dict], population: int, iterations: int, runs: int) -> str:
-    lines = [f"TSPLIB comparison: population {population}, {iterations} iterations, {runs} runs per cell",
-             f"{'instance':<10} {'algorithm':<9} {'best gap %':>10} {'mean gap %':>10} {'std gap %':>9} "
-             f"{'mean s/run':>10} {'median s/run':>12}"]
+    lines = [f"TSP comparison: population {population}, {iterations} iterations, {runs} runs per cell; gaps to the "
+             "reference (the optimum, or the Held-Karp lower bound: at least the true gap)",
+             f"{'instance':<14} {'algorithm':<9} {'reference':>18} {'best gap %':>10} {'mean gap %':>10} "
+             f"{'std gap %':>9} {'mean s/run':>10} {'median s/run':>12}"]
     keys = []
     for r in records:
         k = (r["instance"], r["algorithm"])
@@ -83,7 +104,8 @@ def format_table(records: list[dict], population: int, iterations: int, runs: in
         gaps = [r["gap_pct"] for r in rs]
         secs = [r["seconds"] for r in rs]
         std = statistics.pstdev(gaps) if len(gaps) > 1 else 0.0
-        lines.append(f"{inst:<10} {alg:<9} {min(gaps):>10.2f} {statistics.mean(gaps):>10.2f} {std:>9.2f} "
+        ref = f"{rs[0]['reference_kind']} {rs[0]['reference']:.0f}"
+        lines.append(f"{inst:<14} {alg:<9} {ref:>18} {min(gaps):>10.2f} {statistics.mean(gaps):>10.2f} {std:>9.2f} "
                      f"{statistics.mean(secs):>10.3f} {statistics.median(secs):>12.3f}")
     return "\n".join(lines)
 
@@ -102,11 +124,11 @@ def plot_convergence(records: list[dict], out: str) -> None:
     rows = (len(instances) + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(6.5 * cols, 4.2 * rows), squeeze=False)
     for ax, inst in zip(axes.flat, instances):
-        opt = next(r["optimum"] for r in records if r["instance"] == inst)
+        opt, kind = next((r["reference"], r["reference_kind"]) for r in records if r["instance"] == inst)
         for alg in algorithms:
             curves = np.array([r["curve"] for r in records if r["instance"] == inst and r["algorithm"] == alg])
             ax.plot(np.arange(1, curves.shape[1] + 1), curves.mean(axis=0), label=alg, linewidth=1.6)
-        ax.axhline(opt, color="black", linestyle="--", linewidth=1.0, label=f"optimum {opt:g}")
+        ax.axhline(opt, color="black", linestyle="--", linewidth=1.0, label=f"{kind} {opt:g}")
         ax.set_title(f"{inst}: mean best tour length")
         ax.set_xlabel("iteration")
         ax.set_ylabel("tour length")

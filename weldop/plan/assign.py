@@ -36,6 +36,7 @@ class AssignOptions:
 
     quick_population: int = 30  # swarm of the quick time estimate of a robot's joint set
     quick_iterations: int = 60
+    quick_kicks_per_node: float = 10.0  # the quick estimate's final iterated local search (gcpso-ls: 300)
     best_move_candidates: int = 10  # per robot: the movable joints nearest the other robot are tried
     swap_candidates: int = 6  # per robot, of those: every pair is tried as a swap
     screen: int = 8  # changes solved per batch when they are screened by the estimate

@@ -47,9 +47,9 @@ FILE_UNITS = {
     ("interlocks", "sync_cost"): ("sync_cost_s", 1.0),
     ("program", "shortcut_keep"): ("shortcut_keep_mm", 0.001),
 }
-ZERO_ALLOWED = {"kicks", "kick_max_joints", "rechecks", "shortcut_passes", "joint_space_pairs", "config_retries",
-                "exact_up_to", "retries", "alpha", "beta", "sync_cost", "goal_bias", "joint_shortcut",
-                "shortcut_keep"}
+ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", "shortcut_passes",
+                "joint_space_pairs", "config_retries", "exact_up_to", "retries", "alpha", "beta", "sync_cost",
+                "goal_bias", "joint_shortcut", "shortcut_keep"}
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1}  # held_karp: 2^n n; shortcut 0/1
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with
 INT_MOST = 100_000  # any count: larger asks for hours (the products are checked at load too)

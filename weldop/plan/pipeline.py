@@ -173,7 +173,8 @@ class RobotTimes:
             k = [pos[j] for j in key[1]]
             problem = Problem(p.cost[np.ix_(k, k)], p.start_cost[k], p.end_cost[k])
             res = solve(problem, "gcpso-ls", self.options.quick_population, self.options.quick_iterations,
-                        np.random.default_rng([self.seed, index, 99]))
+                        np.random.default_rng([self.seed, index, 99]),
+                        kicks_per_node=self.options.quick_kicks_per_node)
             self.seen[key] = (res.cost + float(own[k].sum()), [key[1][i] for i in res.order])
         return self.seen[key]
 

@@ -22,10 +22,12 @@ Readings where the paper is ambiguous (kept on purpose):
 - initial velocities are uniform random swap sequences of 0 .. n/2 swaps; a velocity is
   capped at n swaps.
 
-``gcpso-ls`` adds local search (2-opt and Or-opt to a local optimum,
-``kernels.local_search``) to every leader at each regroup and to the final gbest: the
-swarm's moves then act as the perturbation of a memetic search, so a planner gets
-near-optimal orders from the same swarm (mean gap <= 1 % on the bundled TSPLIB set).
+``gcpso-ls`` adds local search (2-opt and Or-opt with neighbour lists to a local
+optimum, ``ils.local_optimum``) to every leader at each regroup, and an iterated local
+search (``ils.iterated_local_search``: ``kicks_per_node`` local double-bridge kicks per
+node) to the final gbest: the swarm's moves act as the perturbation of a memetic search
+and the kicks as its polish, so a planner gets near-optimal orders from the same swarm
+(``weldop bench tsp``: the bundled TSPLIB set and pr1002 within 0.5 %).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from weldop.sequence import ils
 from weldop.sequence import kernels as K
 from weldop.sequence.problem import Problem
 
@@ -49,6 +52,7 @@ class GCPSOOptions:
     eps: float = 1e-12
     local_search: bool = False  # gcpso-ls
     ls_particles: int | None = None  # gcpso-ls: best particles improved at a regroup (None: all leaders)
+    polish: ils.ILSOptions = ils.ILSOptions()  # gcpso-ls: neighbour lists and the final gbest's kicks
 
 
 @dataclass(frozen=True)
@@ -109,22 +113,72 @@ def update_bests(s: Swarm) -> None:
         s.best = s.pbest[g].copy()
 
 
-def improve(problem: Problem, order: np.ndarray) -> tuple[np.ndarray, float]:
-    """2-opt + Or-opt local optimum of ``order`` (returns a new array and its cost).
+@dataclass(frozen=True)
+class SearchSpace:
+    """The symmetric closed tour local search works on. An open path from a fixed start
+    to a fixed end becomes a closed tour through two extra nodes S = n and E = n + 1
+    joined by an edge of cost -M (M larger than any tour, so no improving move breaks
+    it), with C[S, j] = start[j] and C[E, j] = end[j] both ways: every tour that keeps
+    S-E walks from the start to the end, either way round, at the path's cost - M. Costs
+    between nodes are averaged over both directions (the moves reverse paths); each
+    node's cheapest neighbours are listed."""
 
-    The moves' gains assume costs symmetric between nodes (start and end costs may
-    differ); on an asymmetric matrix the result is re-costed exactly and the original
-    order kept if the search made it worse."""
+    cost: np.ndarray  # (m, m) symmetric, m = n (closed) or n + 2 (open)
+    neighbours: np.ndarray  # (m, K)
+
+
+def search_space(problem: Problem, neighbours: int) -> SearchSpace:
     cost, start, end, closed = problem_arrays(problem)
-    c = K.augmented(cost, start, end, closed)
+    inner = 0.5 * (cost + cost.T)
+    if closed:
+        c = inner
+    else:
+        n = problem.n
+        c = np.zeros((n + 2, n + 2))
+        c[:n, :n] = inner
+        c[n, :n] = c[:n, n] = start
+        c[n + 1, :n] = c[:n, n + 1] = end
+        c[n, n + 1] = c[n + 1, n] = -10.0 * (1.0 + (n + 2) * max(float(np.abs(c).max()), 1.0))
+    c = np.ascontiguousarray(c)
+    return SearchSpace(c, ils.neighbour_lists(c, neighbours))
+
+
+def draw_kicks(rng: np.random.Generator, m: int, options: ils.ILSOptions) -> tuple[np.ndarray, ...]:
+    """Positions and the two segment lengths of ``options.kicks_per_node`` x m kicks."""
+    count = int(round(options.kicks_per_node * m))
+    seg = max(1, min(options.segment, (m - 2) // 2))
+    return (rng.integers(0, m, count), rng.integers(1, seg + 1, count), rng.integers(1, seg + 1, count))
+
+
+def improve(problem: Problem, order: np.ndarray, space: SearchSpace | None = None,
+            kicks: tuple[np.ndarray, ...] | None = None) -> tuple[np.ndarray, float]:
+    """Local optimum of ``order`` (2-opt + Or-opt, neighbour lists), or with ``kicks`` the
+    iterated local search's result; returns a new array and its exact cost.
+
+    The search sees costs averaged over both directions; the result is walked whichever
+    way is cheaper on the real costs, and ``order`` is kept if the search made it worse
+    (on an asymmetric matrix it can)."""
+    space = space or search_space(problem, ils.ILSOptions().neighbours)
     n = problem.n
     before = np.asarray(order, dtype=np.int64)
-    t = before.copy() if closed else np.concatenate([[n], before]).astype(np.int64)
-    K.local_search(t, c, np.zeros_like(t))
-    out = (t if closed else t[1:]).copy()
-    after = float(K.path_cost(out, cost, start, end, closed))
-    old = float(K.path_cost(before, cost, start, end, closed))
-    return (out, after) if after <= old else (before.copy(), old)
+    t = before.copy() if problem.closed else np.concatenate([[n], before, [n + 1]]).astype(np.int64)
+    if kicks is None:
+        ils.local_optimum(t, space.cost, space.neighbours)
+    else:
+        ils.iterated_local_search(t, space.cost, space.neighbours, *kicks)
+    head = before[0] if problem.closed else n
+    t = np.roll(t, -int(np.flatnonzero(t == head)[0]))
+    if problem.closed:
+        ways = [t, np.concatenate([t[:1], t[1:][::-1]])]
+    else:
+        path = t[2:][::-1] if t[1] == n + 1 else t[1:-1]  # S E x_k .. x_1, or S x_1 .. x_k E
+        if t[1] != n + 1 and t[-1] != n + 1:  # S-E broken: cannot happen, as it costs M
+            path = before
+        ways = [path, path[::-1]]
+    costs = [problem.length(w) for w in ways]
+    k = int(np.argmin(costs))
+    old = problem.length(before)
+    return (ways[k].copy(), costs[k]) if costs[k] <= old else (before.copy(), old)
 
 
 def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int | np.random.Generator = 0) -> Result:
@@ -137,6 +191,7 @@ def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int
         return Result(order, problem.length(order), np.full(T, problem.length(order)), name)
     cost, start, end, closed = problem_arrays(problem)
     s = init_swarm(problem, P, rng)
+    space = search_space(problem, options.polish.neighbours) if options.local_search else None
     n_lead = max(2, int(round(options.leader_fraction * P)))
     mark, ti, tj, cur, pos, nvi, nvj = s.scratch
     curve = np.empty(T)
@@ -153,7 +208,7 @@ def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int
             group[leaders] = np.arange(n_lead)
             if options.local_search:
                 for p in leaders[: options.ls_particles or n_lead]:
-                    s.xs[p], s.f[p] = improve(problem, s.xs[p])
+                    s.xs[p], s.f[p] = improve(problem, s.xs[p], space)
                 update_bests(s)
         attract = np.full((P, 2), -1, dtype=np.int64)
         coeff = np.zeros((P, 2))
@@ -187,7 +242,7 @@ def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int
         curve[it] = s.best_f
     best = s.best
     if options.local_search:
-        best, best_f = improve(problem, best)
+        best, best_f = improve(problem, best, space, draw_kicks(rng, space.cost.shape[0], options.polish))
         curve[-1] = min(curve[-1], best_f)
     order = [int(v) for v in best]
     return Result(order, problem.length(order), curve, name)

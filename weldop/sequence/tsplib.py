@@ -17,7 +17,7 @@ class Instance:
     name: str
     cost: np.ndarray  # (n, n)
     optimum: float | None  # from a COMMENT "optimal tour length N", if present
-    path: Path
+    path: Path | None  # None: generated
 
 
 def read_tsplib(path: str | Path) -> Instance:
@@ -61,11 +61,10 @@ def read_tsplib(path: str | Path) -> Instance:
         xy = np.array(coords, dtype=float)
         if xy.shape != (n, 2):
             raise InputError(str(p), "NODE_COORD_SECTION", f"expected {n} coordinates, got {len(coords)}")
-        d = np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2))
         if kind == "EUC_2D":
-            cost = np.floor(d + 0.5)
+            cost = euc_2d(xy)
         elif kind == "CEIL_2D":
-            cost = np.ceil(d)
+            cost = np.ceil(np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)))
         else:
             r = np.sqrt((((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)) / 10.0)
             t = np.floor(r + 0.5)
@@ -86,6 +85,22 @@ def read_tsplib(path: str | Path) -> Instance:
     return Instance(spec.get("NAME", p.stem), cost, optimum, p)
 
 
+def euc_2d(xy: np.ndarray) -> np.ndarray:
+    """TSPLIB's EUC_2D distances: the nearest integer to the Euclidean distance."""
+    return np.floor(np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)) + 0.5)
+
+
+def random_uniform(n: int, seed: int) -> Instance:
+    """n points drawn uniformly on a 1 000 000-wide square with integer coordinates,
+    EUC_2D distances (as the DIMACS TSP challenge's random uniform instances); the
+    optimum is unknown."""
+    xy = np.random.default_rng([n, seed]).integers(0, 1_000_000, size=(n, 2)).astype(float)
+    cost = euc_2d(xy)
+    np.fill_diagonal(cost, 0.0)
+    return Instance(f"rand{n}-s{seed}", cost, None, None)
+
+
 def bundled(name: str) -> Path:
-    """Path of a TSPLIB instance shipped with weldop (berlin52, eil51, eil76, kroA100, st70)."""
+    """Path of a TSPLIB instance shipped with weldop (berlin52, eil51, eil76, kroA100,
+    st70, pr1002)."""
     return Path(__file__).resolve().parents[1] / "bench" / "tsplib" / f"{name}.tsp"

@@ -1,0 +1,283 @@
+"""Neighbour-list local search and iterated local search (ILS) on closed tours.
+
+Why: the full first-improvement 2-opt/Or-opt of ``kernels.local_search`` scans every
+pair of positions (O(n^2) per pass), which is fine for a robot's tens of joints but
+takes seconds per call at 1000 nodes. Here each node only looks at its ``K`` cheapest
+neighbours, a queue of "active" nodes replaces full passes (don't-look bits: a node
+whose surroundings did not change is not looked at again), and Or-opt moves segments
+of at most 3 nodes. The tour is a cyclic array with a position index; a 2-opt move
+reverses the shorter side, a segment move shifts the shorter side.
+
+ILS perturbs the local optimum with a local double bridge (two adjacent segments of
+1 .. ``segment`` nodes swap places: A B C D -> A C B D, a move 2-opt and Or-opt cannot
+undo in one step), re-optimises only around the six nodes the kick touched, and keeps
+the result when it is not longer. Kick positions and lengths are drawn by the caller
+from a seeded generator, so a run is deterministic.
+
+Gains assume a cost symmetric between nodes (a reversed path costs the same); callers
+re-cost the result exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+EPS = 1e-10
+
+
+@dataclass(frozen=True)
+class ILSOptions:
+    neighbours: int = 10  # K: candidate nodes per node (the K cheapest)
+    kicks_per_node: float = 300.0  # double-bridge kicks per node of the problem
+    segment: int = 100  # longest segment a kick moves (nodes)
+
+
+def neighbour_lists(c: np.ndarray, k: int) -> np.ndarray:
+    """(n, min(k, n - 1)) the cheapest other nodes of every node, cheapest first; ties by
+    index (a stable sort), so the lists are deterministic. ``c`` is made symmetric by
+    taking the cheaper direction."""
+    n = c.shape[0]
+    k = max(1, min(k, n - 1))
+    s = np.minimum(c, c.T).astype(np.float64)
+    np.fill_diagonal(s, np.inf)
+    return np.ascontiguousarray(np.argsort(s, axis=1, kind="stable")[:, :k], dtype=np.int64)
+
+
+@njit(cache=True)
+def _push(queue, inq, head, size, city):
+    """Append ``city`` to the circular queue if it is not queued; returns the new size."""
+    if inq[city]:
+        return size
+    n = queue.shape[0]
+    queue[(head + size) % n] = city
+    inq[city] = True
+    return size + 1
+
+
+@njit(cache=True)
+def _reverse(t, pos, i, j):
+    """Reverse the cyclic positions i .. j (forward, inclusive), or the complement when
+    that is shorter (the same cyclic tour, walked the other way)."""
+    n = t.shape[0]
+    length = (j - i) % n + 1
+    if 2 * length > n:
+        i, j = (j + 1) % n, (i - 1) % n
+        length = n - length
+    for _ in range(length // 2):
+        a = t[i]
+        b = t[j]
+        t[i] = b
+        pos[b] = i
+        t[j] = a
+        pos[a] = j
+        i += 1
+        if i == n:
+            i = 0
+        j -= 1
+        if j < 0:
+            j = n - 1
+
+
+@njit(cache=True)
+def _move_segment(t, pos, i, seg, x, rev, buf):
+    """Move the segment at cyclic positions i .. i + seg - 1 (reversed if ``rev``) to
+    between node ``x`` (outside it) and x's successor, shifting the shorter side."""
+    n = t.shape[0]
+    for k in range(seg):
+        buf[k] = t[(i + seg - 1 - k) % n] if rev else t[(i + k) % n]
+    j = pos[x]
+    fwd = (j - (i + seg - 1)) % n  # nodes after the segment up to x
+    back = n - seg - fwd  # nodes after x up to the segment
+    if fwd <= back:
+        for k in range(fwd):
+            city = t[(i + seg + k) % n]
+            p = (i + k) % n
+            t[p] = city
+            pos[city] = p
+        base = (i + fwd) % n
+    else:
+        for k in range(back):
+            city = t[(i - 1 - k) % n]
+            p = (i - 1 - k + seg) % n
+            t[p] = city
+            pos[city] = p
+        base = (j + 1) % n
+    for k in range(seg):
+        p = (base + k) % n
+        t[p] = buf[k]
+        pos[buf[k]] = p
+
+
+@njit(cache=True)
+def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
+    """The first improving 2-opt move with a new edge (a, neighbour); returns (delta, size).
+    Edges (a, b) and (cc, d) with b, d both successors or both predecessors become
+    (a, cc) and (b, d)."""
+    n = t.shape[0]
+    for step in (1, -1):
+        b = t[(pos[a] + step) % n]
+        ab = c[a, b]
+        for q in range(neigh.shape[1]):
+            cc = neigh[a, q]
+            if ab - c[a, cc] <= EPS:
+                break
+            d = t[(pos[cc] + step) % n]
+            if cc == b or d == a:
+                continue
+            delta = c[a, cc] + c[b, d] - ab - c[cc, d]
+            if delta < -EPS:
+                if step == 1:
+                    _reverse(t, pos, pos[b], pos[cc])
+                else:
+                    _reverse(t, pos, pos[a], pos[d])
+                for city in (a, b, cc, d):
+                    size = _push(queue, inq, head, size, city)
+                return delta, size
+    return 0.0, size
+
+
+@njit(cache=True)
+def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
+    """The first improving move of a segment of 1-3 nodes starting or ending at ``a`` to
+    beside one of its end nodes' neighbours, either way round; returns (delta, size)."""
+    n = t.shape[0]
+    for seg in range(1, 4):
+        if seg + 3 > n:
+            break
+        for kind in range(2):
+            if seg == 1 and kind == 1:
+                continue
+            i = pos[a] if kind == 0 else (pos[a] - seg + 1) % n
+            f = t[i]
+            last = t[(i + seg - 1) % n]
+            p = t[(i - 1) % n]
+            nx = t[(i + seg) % n]
+            removed = c[p, f] + c[last, nx] - c[p, nx]
+            if removed <= EPS:
+                continue
+            for end in range(2):
+                if seg == 1 and end == 1:
+                    break
+                s = f if end == 0 else last
+                other = last if end == 0 else f
+                for q in range(neigh.shape[1]):
+                    cc = neigh[s, q]
+                    if c[s, cc] >= removed:
+                        break
+                    if (pos[cc] - i) % n < seg:
+                        continue  # inside the segment
+                    # cc, s .. other, e   (e the successor of cc)
+                    e = t[(pos[cc] + 1) % n]
+                    if (pos[e] - i) % n >= seg:
+                        delta = c[cc, s] + c[other, e] - c[cc, e] - removed
+                        if delta < -EPS:
+                            _move_segment(t, pos, i, seg, cc, s != f, buf)
+                            for city in (p, nx, f, last, cc, e):
+                                size = _push(queue, inq, head, size, city)
+                            return delta, size
+                    # e, other .. s, cc   (e the predecessor of cc)
+                    e = t[(pos[cc] - 1) % n]
+                    if (pos[e] - i) % n >= seg:
+                        delta = c[e, other] + c[s, cc] - c[e, cc] - removed
+                        if delta < -EPS:
+                            _move_segment(t, pos, i, seg, e, s == f, buf)
+                            for city in (p, nx, f, last, cc, e):
+                                size = _push(queue, inq, head, size, city)
+                            return delta, size
+    return 0.0, size
+
+
+@njit(cache=True)
+def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
+    """Improve until no queued node has an improving move; returns the summed delta."""
+    n = t.shape[0]
+    total = 0.0
+    while size > 0:
+        a = queue[head]
+        head = (head + 1) % n
+        size -= 1
+        inq[a] = False
+        delta, size = _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size)
+        if delta == 0.0:
+            delta, size = _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf)
+        total += delta
+    return total
+
+
+@njit(cache=True)
+def tour_length(t, c):
+    n = t.shape[0]
+    s = c[t[n - 1], t[0]]
+    for k in range(n - 1):
+        s += c[t[k], t[k + 1]]
+    return s
+
+
+@njit(cache=True)
+def local_optimum(t, c, neigh):
+    """2-opt + Or-opt with neighbour lists from every node, in place; returns the length."""
+    n = t.shape[0]
+    if n < 4:  # every tour of 3 nodes is the same cycle
+        return tour_length(t, c)
+    pos = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        pos[t[k]] = k
+    queue = t.copy()
+    inq = np.ones(n, dtype=np.bool_)
+    _drain(t, pos, c, neigh, queue, inq, 0, n, np.empty(3, dtype=np.int64))
+    return tour_length(t, c)
+
+
+@njit(cache=True)
+def iterated_local_search(t, c, neigh, at, len1, len2):
+    """ILS from tour ``t`` (in place): kick k swaps the segments of len1[k] and len2[k]
+    nodes that follow position at[k], then re-optimises around the kick; a result that is
+    not longer is kept. Returns the final length."""
+    n = t.shape[0]
+    if n < 8:
+        return local_optimum(t, c, neigh)
+    pos = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        pos[t[k]] = k
+    queue = t.copy()
+    inq = np.ones(n, dtype=np.bool_)
+    buf = np.empty(3, dtype=np.int64)
+    _drain(t, pos, c, neigh, queue, inq, 0, n, buf)
+    saved_t = t.copy()
+    saved_pos = pos.copy()
+    kick = np.empty(n, dtype=np.int64)
+    for k in range(at.shape[0]):
+        l1 = len1[k]
+        l2 = len2[k]
+        if l1 + l2 > n - 2:
+            continue
+        p0 = at[k] % n
+        a = t[p0]
+        b1 = t[(p0 + 1) % n]
+        b2 = t[(p0 + l1) % n]
+        c1 = t[(p0 + l1 + 1) % n]
+        c2 = t[(p0 + l1 + l2) % n]
+        d = t[(p0 + l1 + l2 + 1) % n]
+        delta = c[a, c1] + c[c2, b1] + c[b2, d] - c[a, b1] - c[b2, c1] - c[c2, d]
+        for q in range(l2):
+            kick[q] = t[(p0 + l1 + 1 + q) % n]
+        for q in range(l1):
+            kick[l2 + q] = t[(p0 + 1 + q) % n]
+        for q in range(l1 + l2):
+            pp = (p0 + 1 + q) % n
+            t[pp] = kick[q]
+            pos[kick[q]] = pp
+        size = 0
+        for city in (a, b1, b2, c1, c2, d):
+            size = _push(queue, inq, 0, size, city)
+        delta += _drain(t, pos, c, neigh, queue, inq, 0, size, buf)
+        if delta <= 0.0:
+            saved_t[:] = t
+            saved_pos[:] = pos
+        else:
+            t[:] = saved_t
+            pos[:] = saved_pos
+    return tour_length(t, c)
