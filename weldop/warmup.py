@@ -7,7 +7,8 @@ plan can go on, and the plan's helper process (forked once the plan's state is b
 would compile the same kernels again beside this one. So when some kernel has no cache
 yet (``cold``), ``start`` compiles the sequencer's and the interlocks' kernels in a
 process of its own while the plan builds its state; the plan compiles the grid's
-kernels itself (``compile_grid``), waits for that process (``finish``), and only then
+kernels and the cost matrices' one itself (``compile_grid``: the two shares take about
+as long, 6-7 s on the 2-core machine), waits for that process (``finish``), and only then
 forks its helper, which finds every kernel compiled or cached (numba writes its cache
 files atomically). The kernels are compiled through small calls with the types the
 planner passes, so the cached signatures are the ones the plan looks up. Compiling
@@ -27,7 +28,7 @@ def _kernels() -> list:
     from weldop.sequence import ils, kernels
 
     return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
-            kernels.population_cost, kernels.random_velocities, kernels.move_particles, ils.local_optimum,
+            kernels.population_cost, kernels.random_velocities, kernels.move_particles,
             ils.iterated_local_search, interlock._rendezvous_dp]
 
 
@@ -40,28 +41,29 @@ def cold() -> bool:
 
 
 def compile_search() -> None:
-    """The sequencer's, the cost matrices' and the interlocks' kernels, through a tiny problem of each."""
+    """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
     import numpy as np
 
-    from weldop.plan.costs import quickest_pairs
     from weldop.plan.interlock import Conflicts, schedule_syncs
-    from weldop.sequence import Problem, solve
+    from weldop.sequence import Problem, ils, solve
 
     conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
     schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
+    ils.compile_bottom_up()
     solve(Problem(cost, cost[0].copy(), cost[0].copy()), "gcpso-ls", 10, 5, np.random.default_rng(0))
-    quickest_pairs(np.zeros((2, 2, 6)), 0, np.array([1], dtype=np.int64), np.ones(6), np.ones(6), np.ones(6))
 
 
 def compile_grid() -> None:
-    """The grid's kernels (routes, detours, dilation), through a tiny grid."""
+    """The grid's kernels (routes, detours, dilation), through a tiny grid, and the cost
+    matrices' shortlist."""
     import numpy as np
 
     from weldop.avoid.aco import ACOOptions, aco_path, shortest_grid_path
     from weldop.avoid.grid import dilate
     from weldop.avoid.route import segment_mask_check
+    from weldop.plan.costs import quickest_pairs
 
     free = np.ones((8, 8, 8), dtype=bool)
     start, goal = np.array([1, 1, 1], dtype=np.int64), np.array([6, 6, 6], dtype=np.int64)
@@ -71,6 +73,7 @@ def compile_grid() -> None:
     occupied = np.zeros((5, 5, 5), dtype=bool)
     occupied[2, 2, 2] = True
     dilate(occupied, 1.5)
+    quickest_pairs(np.zeros((2, 2, 6)), 0, np.array([1], dtype=np.int64), np.ones(6), np.ones(6), np.ones(6))
 
 
 def compile_kernels() -> None:

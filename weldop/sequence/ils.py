@@ -46,7 +46,7 @@ def neighbour_lists(c: np.ndarray, k: int) -> np.ndarray:
     return np.ascontiguousarray(np.argsort(s, axis=1, kind="stable")[:, :k], dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _push(queue, inq, head, size, city):
     """Append ``city`` to the circular queue if it is not queued; returns the new size."""
     if inq[city]:
@@ -57,7 +57,18 @@ def _push(queue, inq, head, size, city):
     return size + 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _push6(queue, inq, head, size, c1, c2, c3, c4, c5, c6):
+    """_push of six nodes (explicit calls: a loop over a tuple compiles slowly)."""
+    size = _push(queue, inq, head, size, c1)
+    size = _push(queue, inq, head, size, c2)
+    size = _push(queue, inq, head, size, c3)
+    size = _push(queue, inq, head, size, c4)
+    size = _push(queue, inq, head, size, c5)
+    return _push(queue, inq, head, size, c6)
+
+
+@njit(cache=True, error_model="numpy")
 def _reverse(t, pos, i, j):
     """Reverse the cyclic positions i .. j (forward, inclusive), or the complement when
     that is shorter (the same cyclic tour, walked the other way)."""
@@ -81,7 +92,7 @@ def _reverse(t, pos, i, j):
             j = n - 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _move_segment(t, pos, i, seg, x, rev, buf):
     """Move the segment at cyclic positions i .. i + seg - 1 (reversed if ``rev``) to
     between node ``x`` (outside it) and x's successor, shifting the shorter side."""
@@ -111,13 +122,14 @@ def _move_segment(t, pos, i, seg, x, rev, buf):
         pos[buf[k]] = p
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
     """The first improving 2-opt move with a new edge (a, neighbour); returns (delta, size).
     Edges (a, b) and (cc, d) with b, d both successors or both predecessors become
     (a, cc) and (b, d)."""
     n = t.shape[0]
-    for step in (1, -1):
+    for side in range(2):
+        step = 1 - 2 * side
         b = t[(pos[a] + step) % n]
         ab = c[a, b]
         for q in range(neigh.shape[1]):
@@ -133,13 +145,15 @@ def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
                     _reverse(t, pos, pos[b], pos[cc])
                 else:
                     _reverse(t, pos, pos[a], pos[d])
-                for city in (a, b, cc, d):
-                    size = _push(queue, inq, head, size, city)
+                size = _push(queue, inq, head, size, a)
+                size = _push(queue, inq, head, size, b)
+                size = _push(queue, inq, head, size, cc)
+                size = _push(queue, inq, head, size, d)
                 return delta, size
     return 0.0, size
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
     """The first improving move of a segment of 1-3 nodes starting or ending at ``a`` to
     beside one of its end nodes' neighbours, either way round; returns (delta, size)."""
@@ -175,22 +189,18 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
                         delta = c[cc, s] + c[other, e] - c[cc, e] - removed
                         if delta < -EPS:
                             _move_segment(t, pos, i, seg, cc, s != f, buf)
-                            for city in (p, nx, f, last, cc, e):
-                                size = _push(queue, inq, head, size, city)
-                            return delta, size
+                            return delta, _push6(queue, inq, head, size, p, nx, f, last, cc, e)
                     # e, other .. s, cc   (e the predecessor of cc)
                     e = t[(pos[cc] - 1) % n]
                     if (pos[e] - i) % n >= seg:
                         delta = c[e, other] + c[s, cc] - c[e, cc] - removed
                         if delta < -EPS:
                             _move_segment(t, pos, i, seg, e, s == f, buf)
-                            for city in (p, nx, f, last, cc, e):
-                                size = _push(queue, inq, head, size, city)
-                            return delta, size
+                            return delta, _push6(queue, inq, head, size, p, nx, f, last, cc, e)
     return 0.0, size
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
     """Improve until no queued node has an improving move; returns the summed delta."""
     n = t.shape[0]
@@ -207,7 +217,7 @@ def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tour_length(t, c):
     n = t.shape[0]
     s = c[t[n - 1], t[0]]
@@ -216,9 +226,21 @@ def tour_length(t, c):
     return s
 
 
-@njit(cache=True)
-def local_optimum(t, c, neigh):
-    """2-opt + Or-opt with neighbour lists from every node, in place; returns the length."""
+_NO_KICKS = np.zeros(0, dtype=np.int64)
+
+
+def local_optimum(t: np.ndarray, c: np.ndarray, neigh: np.ndarray) -> float:
+    """2-opt + Or-opt with neighbour lists from every node, in place; returns the length.
+    (The ILS kernel without kicks: one kernel to compile, not two.)"""
+    return iterated_local_search(t, c, neigh, _NO_KICKS, _NO_KICKS, _NO_KICKS)
+
+
+@njit(cache=True, error_model="numpy")
+def iterated_local_search(t, c, neigh, at, len1, len2):
+    """ILS from tour ``t`` (in place): first a local optimum, then kick k swaps the
+    segments of len1[k] and len2[k] nodes that follow position at[k] and re-optimises
+    around the kick; a result that is not longer is kept. Tours of fewer than 8 nodes get
+    no kicks. Returns the final length."""
     n = t.shape[0]
     if n < 4:  # every tour of 3 nodes is the same cycle
         return tour_length(t, c)
@@ -227,25 +249,11 @@ def local_optimum(t, c, neigh):
         pos[t[k]] = k
     queue = t.copy()
     inq = np.ones(n, dtype=np.bool_)
-    _drain(t, pos, c, neigh, queue, inq, 0, n, np.empty(3, dtype=np.int64))
-    return tour_length(t, c)
-
-
-@njit(cache=True)
-def iterated_local_search(t, c, neigh, at, len1, len2):
-    """ILS from tour ``t`` (in place): kick k swaps the segments of len1[k] and len2[k]
-    nodes that follow position at[k], then re-optimises around the kick; a result that is
-    not longer is kept. Returns the final length."""
-    n = t.shape[0]
-    if n < 8:
-        return local_optimum(t, c, neigh)
-    pos = np.empty(n, dtype=np.int64)
-    for k in range(n):
-        pos[t[k]] = k
-    queue = t.copy()
-    inq = np.ones(n, dtype=np.bool_)
     buf = np.empty(3, dtype=np.int64)
-    _drain(t, pos, c, neigh, queue, inq, 0, n, buf)
+    zero = np.int64(0)  # not the literal 0: each literal argument compiles the callee again
+    _drain(t, pos, c, neigh, queue, inq, zero, np.int64(n), buf)
+    if n < 8:
+        return tour_length(t, c)
     saved_t = t.copy()
     saved_pos = pos.copy()
     kick = np.empty(n, dtype=np.int64)
@@ -270,14 +278,35 @@ def iterated_local_search(t, c, neigh, at, len1, len2):
             pp = (p0 + 1 + q) % n
             t[pp] = kick[q]
             pos[kick[q]] = pp
-        size = 0
-        for city in (a, b1, b2, c1, c2, d):
-            size = _push(queue, inq, 0, size, city)
-        delta += _drain(t, pos, c, neigh, queue, inq, 0, size, buf)
+        size = _push6(queue, inq, zero, zero, a, b1, b2, c1, c2, d)
+        delta += _drain(t, pos, c, neigh, queue, inq, zero, size, buf)
         if delta <= 0.0:
-            saved_t[:] = t
-            saved_pos[:] = pos
+            for q in range(n):
+                saved_t[q] = t[q]
+                saved_pos[q] = pos[q]
         else:
-            t[:] = saved_t
-            pos[:] = saved_pos
+            for q in range(n):
+                t[q] = saved_t[q]
+                pos[q] = saved_pos[q]
     return tour_length(t, c)
+
+
+def compile_bottom_up() -> None:
+    """Compile the kernel's callees first, each once, with the argument types the search
+    passes them (numba compiling them on demand from the top took 4.9 s here, this
+    3.0 s: the first run's warm-up calls it)."""
+    n = 8
+    t = np.arange(n, dtype=np.int64)
+    pos, queue, buf = t.copy(), t.copy(), np.zeros(3, dtype=np.int64)
+    inq = np.zeros(n, dtype=np.bool_)
+    c = np.ones((n, n)) - np.eye(n)
+    neigh = neighbour_lists(c, 3)
+    z = np.int64(0)
+    _reverse(t, pos, z, z)
+    _move_segment(t, pos, z, z, t[6], False, buf)
+    _push(queue, inq, z, z, t[3])
+    _push6(queue, inq, z, z, t[0], t[1], t[2], t[3], t[4], t[5])
+    _try_two_opt(t[0], t, pos, c, neigh, queue, inq, z, z)
+    _try_or_opt(t[0], t, pos, c, neigh, queue, inq, z, z, buf)
+    _drain(t, pos, c, neigh, queue, inq, z, z, buf)
+    local_optimum(t, c, neigh)
