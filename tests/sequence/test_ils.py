@@ -66,7 +66,7 @@ def test_iterated_local_search_keeps_a_permutation_and_never_gets_longer():
         neigh = ils.neighbour_lists(c, 8)
         start = ils.local_optimum(t.copy(), c, neigh)
         kicks = draw_kicks(rng, n, ils.ILSOptions(kicks_per_node=20, segment=30))
-        length = ils.iterated_local_search(t, c, neigh, *kicks)
+        length = ils.iterated_local_search(t, c, neigh, *kicks, ils.tolerance(c))
         assert sorted(t.tolist()) == list(range(n))
         assert length == pytest.approx(ils.tour_length(t, c))
         assert length <= start + 1e-9
@@ -84,12 +84,30 @@ def test_polished_order_is_the_exact_optimum_on_small_problems(closed):
         assert cost == pytest.approx(held_karp(p)[1], rel=1e-12), (n, trial)
 
 
-def test_open_path_walks_the_cheaper_way():
-    # start and end costs differ, so the two directions of the same cyclic tour differ
-    c = np.array([[0, 1, 2], [1, 0, 1], [2, 1, 0]], dtype=float)
-    p = Problem(c, np.array([0.0, 5.0, 9.0]), np.array([9.0, 5.0, 0.0]))
+def test_open_path_takes_the_cheaper_direction_of_asymmetric_costs():
+    # the search sees 0-1-2 and 2-1-0 alike (costs averaged); only 0 -> 1 -> 2 is cheap
+    c = np.array([[0, 1, 100], [10, 0, 1], [100, 10, 0]], dtype=float)
+    p = Problem(c, np.zeros(3), np.zeros(3))
     order, cost = improve(p, np.array([2, 1, 0]))
     assert order.tolist() == [0, 1, 2] and cost == 2.0
+
+
+def test_large_float_costs_with_ties_terminate():
+    # a 3 x 4 grid at spacings of ~1e6: equal-cost 2-opt moves round to "gains" of
+    # ~2e-10 and undid each other for ever under an absolute tolerance of 1e-10
+    xy = np.array([(i * 1155417.33, j * 429743.65) for i in range(3) for j in range(4)])
+    c = np.sqrt(((xy[:, None] - xy[None]) ** 2).sum(-1))
+    order, cost = improve(Problem(c), np.array([1, 7, 6, 10, 11, 3, 4, 5, 8, 0, 9, 2]))
+    assert sorted(order.tolist()) == list(range(12)) and cost <= Problem(c).length([1, 7, 6, 10, 11, 3, 4, 5,
+                                                                                      8, 0, 9, 2])
+
+
+def test_empty_and_tiny_problems():
+    assert ils.tour_length(np.zeros(0, dtype=np.int64), np.zeros((0, 0))) == 0.0
+    for n in (1, 2, 3):
+        c = np.ones((n, n)) - np.eye(n)
+        order, cost = improve(Problem(c, np.ones(n), np.ones(n)), np.arange(n))
+        assert sorted(order.tolist()) == list(range(n)) and cost == 2.0 + (n - 1)
 
 
 def test_gcpso_ls_solves_kroa100_to_the_optimum():
@@ -102,12 +120,12 @@ def test_held_karp_bound_is_below_and_near_the_optimum():
     for name in ("eil51", "berlin52", "st70", "kroA100"):
         inst = read_tsplib(bundled(name))
         bound = held_karp_bound(inst.cost, inst.optimum * 1.05)
-        assert 0.98 * inst.optimum <= bound <= inst.optimum + 1e-6, name
+        assert 0.98 * inst.optimum <= bound <= inst.optimum, name
     rng = np.random.default_rng(9)
-    for _ in range(10):
-        c = euclidean(rng, int(rng.integers(5, 12)))
+    for _ in range(40):
+        c = euclidean(rng, int(rng.integers(4, 12)))
         _, opt = held_karp(Problem(c))
-        assert held_karp_bound(c, 1.2 * opt) <= opt + 1e-6
+        assert held_karp_bound(c, 1.2 * opt) <= opt
 
 
 def test_pr1002_is_bundled_with_its_optimum():

@@ -5,8 +5,9 @@ A 1-tree (a spanning tree of nodes 1 .. n-1 plus node 0's two cheapest edges) co
 no more than any tour; so does it on the costs c_ij + pi_i + pi_j, less 2 sum(pi), for
 every pi. Subgradient ascent on pi (Held & Karp 1971; Held, Wolfe & Crowder 1974:
 step lambda (U - L) / |g|^2 with g = degree - 2, lambda halved when the bound stalls)
-raises the bound towards the optimum. Every value returned is such a 1-tree cost, so
-it is a true lower bound however far the ascent got; on random uniform instances it
+raises the bound towards the optimum. The value returned is the best such 1-tree cost
+less 1e-12 of it (a 1-tree that is a tour rounds to within an ulp of the optimum, either
+side), so it is a true lower bound however far the ascent got; on random uniform instances it
 lies about 0.7 % below the optimum (Johnson & McGeoch), on TSPLIB within 1-2 %.
 """
 
@@ -76,7 +77,8 @@ def one_tree(c, pi, degree):
 
 def held_karp_bound(cost: np.ndarray, upper: float, options: BoundOptions = BoundOptions()) -> float:
     """The best 1-tree bound found (a lower bound of the optimal closed tour of the
-    symmetric ``cost``); ``upper`` is a known tour's length (it sizes the steps)."""
+    symmetric ``cost``); ``upper`` is a known tour's length (it sizes the steps; with
+    fewer than 3 nodes every tour is the same, and it is returned)."""
     c = np.ascontiguousarray(cost, dtype=np.float64)
     n = c.shape[0]
     if n < 3:
@@ -100,4 +102,4 @@ def held_karp_bound(cost: np.ndarray, upper: float, options: BoundOptions = Boun
         if norm == 0.0:  # the 1-tree is a tour: the bound is the optimum
             break
         pi += lam * (upper - value) / norm * g
-    return best
+    return best - 1e-12 * abs(best)

@@ -125,6 +125,7 @@ class SearchSpace:
 
     cost: np.ndarray  # (m, m) symmetric, m = n (closed) or n + 2 (open)
     neighbours: np.ndarray  # (m, K)
+    eps: float  # least gain of a move (``ils.tolerance`` of the costs, the -M edge left out)
 
 
 def search_space(problem: Problem, neighbours: int) -> SearchSpace:
@@ -138,9 +139,11 @@ def search_space(problem: Problem, neighbours: int) -> SearchSpace:
         c[:n, :n] = inner
         c[n, :n] = c[:n, n] = start
         c[n + 1, :n] = c[:n, n + 1] = end
+    eps = ils.tolerance(np.concatenate([inner.ravel(), start, end]))
+    if not closed:
         c[n, n + 1] = c[n + 1, n] = -10.0 * (1.0 + (n + 2) * max(float(np.abs(c).max()), 1.0))
     c = np.ascontiguousarray(c)
-    return SearchSpace(c, ils.neighbour_lists(c, neighbours))
+    return SearchSpace(c, ils.neighbour_lists(c, neighbours), eps)
 
 
 def draw_kicks(rng: np.random.Generator, m: int, options: ils.ILSOptions) -> tuple[np.ndarray, ...]:
@@ -163,9 +166,9 @@ def improve(problem: Problem, order: np.ndarray, space: SearchSpace | None = Non
     before = np.asarray(order, dtype=np.int64)
     t = before.copy() if problem.closed else np.concatenate([[n], before, [n + 1]]).astype(np.int64)
     if kicks is None:
-        ils.local_optimum(t, space.cost, space.neighbours)
+        ils.local_optimum(t, space.cost, space.neighbours, space.eps)
     else:
-        ils.iterated_local_search(t, space.cost, space.neighbours, *kicks)
+        ils.iterated_local_search(t, space.cost, space.neighbours, *kicks, space.eps)
     head = before[0] if problem.closed else n
     t = np.roll(t, -int(np.flatnonzero(t == head)[0]))
     if problem.closed:

@@ -9,13 +9,15 @@ of at most 3 nodes. The tour is a cyclic array with a position index; a 2-opt mo
 reverses the shorter side, a segment move shifts the shorter side.
 
 ILS perturbs the local optimum with a local double bridge (two adjacent segments of
-1 .. ``segment`` nodes swap places: A B C D -> A C B D, a move 2-opt and Or-opt cannot
-undo in one step), re-optimises only around the six nodes the kick touched, and keeps
-the result when it is not longer. Kick positions and lengths are drawn by the caller
+1 .. ``segment`` nodes swap places: A B C D -> A C B D; with both segments longer than
+3 nodes, no single 2-opt or Or-opt move undoes it), re-optimises only around the six
+nodes the kick touched, and keeps the result when it is not longer. Kick positions and lengths are drawn by the caller
 from a seeded generator, so a run is deterministic.
 
 Gains assume a cost symmetric between nodes (a reversed path costs the same); callers
-re-cost the result exactly.
+re-cost the result exactly. A move is taken only when it gains more than ``eps``
+(``tolerance``: relative to the costs), so rounding cannot make two moves of equal
+cost undo each other for ever.
 """
 
 from __future__ import annotations
@@ -25,7 +27,6 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-EPS = 1e-10
 
 
 @dataclass(frozen=True)
@@ -33,6 +34,13 @@ class ILSOptions:
     neighbours: int = 10  # K: candidate nodes per node (the K cheapest)
     kicks_per_node: float = 300.0  # double-bridge kicks per node of the problem
     segment: int = 100  # longest segment a kick moves (nodes)
+
+
+def tolerance(c: np.ndarray) -> float:
+    """The least gain a move must make: 1e-12 of the largest finite |cost| (a delta of four
+    costs rounds by a few 1e-16 of it), and at least 1e-300."""
+    finite = np.abs(c[np.isfinite(c)])
+    return max(1e-12 * float(finite.max()) if finite.size else 0.0, 1e-300)
 
 
 def neighbour_lists(c: np.ndarray, k: int) -> np.ndarray:
@@ -123,7 +131,7 @@ def _move_segment(t, pos, i, seg, x, rev, buf):
 
 
 @njit(cache=True, error_model="numpy")
-def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
+def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size, eps):
     """The first improving 2-opt move with a new edge (a, neighbour); returns (delta, size).
     Edges (a, b) and (cc, d) with b, d both successors or both predecessors become
     (a, cc) and (b, d)."""
@@ -134,13 +142,13 @@ def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
         ab = c[a, b]
         for q in range(neigh.shape[1]):
             cc = neigh[a, q]
-            if ab - c[a, cc] <= EPS:
+            if ab - c[a, cc] <= eps:
                 break
             d = t[(pos[cc] + step) % n]
             if cc == b or d == a:
                 continue
             delta = c[a, cc] + c[b, d] - ab - c[cc, d]
-            if delta < -EPS:
+            if delta < -eps:
                 if step == 1:
                     _reverse(t, pos, pos[b], pos[cc])
                 else:
@@ -154,7 +162,7 @@ def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size):
 
 
 @njit(cache=True, error_model="numpy")
-def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
+def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps):
     """The first improving move of a segment of 1-3 nodes starting or ending at ``a`` to
     beside one of its end nodes' neighbours, either way round; returns (delta, size)."""
     n = t.shape[0]
@@ -170,7 +178,7 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
             p = t[(i - 1) % n]
             nx = t[(i + seg) % n]
             removed = c[p, f] + c[last, nx] - c[p, nx]
-            if removed <= EPS:
+            if removed <= eps:
                 continue
             for end in range(2):
                 if seg == 1 and end == 1:
@@ -187,21 +195,21 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf):
                     e = t[(pos[cc] + 1) % n]
                     if (pos[e] - i) % n >= seg:
                         delta = c[cc, s] + c[other, e] - c[cc, e] - removed
-                        if delta < -EPS:
+                        if delta < -eps:
                             _move_segment(t, pos, i, seg, cc, s != f, buf)
                             return delta, _push6(queue, inq, head, size, p, nx, f, last, cc, e)
                     # e, other .. s, cc   (e the predecessor of cc)
                     e = t[(pos[cc] - 1) % n]
                     if (pos[e] - i) % n >= seg:
                         delta = c[e, other] + c[s, cc] - c[e, cc] - removed
-                        if delta < -EPS:
+                        if delta < -eps:
                             _move_segment(t, pos, i, seg, e, s == f, buf)
                             return delta, _push6(queue, inq, head, size, p, nx, f, last, cc, e)
     return 0.0, size
 
 
 @njit(cache=True, error_model="numpy")
-def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
+def _drain(t, pos, c, neigh, queue, inq, head, size, buf, eps):
     """Improve until no queued node has an improving move; returns the summed delta."""
     n = t.shape[0]
     total = 0.0
@@ -210,9 +218,9 @@ def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
         head = (head + 1) % n
         size -= 1
         inq[a] = False
-        delta, size = _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size)
+        delta, size = _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size, eps)
         if delta == 0.0:
-            delta, size = _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf)
+            delta, size = _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps)
         total += delta
     return total
 
@@ -220,6 +228,8 @@ def _drain(t, pos, c, neigh, queue, inq, head, size, buf):
 @njit(cache=True, error_model="numpy")
 def tour_length(t, c):
     n = t.shape[0]
+    if n == 0:
+        return 0.0
     s = c[t[n - 1], t[0]]
     for k in range(n - 1):
         s += c[t[k], t[k + 1]]
@@ -229,14 +239,15 @@ def tour_length(t, c):
 _NO_KICKS = np.zeros(0, dtype=np.int64)
 
 
-def local_optimum(t: np.ndarray, c: np.ndarray, neigh: np.ndarray) -> float:
+def local_optimum(t: np.ndarray, c: np.ndarray, neigh: np.ndarray, eps: float | None = None) -> float:
     """2-opt + Or-opt with neighbour lists from every node, in place; returns the length.
     (The ILS kernel without kicks: one kernel to compile, not two.)"""
-    return iterated_local_search(t, c, neigh, _NO_KICKS, _NO_KICKS, _NO_KICKS)
+    eps = tolerance(c) if eps is None else eps
+    return iterated_local_search(t, c, neigh, _NO_KICKS, _NO_KICKS, _NO_KICKS, eps)
 
 
 @njit(cache=True, error_model="numpy")
-def iterated_local_search(t, c, neigh, at, len1, len2):
+def iterated_local_search(t, c, neigh, at, len1, len2, eps):
     """ILS from tour ``t`` (in place): first a local optimum, then kick k swaps the
     segments of len1[k] and len2[k] nodes that follow position at[k] and re-optimises
     around the kick; a result that is not longer is kept. Tours of fewer than 8 nodes get
@@ -251,7 +262,7 @@ def iterated_local_search(t, c, neigh, at, len1, len2):
     inq = np.ones(n, dtype=np.bool_)
     buf = np.empty(3, dtype=np.int64)
     zero = np.int64(0)  # not the literal 0: each literal argument compiles the callee again
-    _drain(t, pos, c, neigh, queue, inq, zero, np.int64(n), buf)
+    _drain(t, pos, c, neigh, queue, inq, zero, np.int64(n), buf, eps)
     if n < 8:
         return tour_length(t, c)
     saved_t = t.copy()
@@ -279,7 +290,7 @@ def iterated_local_search(t, c, neigh, at, len1, len2):
             t[pp] = kick[q]
             pos[kick[q]] = pp
         size = _push6(queue, inq, zero, zero, a, b1, b2, c1, c2, d)
-        delta += _drain(t, pos, c, neigh, queue, inq, zero, size, buf)
+        delta += _drain(t, pos, c, neigh, queue, inq, zero, size, buf, eps)
         if delta <= 0.0:
             for q in range(n):
                 saved_t[q] = t[q]
@@ -306,7 +317,7 @@ def compile_bottom_up() -> None:
     _move_segment(t, pos, z, z, t[6], False, buf)
     _push(queue, inq, z, z, t[3])
     _push6(queue, inq, z, z, t[0], t[1], t[2], t[3], t[4], t[5])
-    _try_two_opt(t[0], t, pos, c, neigh, queue, inq, z, z)
-    _try_or_opt(t[0], t, pos, c, neigh, queue, inq, z, z, buf)
-    _drain(t, pos, c, neigh, queue, inq, z, z, buf)
+    _try_two_opt(t[0], t, pos, c, neigh, queue, inq, z, z, 1e-12)
+    _try_or_opt(t[0], t, pos, c, neigh, queue, inq, z, z, buf, 1e-12)
+    _drain(t, pos, c, neigh, queue, inq, z, z, buf, 1e-12)
     local_optimum(t, c, neigh)
