@@ -38,23 +38,32 @@ class ACOOptions:
 
 @njit(cache=True)
 def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed):
-    """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide."""
+    """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide.
+    Cubes are addressed by their index in the C-ordered array (a neighbour is the index
+    plus a constant per direction): the same walks as 3-D indexing, with one addition
+    per neighbour instead of three index products."""
     np.random.seed(seed)
     nx, ny, nz = attract.shape
+    cells = nx * ny * nz
+    flat = attract.reshape(cells)
     # pheromone per cube and direction, filled with tau0 when an ant first stands on the
     # cube: the whole table (hundreds of MB at a fine pitch) is never written at once
-    tau = np.empty((nx, ny, nz, 26), dtype=np.float32)
-    ready = np.zeros((nx, ny, nz), dtype=np.bool_)
-    stamp = np.zeros((nx, ny, nz), dtype=np.int64)
+    tau = np.empty((cells, 26), dtype=np.float32)
+    ready = np.zeros(cells, dtype=np.bool_)
+    stamp = np.zeros(cells, dtype=np.int64)
     step_len = np.empty(26)
+    step_id = np.empty(26, dtype=np.int64)
     for k in range(26):
         step_len[k] = np.sqrt(offsets[k, 0] ** 2 + offsets[k, 1] ** 2 + offsets[k, 2] ** 2)
-    path = np.empty((max_steps + 1, 3), dtype=np.int64)
+        step_id[k] = (offsets[k, 0] * ny + offsets[k, 1]) * nz + offsets[k, 2]
+    start_id = (start[0] * ny + start[1]) * nz + start[2]
+    goal_id = (goal[0] * ny + goal[1]) * nz + goal[2]
+    path = np.empty(max_steps + 1, dtype=np.int64)
     moves = np.empty(max_steps, dtype=np.int64)
     all_moves = np.empty((ants, max_steps), dtype=np.int64)
     all_len = np.zeros(ants)
     all_n = np.zeros(ants, dtype=np.int64)
-    best = np.empty((max_steps + 1, 3), dtype=np.int64)
+    best = np.empty(max_steps + 1, dtype=np.int64)
     best_n = -1
     best_len = 1e300
     weights = np.empty(26)
@@ -64,31 +73,27 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     for it in range(iterations):
         for a in range(ants):
             tick += 1
-            x, y, z = start[0], start[1], start[2]
-            stamp[x, y, z] = tick
-            path[0, 0] = x
-            path[0, 1] = y
-            path[0, 2] = z
+            p = start_id
+            stamp[p] = tick
+            path[0] = p
             n = 0
             length = 0.0
             reached = False
             while n < max_steps:
-                if x == goal[0] and y == goal[1] and z == goal[2]:
+                if p == goal_id:
                     reached = True
                     break
-                if not ready[x, y, z]:
+                if not ready[p]:
                     for k in range(26):
-                        tau[x, y, z, k] = np.float32(tau0)
-                    ready[x, y, z] = True
+                        tau[p, k] = np.float32(tau0)
+                    ready[p] = True
                 total = 0.0
                 for k in range(26):
-                    xx = x + offsets[k, 0]
-                    yy = y + offsets[k, 1]
-                    zz = z + offsets[k, 2]
+                    nb = p + step_id[k]
                     w = 0.0
-                    e = attract[xx, yy, zz]
-                    if e > 0.0 and stamp[xx, yy, zz] != tick:
-                        t = tau[x, y, z, k]
+                    e = flat[nb]
+                    if e > 0.0 and stamp[nb] != tick:
+                        t = tau[p, k]
                         w = (t if alpha == 1.0 else t ** alpha) * e
                     weights[k] = w
                     total += w
@@ -103,16 +108,12 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
                 while weights[k] == 0.0 and k > 0:
                     k -= 1
                 moves[n] = k
-                x += offsets[k, 0]
-                y += offsets[k, 1]
-                z += offsets[k, 2]
-                stamp[x, y, z] = tick
+                p += step_id[k]
+                stamp[p] = tick
                 length += step_len[k]
                 n += 1
-                path[n, 0] = x
-                path[n, 1] = y
-                path[n, 2] = z
-            if not reached and x == goal[0] and y == goal[1] and z == goal[2]:
+                path[n] = p
+            if not reached and p == goal_id:
                 reached = True
             if reached:
                 all_n[a] = n
@@ -123,25 +124,26 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
                     best_len = length
                     best_n = n
                     for s in range(n + 1):
-                        best[s, 0] = path[s, 0]
-                        best[s, 1] = path[s, 1]
-                        best[s, 2] = path[s, 2]
+                        best[s] = path[s]
             else:
                 all_n[a] = -1
         scale *= rho
         for a in range(ants):
             if all_n[a] < 0:
                 continue
-            x, y, z = start[0], start[1], start[2]
+            p = start_id
             dep = q / all_len[a] / scale
             for s in range(all_n[a]):
                 k = all_moves[a, s]
-                tau[x, y, z, k] += np.float32(dep)
-                x += offsets[k, 0]
-                y += offsets[k, 1]
-                z += offsets[k, 2]
+                tau[p, k] += np.float32(dep)
+                p += step_id[k]
         curve[it] = best_len
-    return best[: best_n + 1].copy() if best_n >= 0 else np.empty((0, 3), dtype=np.int64), curve
+    out = np.empty((max(best_n + 1, 0), 3), dtype=np.int64)
+    for s in range(best_n + 1):
+        out[s, 0] = best[s] // (ny * nz)
+        out[s, 1] = (best[s] // nz) % ny
+        out[s, 2] = best[s] % nz
+    return out, curve
 
 
 def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
