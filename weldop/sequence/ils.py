@@ -209,23 +209,6 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps):
 
 
 @njit(cache=True, error_model="numpy")
-def _drain(t, pos, c, neigh, queue, inq, head, size, buf, eps):
-    """Improve until no queued node has an improving move; returns the summed delta."""
-    n = t.shape[0]
-    total = 0.0
-    while size > 0:
-        a = queue[head]
-        head = (head + 1) % n
-        size -= 1
-        inq[a] = False
-        delta, size = _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size, eps)
-        if delta == 0.0:
-            delta, size = _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps)
-        total += delta
-    return total
-
-
-@njit(cache=True, error_model="numpy")
 def tour_length(t, c):
     n = t.shape[0]
     if n == 0:
@@ -258,39 +241,51 @@ def iterated_local_search(t, c, neigh, at, len1, len2, eps):
     pos = np.empty(n, dtype=np.int64)
     for k in range(n):
         pos[t[k]] = k
-    queue = t.copy()
+    queue = t.copy()  # every node queued for the first local optimum
     inq = np.ones(n, dtype=np.bool_)
     buf = np.empty(3, dtype=np.int64)
-    zero = np.int64(0)  # not the literal 0: each literal argument compiles the callee again
-    _drain(t, pos, c, neigh, queue, inq, zero, np.int64(n), buf, eps)
-    if n < 8:
-        return tour_length(t, c)
     saved_t = t.copy()
     saved_pos = pos.copy()
     kick = np.empty(n, dtype=np.int64)
-    for k in range(at.shape[0]):
-        l1 = len1[k]
-        l2 = len2[k]
-        if l1 + l2 > n - 2:
-            continue
-        p0 = at[k] % n
-        a = t[p0]
-        b1 = t[(p0 + 1) % n]
-        b2 = t[(p0 + l1) % n]
-        c1 = t[(p0 + l1 + 1) % n]
-        c2 = t[(p0 + l1 + l2) % n]
-        d = t[(p0 + l1 + l2 + 1) % n]
-        delta = c[a, c1] + c[c2, b1] + c[b2, d] - c[a, b1] - c[b2, c1] - c[c2, d]
-        for q in range(l2):
-            kick[q] = t[(p0 + l1 + 1 + q) % n]
-        for q in range(l1):
-            kick[l2 + q] = t[(p0 + 1 + q) % n]
-        for q in range(l1 + l2):
-            pp = (p0 + 1 + q) % n
-            t[pp] = kick[q]
-            pos[kick[q]] = pp
-        size = _push6(queue, inq, zero, zero, a, b1, b2, c1, c2, d)
-        delta += _drain(t, pos, c, neigh, queue, inq, zero, size, buf, eps)
+    zero = np.int64(0)  # not the literal 0: each literal argument compiles the callee again
+    size = np.int64(n)
+    kicks = at.shape[0] if n >= 8 else 0
+    for k in range(-1, kicks):  # k = -1: the local optimum of the given tour
+        delta = 0.0
+        if k >= 0:
+            l1 = len1[k]
+            l2 = len2[k]
+            if l1 + l2 > n - 2:
+                continue
+            p0 = at[k] % n
+            a = t[p0]
+            b1 = t[(p0 + 1) % n]
+            b2 = t[(p0 + l1) % n]
+            c1 = t[(p0 + l1 + 1) % n]
+            c2 = t[(p0 + l1 + l2) % n]
+            d = t[(p0 + l1 + l2 + 1) % n]
+            delta = c[a, c1] + c[c2, b1] + c[b2, d] - c[a, b1] - c[b2, c1] - c[c2, d]
+            for q in range(l2):
+                kick[q] = t[(p0 + l1 + 1 + q) % n]
+            for q in range(l1):
+                kick[l2 + q] = t[(p0 + 1 + q) % n]
+            for q in range(l1 + l2):
+                pp = (p0 + 1 + q) % n
+                t[pp] = kick[q]
+                pos[kick[q]] = pp
+            size = _push6(queue, inq, zero, zero, a, b1, b2, c1, c2, d)
+        head = zero
+        gains = 0.0  # summed apart from the kick's delta (the not-longer test of a near-zero sum depends on the order)
+        while size > 0:  # improve until no queued node has an improving move
+            node = queue[head]
+            head = (head + 1) % n
+            size -= 1
+            inq[node] = False
+            gain, size = _try_two_opt(node, t, pos, c, neigh, queue, inq, head, size, eps)
+            if gain == 0.0:
+                gain, size = _try_or_opt(node, t, pos, c, neigh, queue, inq, head, size, buf, eps)
+            gains += gain
+        delta += gains
         if delta <= 0.0:
             for q in range(n):
                 saved_t[q] = t[q]
@@ -304,8 +299,8 @@ def iterated_local_search(t, c, neigh, at, len1, len2, eps):
 
 def compile_bottom_up() -> None:
     """Compile the kernel's callees first, each once, with the argument types the search
-    passes them (numba compiling them on demand from the top took 4.9 s here, this
-    3.0 s: the first run's warm-up calls it)."""
+    passes them (numba compiling them on demand from the top took 4.9 s on the 2-core
+    machine, this 2.5-2.7 s: the first run's warm-up calls it)."""
     n = 8
     t = np.arange(n, dtype=np.int64)
     pos, queue, buf = t.copy(), t.copy(), np.zeros(3, dtype=np.int64)
@@ -319,5 +314,4 @@ def compile_bottom_up() -> None:
     _push6(queue, inq, z, z, t[0], t[1], t[2], t[3], t[4], t[5])
     _try_two_opt(t[0], t, pos, c, neigh, queue, inq, z, z, 1e-12)
     _try_or_opt(t[0], t, pos, c, neigh, queue, inq, z, z, buf, 1e-12)
-    _drain(t, pos, c, neigh, queue, inq, z, z, buf, 1e-12)
     local_optimum(t, c, neigh)
