@@ -28,7 +28,6 @@ import numpy as np
 from numba import njit
 
 
-
 @dataclass(frozen=True)
 class ILSOptions:
     neighbours: int = 10  # K: candidate nodes per node (the K cheapest)

@@ -64,9 +64,9 @@ def read_tsplib(path: str | Path) -> Instance:
         if kind == "EUC_2D":
             cost = euc_2d(xy)
         elif kind == "CEIL_2D":
-            cost = np.ceil(np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)))
+            cost = np.ceil(np.sqrt(_squared_distances(xy)))
         else:
-            r = np.sqrt((((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)) / 10.0)
+            r = np.sqrt(_squared_distances(xy) / 10.0)
             t = np.floor(r + 0.5)
             cost = np.where(t < r, t + 1, t)
     elif kind == "EXPLICIT" and spec.get("EDGE_WEIGHT_FORMAT", "").upper() == "FULL_MATRIX":
@@ -85,9 +85,13 @@ def read_tsplib(path: str | Path) -> Instance:
     return Instance(spec.get("NAME", p.stem), cost, optimum, p)
 
 
+def _squared_distances(xy: np.ndarray) -> np.ndarray:
+    return ((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)
+
+
 def euc_2d(xy: np.ndarray) -> np.ndarray:
     """TSPLIB's EUC_2D distances: the nearest integer to the Euclidean distance."""
-    return np.floor(np.sqrt(((xy[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)) + 0.5)
+    return np.floor(np.sqrt(_squared_distances(xy)) + 0.5)
 
 
 def random_uniform(n: int, seed: int) -> Instance:
