@@ -84,14 +84,14 @@ def test_the_shortcut_drops_a_via_a_clear_joint_move_passes_and_keeps_transition
 
 
 def test_the_shortcut_keeps_what_the_direct_move_needs(world, golden_steps):
-    """T_ROB2's move home from joint 12: its direct joint move is not clear, so vias stay,
-    and every move of the result passes the whole-arm check and the TCP's free space."""
+    """T_ROB2's move home from its last joint: its direct joint move is not clear, so vias
+    stay, and every move of the result passes the whole-arm check and the TCP's free space."""
     cell, robot, ac, ctx = world
     margin = cell.process.clearance_margin
     steps = golden_steps["T_ROB2"]
     order = list(steps)
-    k = order.index("pR012")
-    chain = [raw(steps[t]) for t in order[k:] if steps[t]["kind"] in ("retract", "via", "home")][:4]
+    k = max(i for i, t in enumerate(order) if steps[t]["kind"] == "retract")
+    chain = [raw(steps[t]) for t in order[k:] if steps[t]["kind"] in ("retract", "via")] + [raw(steps["jHome"])]
     a, vias, b = chain[0], chain[1:-1], chain[-1]
     assert vias and not joint_move_clear(robot, ac, ctx, a.q, b.q, margin)
     result = joint_shortcut(robot, ac, ctx, cell.workpiece.pose, a, vias, b, margin, np.inf)

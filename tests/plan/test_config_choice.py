@@ -82,9 +82,9 @@ def test_the_sequencer_leaves_out_a_forbidden_move(sample_cell, sample_robots):
     ids = [19, 20, 21, 22, 29, 30]
     candidates = candidates_of(reach(sample_cell, [robot], [build_arm_collision(sample_cell, robot)]))
     ctx = make_context(sample_cell)
-    order, _ = order_joints(sample_cell, robot, ctx, ids, 1, 0, candidates)
+    order, _, _ = order_joints(sample_cell, robot, ctx, ids, 1, 0, candidates)
     pair = (order[1], order[2])
-    again, _ = order_joints(sample_cell, robot, ctx, ids, 1, 0, candidates, forbidden={pair})
+    again, _, _ = order_joints(sample_cell, robot, ctx, ids, 1, 0, candidates, forbidden={pair})
     assert sorted(again) == sorted(ids)
     adjacent = set(zip(again[:-1], again[1:])) | set(zip(again[1:], again[:-1]))
     assert pair not in adjacent

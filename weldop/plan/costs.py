@@ -84,11 +84,13 @@ def joint_times(cell: Cell, robot: Robot, joint_ids: list[int], candidates: dict
 
 def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], exact: dict,
                  candidates: dict[tuple[str, int], list[Candidate]] | None = None,
-                 model: str | None = None, memo: dict | None = None) -> Problem:
+                 model: str | None = None, memo: dict | None = None, measured: dict | None = None) -> Problem:
     """Travel cost (s) between the joints, from home to each and from each back home, in
     ``model`` (default: the cell's ``process.time_model``; ``ruckig`` needs the candidates).
     ``memo`` keeps leg times between calls for the same robot (keyed by the two joints
-    and the route's length, so an ant-colony route replaces the quick estimate's)."""
+    and the route's length, so an ant-colony route replaces the quick estimate's).
+    ``measured`` holds the times (s) programmed air moves took, by joint pair (None:
+    home): a leg costs at least that, both ways (the move back is the same joint path)."""
     model = model or cell.process.time_model
     proc = cell.process
     v, rev = proc.tcp_speed, proc.reversal_time_s
@@ -137,7 +139,24 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
                 cost[i, k] = leg(a, b, pts[i], pts[k])
     start = np.array([leg(None, b, home_p, pts[k]) for k, b in enumerate(joint_ids)])
     end = np.array([leg(a, None, pts[i], home_p) for i, a in enumerate(joint_ids)])
+    if measured:
+        apply_measured(joint_ids, cost, start, end, measured)
     return Problem(cost, start, end)
+
+
+def apply_measured(joint_ids: list[int], cost: np.ndarray, start: np.ndarray, end: np.ndarray,
+                   measured: dict) -> None:
+    """Raise the legs of ``measured`` ((a, b) -> s, None: home) to at least their time,
+    in both directions (in place; the order of the items does not matter)."""
+    index = {j: i for i, j in enumerate(joint_ids)}
+    for (a, b), t in measured.items():
+        i, k = index.get(a), index.get(b)
+        if a is None or b is None:  # home -> joint or joint -> home: the start and the end leg
+            m = k if a is None else i
+            if m is not None:
+                start[m], end[m] = max(start[m], t), max(end[m], t)
+        elif i is not None and k is not None:
+            cost[i, k], cost[k, i] = max(cost[i, k], t), max(cost[k, i], t)
 
 
 def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: list[np.ndarray], qs: dict,

@@ -24,6 +24,8 @@ class SequencingOptions:
     refine_rounds: int = 3  # orders solved again once the pairs they use have their ant-colony routes
     exact_up_to: int = 8  # joints per robot ordered exactly (Held-Karp, 2^n n^2 steps) rather than by the swarm
     retries: int = 2  # orders tried again without an air move that no attempt could make
+    measured_rounds: int = 2  # orders solved again with the air moves the program measured slower than estimated
+    measured_slack: float = 0.2  # s an air move may take beyond its estimate before it counts as slower
 
 
 @dataclass(frozen=True)
@@ -46,9 +48,11 @@ FILE_UNITS = {
     ("interlocks", "sweep_tcp_step"): ("sweep_tcp_step_mm", 0.001),
     ("interlocks", "sync_cost"): ("sync_cost_s", 1.0),
     ("program", "shortcut_keep"): ("shortcut_keep_mm", 0.001),
+    ("sequencing", "measured_slack"): ("measured_slack_s", 1.0),
 }
 ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", "shortcut_passes",
-                "joint_space_pairs", "config_retries", "exact_up_to", "retries", "alpha", "beta", "sync_cost",
+                "joint_space_pairs", "config_retries", "exact_up_to", "retries", "measured_rounds", "measured_slack",
+                "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep"}
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1}  # held_karp: 2^n n; shortcut 0/1
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with

@@ -39,6 +39,7 @@ from weldop.collision.pair import PairDistance
 from weldop.plan.schedule import Timeline, clock_minimum, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
 from weldop.sequence import Problem, solve
+from weldop.sequence.gcpso import polish
 
 Progress = Callable[[str], None]
 
@@ -83,13 +84,19 @@ def unreached_error(cell: Cell, reports: dict, unreached: list) -> InputError:
 
 def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[int], seed: int,
                  index: int, candidates: dict, memo: dict | None = None, forbidden: set | None = None,
-                 options: SequencingOptions = SequencingOptions()) -> tuple[list[int], np.ndarray]:
+                 options: SequencingOptions = SequencingOptions(), measured: dict | None = None,
+                 start: list[int] | None = None) -> tuple[list[int], np.ndarray, dict]:
     """Order by the cell's sequencer (default gcpso-ls) on ``cost_problem``, exactly for
     at most ``options.exact_up_to`` joints; then the pairs
     the order uses get their ant-colony routes and the order is solved again, until it
-    uses only pairs whose programmed route is known (at most ``options.refine_rounds`` rounds)."""
+    uses only pairs whose programmed route is known (at most ``options.refine_rounds`` rounds).
+    ``measured``: air moves' programmed times (s) the costs keep to (``cost_problem``);
+    with ``start`` (an order of ``joint_ids``), gcpso-ls's iterated local search runs
+    from it instead of the swarm (``polish``; the curve is then empty; other sequencers
+    solve afresh). Returns the order, the sequencer's curve and the estimated time (s)
+    of each of the order's moves, by joint pair (None: home)."""
     if not joint_ids:
-        return [], np.zeros(0)
+        return [], np.zeros(0), {}
     proc = cell.process
     exact: dict = {}
     for a, b in forbidden or ():  # moves known to be impossible: the estimate's prohibitive cost
@@ -99,11 +106,16 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     order, curve = None, np.zeros(0)
     home = home_pose(cell, robot)[:3, 3]
     for rnd in range(options.refine_rounds):
-        problem = cost_problem(cell, robot, ctx, joint_ids, exact, candidates, memo=memo)
-        res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
-                    np.random.default_rng([seed, index, rnd]), exact_up_to=options.exact_up_to)
-        new = [joint_ids[i] for i in res.order]
-        curve = res.curve
+        problem = cost_problem(cell, robot, ctx, joint_ids, exact, candidates, memo=memo, measured=measured)
+        if start is not None and proc.sequencer == "gcpso-ls" and len(joint_ids) > options.exact_up_to:
+            pos = {j: i for i, j in enumerate(joint_ids)}
+            found, _ = polish(problem, [pos[j] for j in start], [seed, index, rnd, 1])
+            new = start = [joint_ids[i] for i in found]
+        else:
+            res = solve(problem, proc.sequencer, proc.sequencer_population, proc.sequencer_iterations,
+                        np.random.default_rng([seed, index, rnd]), exact_up_to=options.exact_up_to)
+            new = [joint_ids[i] for i in res.order]
+            curve = res.curve
         pairs = list(zip([None] + new, new + [None]))
         missing = [p for p in pairs if p not in exact and p[::-1] not in exact]
         if not missing and new == order:
@@ -114,7 +126,17 @@ def order_joints(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
             pb = home if b is None else approach_point(cell, b)
             label = f"from {'home' if a is None else f'joint {a}'} to {'home' if b is None else f'joint {b}'}"
             exact[(a, b)] = air_path(ctx, pa, pb, seed_for(seed, a, b), label)
-    return order, curve
+    return order, curve, move_estimates(problem, joint_ids, order)
+
+
+def move_estimates(problem: Problem, joint_ids: list[int], order: list[int]) -> dict:
+    """The estimated time (s) of each move of ``order`` in ``problem``, by joint pair (None: home)."""
+    index = {j: i for i, j in enumerate(joint_ids)}
+    out = {(None, order[0]): float(problem.start_cost[index[order[0]]]),
+           (order[-1], None): float(problem.end_cost[index[order[-1]]])}
+    for a, b in zip(order[:-1], order[1:]):
+        out[(a, b)] = float(problem.cost[index[a], index[b]])
+    return out
 
 
 @dataclass
@@ -246,6 +268,7 @@ class Stages:
     progress: Progress
     options: PlannerOptions = PlannerOptions()
     helper: Helper | None = None  # the plan's helper process (this process's copy only)
+    air_moves: dict = dataclasses.field(default_factory=dict)  # task -> (legs, failed) of build_program
 
     def side_by_side(self, fn, argsets: list[tuple]) -> list:
         """fn(stages, *args) per argset, the first in the helper process (or all here)."""
@@ -294,7 +317,7 @@ def program_robot(env: Stages, index: int, order: list[int]) -> Built:
     cell, robot, proc = env.cell, env.robots[index], env.cell.process
     raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
                                           [env.candidates[(robot.task, j)] for j in order], env.seed,
-                                          env.options.program)
+                                          env.options.program, *env.air_moves.setdefault(robot.task, ({}, {})))
     if raws is None:
         return Built(None, None, failure, message)
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
@@ -309,18 +332,64 @@ def program_robot(env: Stages, index: int, order: list[int]) -> Built:
     return Built(raws, timeline)  # the rows keep the programmed (joint-interpolated) path's clearance
 
 
+def programmed_moves(built: Built) -> dict:
+    """The time (s) of each air move of a built program on its own clock (no waits), by
+    joint pair (None: home): from the retract point (or home) to the next approach point
+    (or home), its via points included."""
+    raws, segments = built.raws, built.timeline.segments
+    out, start, t = {}, 0, 0.0
+    for k in range(1, len(raws)):
+        t += segments[k].duration
+        kind = raws[k].kind
+        if kind in ("approach", "home"):
+            out[(raws[start].joint_id, raws[k].joint_id)] = t
+        if kind in ("retract", "home"):
+            start, t = k, 0.0
+        elif kind in ("approach", "weld"):
+            t = 0.0
+    return out
+
+
 def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set):
-    """The robot's order, and the routes found on the way (for the other process's cache)."""
-    known, robot = set(env.ctx.cache), env.robots[index]
-    order = order_joints(env.cell, robot, env.ctx, joint_ids, env.seed, index, env.candidates,
-                         env.memos.setdefault(robot.task, {}), forbidden, env.options.sequencing)
-    return order, {k: v for k, v in env.ctx.cache.items() if k not in known}
+    """The robot's order, its program (None if an air move of it has no collision-free
+    attempt: the caller sequences again) and the routes found on the way (for the other
+    process's cache). Air moves the program measures more than
+    ``sequencing.measured_slack`` slower than their estimate raise their cost, and the
+    order is solved again (``sequencing.measured_rounds`` times); the quickest program is kept."""
+    known, robot, options = set(env.ctx.cache), env.robots[index], env.options.sequencing
+
+    def ordered(measured, start=None):
+        return order_joints(env.cell, robot, env.ctx, joint_ids, env.seed, index, env.candidates,
+                            env.memos.setdefault(robot.task, {}), forbidden, options, measured, start)
+
+    measured: dict = {}
+    order, curve, estimates = ordered(measured)
+    best = (order, curve, None)
+    tried = set()
+    for rnd in range(options.measured_rounds + 1):
+        tried.add(tuple(order))
+        built = program_robot(env, index, order)
+        if built.raws is None:
+            if best[2] is None:
+                best = (order, curve, built)
+            break
+        if best[2] is None or best[2].raws is None or built.timeline.end() < best[2].timeline.end() - 1e-9:
+            best = (order, curve, built)
+        slower = {pair: t for pair, t in programmed_moves(built).items()
+                  if t > estimates[pair] + options.measured_slack and measured.get(pair, 0.0) < t}
+        if not slower or rnd == options.measured_rounds:
+            break
+        measured.update(slower)
+        order, _, estimates = ordered(measured, order)
+        if tuple(order) in tried:
+            break
+    return best, {k: v for k, v in env.ctx.cache.items() if k not in known}
 
 
-def _programs_job(env: Stages, index: int, order: list[int], other: list[int] | None):
-    """The robot's program for its order, and (the helper's share) the second robot's for
-    ``other``, its order the other way round."""
-    out = [program_robot(env, index, order)]
+def _programs_job(env: Stages, index: int, order: list[int], other: list[int] | None, built: Built | None = None):
+    """The robot's program for its order (``built`` when the sequencing built it), and
+    (the helper's share) the second robot's for ``other``, its order the other way round."""
+    out = [built if built is not None else program_robot(env, index, order)]
     if other is not None:
         out.append(program_robot(env, 1, other))
     return out
@@ -339,15 +408,18 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
     forbidden: list[set] = [set() for _ in robots]  # air moves no attempt could make, per robot
     history: list = []  # (robot index, (failure, message)) of every round
     for _ in range(env.options.sequencing.retries + 1):
-        orders = []
+        orders, prebuilt = [], []
         jobs = [(i, assignment[r.task], forbidden[i]) for i, r in enumerate(robots)]
-        for order, routes in env.side_by_side(_sequence_job, jobs):
-            orders.append(order)
+        for (order, curve, built), routes in env.side_by_side(_sequence_job, jobs):
+            orders.append((order, curve))
+            prebuilt.append(built)
             ctx.cache.update(routes)
         other = None  # the second robot's order the other way round, when it is worth planning too
         if len(robots) == 2:
             order, forward, backward = choose_direction(cell, robots, env.robot_time, [o for o, _ in orders])
             reversed_ = order != orders[1][0]
+            if reversed_:
+                prebuilt[1] = None
             if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
                 other = order[::-1]
             orders[1] = (order, orders[1][1])
@@ -356,7 +428,7 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
                           f"{forward:.3f} s as sequenced, {backward:.3f} s reversed", "kept": reversed_})
         for robot in robots:
             env.progress(f"program {robot.task}: routes, whole-arm collision checks, Ruckig jerk-limited timing")
-        built = env.side_by_side(_programs_job, [(i, orders[i][0], other if i == 0 else None)
+        built = env.side_by_side(_programs_job, [(i, orders[i][0], other if i == 0 else None, prebuilt[i])
                                                  for i in range(len(robots))])
         failed = [(i, (b[0].failure, b[0].message)) for i, b in enumerate(built) if b[0].raws is None]
         if not failed:

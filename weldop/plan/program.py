@@ -431,16 +431,19 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
 
 
 def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
-                 layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions()
+                 layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions(),
+                 legs: dict | None = None, failed: dict | None = None
                  ) -> tuple[list[Raw] | None, AirMoveFailure | None, str]:
     """The cheapest configuration chain whose every air move can be made collision-free:
     an air move that fails every attempt becomes an infinite edge of the configuration
     graph and the chain is chosen again (up to ``options.config_retries`` times, and
     ``options.leg_retries`` configuration pairs per move). Returns the program, or None
-    with the failing move and a one-line account of what was tried."""
+    with the failing move and a one-line account of what was tried. ``legs`` and
+    ``failed`` keep the air moves and the failed configuration pairs per move (its joint
+    ids) between calls for the same robot (``build_program``)."""
     blocked: set = set()
-    legs: dict = {}
-    failed: dict = {}  # failed configuration pairs per move (its joint ids), counted by build_program
+    legs = {} if legs is None else legs
+    failed = {} if failed is None else failed
     last = None
     for _ in range(options.config_retries + 1):
         chosen = choose_configurations(robot, robot.spec.home, layers, frozenset(blocked))

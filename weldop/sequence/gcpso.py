@@ -184,6 +184,21 @@ def improve(problem: Problem, order: np.ndarray, space: SearchSpace | None = Non
     return (ways[k].copy(), costs[k]) if costs[k] <= old else (before.copy(), old)
 
 
+def polish(problem: Problem, order: list[int], seed, options: ils.ILSOptions | None = None
+           ) -> tuple[list[int], float]:
+    """gcpso-ls's final iterated local search alone, from ``order``: the order again after
+    a few of the problem's costs changed (the swarm's order stays a good start); never
+    worse than ``order``."""
+    options = options or GCPSOOptions().polish
+    if problem.n <= 1:
+        return list(order), problem.length(order)
+    space = search_space(problem, options.neighbours)
+    rng = np.random.default_rng(seed)
+    best, cost = improve(problem, np.asarray(order, dtype=np.int64), space,
+                         draw_kicks(rng, space.cost.shape[0], options))
+    return best.tolist(), cost
+
+
 def optimise(problem: Problem, options: GCPSOOptions = GCPSOOptions(), seed: int | np.random.Generator = 0) -> Result:
     """Order the problem's nodes with GC-PSO (``options.local_search``: gcpso-ls)."""
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)

@@ -1,8 +1,8 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 32.241 s, interlock waits 0.000 s
-    ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 11 12
+    ! timing model: ruckig; cycle time 31.559 s, interlock waits 0.000 s
+    ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
     ! gun I/O: doGun2Close, doGun2Open (EIO_weldop.cfg)
@@ -25,8 +25,8 @@ MODULE Weld_T_ROB2
     CONST zonedata zAir4 := [FALSE,4,6,6,0.6,6,0.6];  ! air zone cut: clearance less the margin
     CONST zonedata zAir6 := [FALSE,6,9,9,0.9,9,0.9];  ! air zone cut: clearance less the margin
     CONST zonedata zAir7 := [FALSE,7,10.5,10.5,1.05,10.5,1.05];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir8 := [FALSE,8,12,12,1.2,12,1.2];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir12 := [FALSE,12,18,18,1.8,18,1.8];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir15 := [FALSE,15,22.5,22.5,2.25,22.5,2.25];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 5, tong pose -1
@@ -96,17 +96,16 @@ MODULE Weld_T_ROB2
     CONST robtarget pA010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW010 := [[80.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pT010_011_1 := [[175.000,511.317,191.317],[0.501093,0.498570,-0.498683,0.501646],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 11, tong pose -1
-    CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pT010_012_1 := [[165.000,535.000,75.000],[0.502057,0.497322,-0.497489,0.503105],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 12, tong pose -1
     CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV012_H_1 := [[325.000,370.000,70.000],[0.458246,0.476862,-0.529903,0.530863],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV012_H_2 := [[162.500,573.016,461.231],[0.071966,-0.093150,-0.785202,0.607949],[0,1,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 11, tong pose -1
+    CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV011_H_1 := [[240.000,400.000,125.000],[0.399942,0.440508,-0.571193,0.565454],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -200,19 +199,18 @@ MODULE Weld_T_ROB2
         MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pT010_011_1, vAir, zAir8, tGun2 \WObj:=wobjPart;
-        ! joint 11
-        MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
-        MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pT010_012_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
         ! joint 12
         MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR012, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV012_H_1, vAir, zAir12, tGun2 \WObj:=wobjPart;
-        MoveJ pV012_H_2, vAir, zAir12, tGun2 \WObj:=wobjPart;
+        ! joint 11
+        MoveJ pA011, vAir, zApproach, tGun2 \WObj:=wobjPart;
+        MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
+        MoveJ pV011_H_1, vAir, zAir15, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;

@@ -1,0 +1,97 @@
+"""The sequencing's measured round: the costs keep to the air moves' programmed times
+(both ways, home legs too), a program's air moves are timed as its timeline times them
+(checked against the steps the plan writes), the local re-solve is never worse than its
+start and finds the optimum on small problems, and the round keeps the quicker program."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from weldop.plan.costs import apply_measured
+from weldop.sequence import Problem
+from weldop.sequence.exact import held_karp
+from weldop.sequence.gcpso import polish
+
+
+def test_apply_measured_raises_the_legs_both_ways_and_nothing_else():
+    rng = np.random.default_rng(3)
+    ids = [4, 7, 9, 12]
+    cost, start, end = rng.uniform(1, 2, (4, 4)), rng.uniform(1, 2, 4), rng.uniform(1, 2, 4)
+    before = cost.copy(), start.copy(), end.copy()
+    measured = {(7, 12): 5.0, (4, 9): 0.5, (None, 9): 3.0, (4, None): 4.0, (99, 4): 9.0}
+    apply_measured(ids, cost, start, end, measured)
+    want = before[0].copy()
+    want[1, 3] = want[3, 1] = 5.0  # raised, both ways
+    # 0.5 is below the estimate: unchanged; 99 is not among the joints
+    np.testing.assert_array_equal(cost, want)
+    want_start, want_end = before[1].copy(), before[2].copy()
+    want_start[2] = want_end[2] = 3.0  # home -> 9 and 9 -> home: the same joint path
+    want_start[0] = want_end[0] = 4.0
+    np.testing.assert_array_equal(start, want_start)
+    np.testing.assert_array_equal(end, want_end)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_polish_never_worse_and_optimal_on_small_problems(seed):
+    rng = np.random.default_rng(seed)
+    n = 10
+    xy = rng.uniform(0, 1, (n + 1, 2))
+    d = np.linalg.norm(xy[:, None] - xy[None], axis=2)
+    problem = Problem(d[1:, 1:], d[0, 1:], d[1:, 0])  # open path from and back to node 0 (home)
+    start = list(rng.permutation(n))
+    order, cost = polish(problem, start, seed)
+    assert sorted(order) == list(range(n))
+    assert cost == pytest.approx(problem.length(order))
+    assert cost <= problem.length(start) + 1e-12
+    assert cost == pytest.approx(held_karp(problem)[1], rel=1e-12)
+    skew = Problem(d[1:, 1:] * rng.uniform(0.5, 1.5, (n, n)), d[0, 1:], d[1:, 0])  # asymmetric
+    order, cost = polish(skew, start, seed)
+    assert cost <= skew.length(start) + 1e-12
+
+
+@pytest.fixture(scope="module")
+def sample_env(sample_cell, sample_robots):
+    from weldop.plan.options import planner_options
+    from weldop.plan.pipeline import estimate_times, prepare
+
+    env = prepare(sample_cell, sample_robots, sample_cell.seed, planner_options(sample_cell.process.advanced))
+    estimate_times(env)
+    return env
+
+
+def test_programmed_moves_are_the_timelines_air_moves(sample_env, sample_cell):
+    from weldop.bench.cycle import robot_bound
+    from weldop.plan.pipeline import program_robot, programmed_moves
+    from weldop.plan.program import to_steps
+    from weldop.plan.timing import tcp_lengths
+
+    robot = sample_env.robots[0]
+    order = [19, 20, 21, 22, 29, 30]
+    built = program_robot(sample_env, 0, order)
+    moves = programmed_moves(built)
+    assert list(moves) == list(zip([None] + order, order + [None]))
+    steps = to_steps(robot, built.raws, built.timeline.times(), tcp_lengths([r.pose[:3, 3] for r in built.raws]),
+                     {}, {})
+    _, planned_air, _ = robot_bound(steps, robot)  # the steps' own clock, another path through the times
+    assert sum(moves.values()) == pytest.approx(planned_air, abs=1e-9)
+    own = sum(s.t_end - s.t_start for s in steps)  # welds' dwell
+    between = sum(seg.duration for seg, r in zip(built.timeline.segments, built.raws) if r.kind in ("weld", "retract"))
+    assert sum(moves.values()) + own + between == pytest.approx(built.timeline.end(), abs=1e-9)
+
+
+@pytest.mark.slow
+def test_measured_round_keeps_the_quicker_program(sample_env):
+    from weldop.plan.pipeline import _sequence_job
+
+    task = sample_env.robots[0].task
+    joints = [j.id for j in sample_env.cell.joints if j.id >= 19]  # T_ROB1's side of the sample
+    plain = dataclasses.replace(sample_env, options=dataclasses.replace(
+        sample_env.options, sequencing=dataclasses.replace(sample_env.options.sequencing, measured_rounds=0)))
+    (order0, _, built0), _ = _sequence_job(plain, 0, joints, set())
+    (order1, _, built1), _ = _sequence_job(sample_env, 0, joints, set())
+    assert sorted(order1) == sorted(order0) == sorted(joints)
+    assert task == "T_ROB1"
+    # the sequenced order's program has air moves well over their estimates: the measured
+    # round finds a quicker one (25.68 s -> 24.65 s when this was written)
+    assert built1.timeline.end() < built0.timeline.end() - 0.2
