@@ -1,5 +1,5 @@
-"""The cycle bound: air moves replaced by direct jerk-limited rest-to-rest moves, the rest
-of the program as planned."""
+"""The cycle bound: air moves replaced by direct jerk-limited rest-to-rest moves (or the
+straight TCP distance at the TCP speed, if longer), the rest of the program as planned."""
 
 import numpy as np
 import pytest
@@ -9,8 +9,10 @@ from weldop.plan.jerk import rest_to_rest_time
 from weldop.plan.model import Step
 
 
-def step(kind, q, t0, t1):
-    return Step(kind, "x", None, np.eye(4), np.radians(q), (0, 0, 0, 0), "joint", "air", "fine", t0, t1)
+def step(kind, q, t0, t1, xyz=(0.0, 0.0, 0.0)):
+    pose = np.eye(4)
+    pose[:3, 3] = xyz
+    return Step(kind, "x", None, pose, np.radians(q), (0, 0, 0, 0), "joint", "air", "fine", t0, t1)
 
 
 def test_direct_air_moves_meet_the_bound_and_vias_are_cut_out(sample_robots):
@@ -33,3 +35,30 @@ def test_direct_air_moves_meet_the_bound_and_vias_are_cut_out(sample_robots):
         step(s.kind, np.degrees(s.q), s.t_start + 3.0, s.t_end + 3.0) for s in steps[1:]]
     bound2, air_plan2, air_bound2 = robot_bound(slow, robot)
     assert bound2 == pytest.approx(bound) and air_plan2 == pytest.approx(air_plan + 3.0)
+
+
+def test_the_tcp_speed_bounds_a_long_air_move(sample_robots):
+    """A move whose TCP must travel 3 m at 1 m/s takes at least 3 s however fast the joints
+    are; a short one keeps its joint bound."""
+    robot = sample_robots[0]
+    home, app = [0, -30, 0, 0, 60, 0], [20, 10, 5, 0, 50, 10]
+    joint_time = float(np.max(rest_to_rest_time(np.abs(np.radians(app) - np.radians(home)), robot.velocity,
+                                                robot.spec.accel_limits, robot.spec.jerk_limits)))
+    assert joint_time < 3.0
+    steps = [step("home", home, 0, 0), step("approach", app, 4.0, 4.0, (3.0, 0.0, 0.0))]
+    assert robot_bound(steps, robot, 1.0)[2] == pytest.approx(3.0)
+    assert robot_bound(steps, robot)[2] == pytest.approx(joint_time)  # no TCP limit given
+    near = [step("home", home, 0, 0), step("approach", app, 4.0, 4.0, (0.1, 0.0, 0.0))]
+    assert robot_bound(near, robot, 1.0)[2] == pytest.approx(joint_time)
+
+
+def test_the_movej_reference_is_the_direct_move_timed_as_the_plan_times_it(sample_robots):
+    from weldop.plan.jerk import time_segment
+
+    robot = sample_robots[0]
+    home, app = [0, -30, 0, 0, 60, 0], [60, 10, 5, 0, 50, 10]
+    steps = [step("home", home, 0, 0), step("approach", app, 4.0, 4.0)]
+    for speed in (0.3, 5.0):  # stretched to the TCP limit, or the joint limits' time
+        want = time_segment(robot, np.radians(home), np.radians(app), speed).duration
+        assert robot_bound(steps, robot, speed, movej=True)[2] == pytest.approx(want, abs=1e-12)
+    assert robot_bound(steps, robot, 0.3, movej=True)[2] > robot_bound(steps, robot, 5.0, movej=True)[2]
