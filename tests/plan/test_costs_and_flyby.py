@@ -151,24 +151,27 @@ def test_a_route_found_the_other_way_costs_the_same_both_ways(sample_cell, sampl
 
 
 def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots):
-    """Against brute force over the via-velocity rules and scales: with every candidate
-    accepted, the chain's time is the quickest candidate's; with the quickest refused by
-    the check, the next quickest."""
+    """Against brute force over the via-velocity rules and scales, and the local search
+    from the quickest of them: with every candidate accepted, the chain's time is the
+    quickest candidate's; with the quickest refused by the check, the next quickest."""
     from weldop.plan.jerk import VIA_RULES, time_segment, via_velocities
-    from weldop.plan.schedule import FLYBY_SCALES, _quickest_flyby
+    from weldop.plan.schedule import FLYBY_SCALES, _quickest_flyby, _search_velocities
 
     robot = sample_robots[0]
     qs = _chain(robot)
     lims = [2.0] * (len(qs) - 1)
     rest = [time_segment(robot, qa, qb, 2.0) for qa, qb in zip(qs[:-1], qs[1:])]
     durations = [s.duration for s in rest]
-    totals = []
+    totals, best = [], None
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, qs, durations, 2.0, rule, scale)
             segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(len(lims))]
             if all(s is not None for s in segs):
                 totals.append(sum(s.duration for s in segs))
+                if best is None or totals[-1] < best[0]:
+                    best = (totals[-1], vel)
+    totals += [t for t, _, _ in _search_velocities(robot, qs, lims, best[1], best[0])]
     totals.sort()
     assert len(totals) >= 2 and totals[0] < sum(durations)
     found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, lambda q: 1.0)
@@ -231,3 +234,46 @@ def test_the_straight_legs_kernel_gives_numpys_closed_form_to_the_bit():
         np.minimum.at(got, near[:, 0], rest_to_rest_time(big[ks[near[:, 0]], near[:, 2]] - big[3, near[:, 1]], v, a, j))
         assert np.array_equal(got, expected)
         assert len(near) < 3 * len(ks)  # a shortlist, not every pair
+
+
+def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limits(sample_robots):
+    """A via point a few degrees off the straight joint move: the rules' velocities come
+    from each axis' own pieces, the search from all axes together. Every improvement it
+    returns is quicker than the one before, its velocities within the axis limits and the
+    TCP at the via point at most 0.9 x the TCP limit; on these chains it gains 2.8-8 %."""
+    from weldop.plan.jerk import VIA_RULES, via_velocities
+    from weldop.plan.schedule import FLYBY_SCALES, _search_velocities
+
+    robot = sample_robots[0]
+    rng = np.random.default_rng(2)
+    gains = []
+    for _ in range(5):
+        qa = robot.spec.home + rng.uniform(-0.4, 0.4, 6)
+        qb = qa + rng.uniform(-0.8, 0.8, 6)
+        off = rng.normal(size=6)
+        qs = [qa, 0.5 * (qa + qb) + 0.05 * robot.velocity * off / np.max(np.abs(off)), qb]
+        lims = [2.0, 2.0]
+        durations = [time_segment(robot, a, b, 2.0).duration for a, b in zip(qs[:-1], qs[1:])]
+        start = None
+        for rule in VIA_RULES:
+            for scale in FLYBY_SCALES:
+                vel = via_velocities(robot, qs, durations, 2.0, rule, scale)
+                segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(2)]
+                if all(sg is not None for sg in segs) and (start is None or sum(sg.duration for sg in segs) < start[0]):
+                    start = (sum(sg.duration for sg in segs), vel)
+        found = _search_velocities(robot, qs, lims, start[1], start[0])
+        last = start[0]
+        for total, segs, vel in found:
+            assert total < last and total == pytest.approx(sum(sg.duration for sg in segs))
+            last = total
+            assert np.all(np.abs(vel[1]) <= robot.velocity * (1 + 1e-12))
+            np.testing.assert_array_equal(vel[0], 0.0)
+            np.testing.assert_array_equal(vel[2], 0.0)
+            h = 1e-4
+            tcp = np.linalg.norm(fk_tcp(robot, qs[1] + h * vel[1])[:3, 3] - fk_tcp(robot, qs[1])[:3, 3]) / h
+            assert tcp <= 0.9 * 2.0 * (1 + 1e-6)
+            np.testing.assert_allclose(segs[0].trajectory.at_time(segs[0].duration)[1], vel[1], atol=1e-9)
+        again = _search_velocities(robot, qs, lims, start[1], start[0])
+        assert [t for t, _, _ in again] == [t for t, _, _ in found]  # seeded
+        gains.append(1.0 - last / start[0])
+    assert min(gains) >= 0.02 and np.mean(gains) >= 0.04, gains

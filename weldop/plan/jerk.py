@@ -151,14 +151,18 @@ def via_velocities(robot: Robot, qs: list[np.ndarray], durations: list[float], t
         else:
             pick = np.minimum(np.abs(s1), np.abs(s2)) if rule == "min" else 0.5 * (np.abs(s1) + np.abs(s2))
             v = np.where(s1 * s2 > 0, np.sign(s1) * pick, 0.0)
-        v = np.clip(scale * v, -robot.velocity, robot.velocity)
-        h = 1e-4  # s, finite difference of the TCP position
-        tcp = np.linalg.norm(fk_tcp(robot, qs[k] + h * v)[:3, 3] - fk_tcp(robot, qs[k])[:3, 3]) / h
-        if tcp > 0.9 * tcp_limit:
-            v = v * (0.9 * tcp_limit / tcp)
-        out.append(v)
+        out.append(within_limits(robot, qs[k], scale * v, tcp_limit))
     out.append(ZERO)
     return out
+
+
+def within_limits(robot: Robot, q: np.ndarray, v: np.ndarray, tcp_limit: float) -> np.ndarray:
+    """The joint velocity ``v`` (rad/s) at ``q`` clipped to the axis speed limits, then
+    scaled down until the TCP moves at most 0.9 x ``tcp_limit`` (m/s)."""
+    v = np.clip(v, -robot.velocity, robot.velocity)
+    h = 1e-4  # s, finite difference of the TCP position
+    tcp = np.linalg.norm(fk_tcp(robot, q + h * v)[:3, 3] - fk_tcp(robot, q)[:3, 3]) / h
+    return v * (0.9 * tcp_limit / tcp) if tcp > 0.9 * tcp_limit else v
 
 
 def sample_positions(seg: Segment, step: float = 0.01) -> list[np.ndarray]:

@@ -12,7 +12,7 @@ from collections.abc import Callable
 import numpy as np
 
 from weldop.collision.pair import PairDistance
-from weldop.plan.jerk import VIA_RULES, Segment, sample_positions, time_segment, via_velocities
+from weldop.plan.jerk import VIA_RULES, Segment, sample_positions, time_segment, via_velocities, within_limits
 
 DT = 0.01  # s, finest sampling of the common clock
 RELATIVE_SPEED = 12.0  # m/s, bound on how fast any point of one robot closes on the other (2 x 6 m/s)
@@ -120,6 +120,8 @@ def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[f
 
 FLYBY_SCALES = (1.0, 1.5, 2.0, 3.0)  # via velocities tried, times the rule's
 FLYBY_CHECKS = 12  # the quickest timed candidates checked whole-arm, at most
+FLYBY_SEARCH = 48  # trials of the random local search from the quickest rule's velocities
+FLYBY_STEP = 0.25  # its first step, a fraction of each axis' speed limit (halved every 16 trials)
 
 
 def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
@@ -138,9 +140,13 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
                 continue
             total = sum(sg.duration for sg in trial)
             if total < to_beat - 1e-6:
-                timed.append((total, len(timed), trial))
+                timed.append((total, len(timed), trial, vel))
+    if timed:
+        quickest = min(timed, key=lambda c: (c[0], c[1]))
+        for found in _search_velocities(robot, chain, lims, quickest[3], quickest[0]):
+            timed.append((found[0], len(timed), found[1], found[2]))
     lo, hi = robot.lower - 1e-9, robot.upper + 1e-9
-    for _, _, trial in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
+    for _, _, trial, _ in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
         samples = [sample_positions(sg) for sg in trial]
         if not all(np.all((q >= lo) & (q <= hi)) for qs in samples for q in qs):
             continue  # a fly-by velocity carries an axis past its limit before it turns
@@ -155,6 +161,33 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
         if clear is not None:
             return trial, clear
     return None
+
+
+def _search_velocities(robot, chain, lims, vel, total):
+    """Random local search over the via velocities from ``vel`` (timing ``total`` s): each
+    trial moves every via velocity by a normal step (FLYBY_STEP of the axis speed limits,
+    halved every 16 trials), within the axis and TCP limits (``within_limits``), and is
+    kept if the chain is quicker. The rules set the velocity of each axis from its own
+    pieces; the quickest chain depends on all axes at once (Ruckig synchronises them).
+    Returns every improvement found, as (total s, segments, velocities). Seeded: the same
+    chain gives the same result."""
+    rng = np.random.default_rng(FLYBY_SEARCH)
+    tcp = min(lims)
+    found, step = [], FLYBY_STEP
+    for trial_no in range(FLYBY_SEARCH):
+        if trial_no and trial_no % 16 == 0:
+            step *= 0.5
+        noise = rng.normal(size=(len(chain) - 2, len(robot.velocity)))
+        cand = [vel[0]] + [within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[k - 1], tcp)
+                           for k in range(1, len(chain) - 1)] + [vel[-1]]
+        trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], cand[i], cand[i + 1]) for i in range(len(lims))]
+        if any(sg is None for sg in trial):
+            continue
+        t = sum(sg.duration for sg in trial)
+        if t < total - 1e-6:
+            total, vel = t, cand
+            found.append((t, trial, cand))
+    return found
 
 
 def _advance(lower_bound: float, margin: float) -> float:
