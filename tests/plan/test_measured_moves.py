@@ -95,3 +95,43 @@ def test_measured_round_keeps_the_quicker_program(sample_env):
     # the sequenced order's program has air moves well over their estimates: the measured
     # round finds a quicker one (25.68 s -> 24.65 s when this was written)
     assert built1.timeline.end() < built0.timeline.end() - 0.2
+
+
+def test_a_reused_program_comes_without_the_waits_and_interlocks_of_its_coordination(sample_env):
+    from weldop.plan.pipeline import program_robot, unused_copy
+    from weldop.plan.schedule import apply_meets
+
+    built = program_robot(sample_env, 0, [19, 20, 21])
+    end = built.timeline.end()
+    other = program_robot(sample_env, 1, [1, 2])
+    apply_meets([built.timeline, other.timeline], [(0, 3, 1, 5)])
+    built.timeline.interlocks.setdefault(3, []).append("syncI1")
+    copy = unused_copy(built)
+    assert copy.timeline.waits == [0.0] * len(built.timeline.segments) and copy.timeline.interlocks == {}
+    assert copy.timeline.end() == pytest.approx(end, abs=1e-12)
+    assert [s.duration for s in copy.timeline.segments] == [s.duration for s in built.timeline.segments]
+    assert all(a is not b and a.target == b.target for a, b in zip(copy.raws, built.raws))
+    assert built.timeline.interlocks == {3: ["syncI1"]}  # the original is left as it was
+
+
+def test_coordinating_again_reuses_the_sequencing_and_adds_the_reversed_order(sample_env, monkeypatch):
+    import weldop.plan.pipeline as pipeline
+
+    calls = []
+    real = pipeline._sequence_job
+
+    def counted(env, index, joint_ids, forbidden):
+        calls.append(index)
+        return real(env, index, joint_ids, forbidden)
+
+    monkeypatch.setattr(pipeline, "_sequence_job", counted)
+    assignment = {"T_ROB1": [19, 20, 21, 29], "T_ROB2": [1, 2, 3, 6]}
+    orders, built, other = pipeline.sequence_and_program(sample_env, assignment, [])
+    assert sorted(calls) == [0, 1]
+    again, built2, other2 = pipeline.sequence_and_program(sample_env, assignment, [], both_directions=True)
+    assert sorted(calls) == [0, 1]  # not sequenced again
+    assert [o for o, _ in again] == [o for o, _ in orders]
+    assert other2 == again[1][0][::-1] and built2[0][1].raws is not None  # the reversed order, programmed
+    assert [r.joint_id for r in built2[0][1].raws if r.kind == "weld"] == other2
+    run = pipeline.coordinate_assignment(sample_env, assignment, both_directions=True)
+    assert run.directions == 2 and sorted(calls) == [0, 1]

@@ -11,6 +11,7 @@ the stages after the assignment share) and reports progress.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import math
@@ -151,6 +152,7 @@ class Coordinated:
     end: float  # s, plan end on the coordinated clock
     error: InputError | None = None
     robot_clear_any_timing: float = math.inf  # m, over every timing the rendezvous allow
+    directions: int = 1  # the second robot's directions coordinated (2: as sequenced and reversed)
 
 
 class RobotTimes:
@@ -269,6 +271,7 @@ class Stages:
     options: PlannerOptions = PlannerOptions()
     helper: Helper | None = None  # the plan's helper process (this process's copy only)
     air_moves: dict = dataclasses.field(default_factory=dict)  # task -> (legs, failed) of build_program
+    sequenced: dict = dataclasses.field(default_factory=dict)  # _sequence_job's results (this process's)
 
     def side_by_side(self, fn, argsets: list[tuple]) -> list:
         """fn(stages, *args) per argset, the first in the helper process (or all here)."""
@@ -330,6 +333,16 @@ def program_robot(env: Stages, index: int, order: list[int]) -> Built:
 
     timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
     return Built(raws, timeline)  # the rows keep the programmed (joint-interpolated) path's clearance
+
+
+def unused_copy(built: Built | None) -> Built | None:
+    """A built program as it was built: its own targets and a timeline without the waits
+    and interlocks a coordination writes into it (the segments are shared: never changed)."""
+    if built is None or built.raws is None:
+        return built
+    tl = built.timeline
+    timeline = Timeline(list(tl.segments), list(tl.dwell), [0.0] * len(tl.segments), clearance=dict(tl.clearance))
+    return dataclasses.replace(built, raws=[copy.copy(r) for r in built.raws], timeline=timeline)
 
 
 def programmed_moves(built: Built) -> dict:
@@ -395,9 +408,12 @@ def _programs_job(env: Stages, index: int, order: list[int], other: list[int] | 
     return out
 
 
-def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: list[dict]):
+def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: list[dict],
+                         both_directions: bool = False):
     """Order every robot's joints and build its program; a robot whose program has an
     impossible air move is sequenced again without that move (``sequencing.retries`` times).
+    The second robot's order is also programmed the other way round where the estimate
+    sees the robots near each other either way, or with ``both_directions``.
     Returns (orders as (order, curve), built programs per robot, the second robot's
     other direction or None); built[0] holds that direction's program second."""
     cell, robots, ctx = env.cell, env.robots, env.ctx
@@ -409,18 +425,22 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
     history: list = []  # (robot index, (failure, message)) of every round
     for _ in range(env.options.sequencing.retries + 1):
         orders, prebuilt = [], []
-        jobs = [(i, assignment[r.task], forbidden[i]) for i, r in enumerate(robots)]
-        for (order, curve, built), routes in env.side_by_side(_sequence_job, jobs):
-            orders.append((order, curve))
-            prebuilt.append(built)
+        keys = [(i, tuple(assignment[r.task]), frozenset(forbidden[i])) for i, r in enumerate(robots)]
+        jobs = [(i, assignment[r.task], forbidden[i]) for i, r in enumerate(robots) if keys[i] not in env.sequenced]
+        for job, (result, routes) in zip(jobs, env.side_by_side(_sequence_job, jobs)):
+            env.sequenced[keys[job[0]]] = result
             ctx.cache.update(routes)
+        for key in keys:
+            order, curve, built = env.sequenced[key]
+            orders.append((order, curve))
+            prebuilt.append(unused_copy(built))
         other = None  # the second robot's order the other way round, when it is worth planning too
         if len(robots) == 2:
             order, forward, backward = choose_direction(cell, robots, env.robot_time, [o for o, _ in orders])
             reversed_ = order != orders[1][0]
             if reversed_:
                 prebuilt[1] = None
-            if min(forward, backward) > 0.0:  # near the other robot either way: coordinate both, keep the better
+            if both_directions or min(forward, backward) > 0.0:  # near the other robot either way: keep the better
                 other = order[::-1]
             orders[1] = (order, orders[1][1])
             trace.append({"rule": f"direction: {robots[1].task}'s order "
@@ -445,13 +465,14 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
     raise PlanningError(str(cell.path), key, message)
 
 
-def coordinate_assignment(env: Stages, assignment: dict[str, list[int]]) -> Coordinated:
+def coordinate_assignment(env: Stages, assignment: dict[str, list[int]], both_directions: bool = False
+                          ) -> Coordinated:
     """Sequence, program, time and coordinate the robots for one assignment: the orders,
     the checked programs and timelines, and the rendezvous that keep the robots apart.
     ``end`` is the plan's end on the coordinated clock (inf, with ``error``, when the
     interlocks cannot keep the robots apart)."""
     trace: list[dict] = []
-    orders, built, other = sequence_and_program(env, assignment, trace)
+    orders, built, other = sequence_and_program(env, assignment, trace, both_directions)
     programs = [RobotProgram(robot, order, curve, ac, b[0].raws)
                 for robot, (order, curve), ac, b in zip(env.robots, orders, env.arms, built)]
     timelines = [b[0].timeline for b in built]
@@ -502,7 +523,7 @@ def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list
     robot_clear = min(clock_minimum(timelines[x], timelines[y], PairDistance(programs[x].arm, programs[y].arm))
                       for x in range(len(programs)) for y in range(x + 1, len(programs)))
     return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best].end, None,
-                       results[best].any_timing_clearance)
+                       results[best].any_timing_clearance, len(options))
 
 
 def corner_zones(raws: list, air_zone: float, margin: float) -> None:
@@ -631,16 +652,29 @@ def estimate_times(env: Stages) -> None:
 
 
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
-    """The assignment coordinated; where the robots wait for each other (or it has no plan),
-    the nearest-robot split too, and the earlier end kept (recorded in ``trace``)."""
-    def attempt(split: dict[str, list[int]]) -> Coordinated:  # a failure is kept as the result, not raised yet
+    """The assignment coordinated; where the robots wait for each other, the second
+    robot's order reversed as well (if not coordinated already), and (also where it has no
+    plan) the nearest-robot split; the earliest end kept (recorded in ``trace``). The
+    orders and programs found once are not found again (``Stages.sequenced``)."""
+    def attempt(split: dict[str, list[int]], both: bool = False) -> Coordinated:  # a failure is kept, not raised
         try:
-            return coordinate_assignment(env, split)
+            return coordinate_assignment(env, split, both)
         except PlanningError as exc:  # e.g. an air move no attempt can make: the other split may avoid it
             return Coordinated([], [], math.inf, [], [], math.inf, exc)
 
     run = attempt(assignment)
     waits = sum(sum(t.waits) for t in run.timelines)
+    if run.error is None and run.directions == 1 and len(env.robots) == 2 and waits > 0.01 * run.end:
+        env.progress("coordinate: the robots wait for each other; the second robot's order reversed too")
+        alt = attempt(assignment, True)
+        keep = alt.end < run.end - 1e-9
+        second = f"{alt.end:.3f} s with both directions" if alt.error is None else "no plan with both directions"
+        trace.append({"rule": f"coordinated: the robots wait {waits:.3f} s for each other, so "
+                      f"{env.robots[1].task}'s order was coordinated reversed too: plan end {run.end:.3f} s as "
+                      f"chosen, {second}", "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
+        if keep:
+            run = alt
+            waits = sum(sum(t.waits) for t in run.timelines)
     other = nearest_split(env.cell, env.robots, env.candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         env.progress("assign: the robots wait for each other; planning the nearest-robot split too")
