@@ -24,12 +24,13 @@ from pathlib import Path
 def _kernels() -> list:
     """Every top-level kernel the planner calls, in the order a plan first needs them."""
     from weldop.avoid import aco
+    from weldop.collision import pair
     from weldop.plan import costs, interlock
     from weldop.sequence import ils, kernels
 
     return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
-            ils.iterated_local_search, interlock._rendezvous_dp]
+            ils.iterated_local_search, interlock._rendezvous_dp, pair.near_samples]
 
 
 def cold() -> bool:
@@ -44,11 +45,15 @@ def compile_search() -> None:
     """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
     import numpy as np
 
+    from weldop.collision.pair import near_samples
     from weldop.plan.interlock import Conflicts, schedule_syncs
     from weldop.sequence import Problem, ils, solve
 
     conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
     schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
+    one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
+    rot = np.eye(3)[None, None].copy()
+    near_samples(one, one, one, one, box, box, box, rot, np.ones((1, 3)), box, box, box, rot, np.ones((1, 3)), 0.01)
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     ils.compile_bottom_up()

@@ -63,3 +63,29 @@ def test_the_gap_bound_holds_for_nearly_parallel_edges():
                               coal.Transform3s(rb, cb), req, coal.DistanceResult())
         worst = max(worst, gap - exact)
     assert worst < 1e-6
+
+
+def test_the_sample_kernel_gives_the_array_tests_answers():
+    """``near_samples`` (one pass per sample pair) against ``box_gap`` and ``obb_apart``
+    (array passes) on random placements: the same gaps to the bit, the same pairs kept."""
+    from weldop.collision.pair import box_gap, near_samples
+
+    rng = np.random.default_rng(11)
+    s, parts, n, margin = 40, 3, 4000, 0.05
+    centre = [rng.uniform(-0.3, 0.3, (s, parts, 3)) for _ in range(2)]
+    rot = [random_rotations(rng, s * parts).reshape(s, parts, 3, 3) for _ in range(2)]
+    half = [rng.uniform(0.01, 0.2, (parts, 3)) for _ in range(2)]
+    ext = [np.einsum("spij,pj->spi", np.abs(r), h) for r, h in zip(rot, half)]
+    lo = [c - e for c, e in zip(centre, ext)]
+    hi = [c + e for c, e in zip(centre, ext)]
+    si, sj = rng.integers(0, s, n), rng.integers(0, s, n)
+    pi, pj = rng.integers(0, parts, n), rng.integers(0, parts, n)
+    gap, near = near_samples(si, sj, pi, pj, lo[0], hi[0], centre[0], rot[0], half[0], lo[1], hi[1], centre[1],
+                             rot[1], half[1], margin)
+    want = box_gap(lo[0][si, pi], hi[0][si, pi], lo[1][sj, pj], hi[1][sj, pj])
+    np.testing.assert_array_equal(gap, want)
+    close = want < margin
+    apart = obb_apart(centre[0][si, pi], rot[0][si, pi], half[0][pi] + 0.5 * margin,
+                      centre[1][sj, pj], rot[1][sj, pj], half[1][pj] + 0.5 * margin)
+    np.testing.assert_array_equal(near, close & ~apart)
+    assert 0.1 < near.mean() < close.mean() < 0.9  # both tests cull some pairs here

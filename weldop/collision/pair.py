@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import coal
 import numpy as np
 import pinocchio as pin
+from numba import njit
 
 from weldop.collision.arm import ArmCollision
 
@@ -175,6 +176,62 @@ def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
     return gap
 
 
+@njit(cache=True)
+def near_samples(si, sj, pi, pj, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b, centre_b, rot_b, half_b, margin):
+    """Per sample pair k (samples si[k] of a and sj[k] of b, parts pi[k] and pj[k]): the
+    gap (m) of the parts' axis-aligned boxes (``box_gap``), and whether their oriented
+    boxes grown by half the margin each may come within it (not ``obb_apart``; only
+    looked at where the gap is under the margin, else False). One pass instead of the 15
+    array passes per call of ``obb_apart``, on the arithmetic of ``_separating_axes``."""
+    n = len(si)
+    gap = np.empty(n)
+    near = np.zeros(n, dtype=np.bool_)
+    r = np.empty((3, 3))
+    ar = np.empty((3, 3))
+    t = np.empty(3)
+    tb = np.empty(3)
+    for k in range(n):
+        i, j, p, q = si[k], sj[k], pi[k], pj[k]
+        acc = 0.0
+        for x in range(3):
+            d = max(0.0, max(lo_b[j, q, x] - hi_a[i, p, x], lo_a[i, p, x] - hi_b[j, q, x]))
+            acc += d * d
+        gap[k] = np.sqrt(acc)
+        if gap[k] >= margin:
+            continue
+        ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin
+        hb0, hb1, hb2 = half_b[q, 0] + 0.5 * margin, half_b[q, 1] + 0.5 * margin, half_b[q, 2] + 0.5 * margin
+        ha = (ha0, ha1, ha2)
+        hb = (hb0, hb1, hb2)
+        for x in range(3):
+            for y in range(3):
+                r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
+                    + rot_a[i, p, 2, x] * rot_b[j, q, 2, y]
+                ar[x, y] = abs(r[x, y]) + 1e-9
+        for x in range(3):
+            t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
+                + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
+                + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
+        apart = False
+        for x in range(3):  # a's faces
+            if abs(t[x]) > ha[x] + (ar[x, 0] * hb0 + ar[x, 1] * hb1 + ar[x, 2] * hb2):
+                apart = True
+        for y in range(3):  # b's faces
+            tb[y] = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
+            if abs(tb[y]) > (ha0 * ar[0, y] + ha1 * ar[1, y] + ha2 * ar[2, y]) + hb[y]:
+                apart = True
+        for x in range(3):  # edge pairs
+            x1, x2 = (x + 1) % 3, (x + 2) % 3
+            for y in range(3):
+                y1, y2 = (y + 1) % 3, (y + 2) % 3
+                lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
+                rhs = ha[x1] * ar[x2, y] + ha[x2] * ar[x1, y] + hb[y1] * ar[x, y2] + hb[y2] * ar[x, y1]
+                if lhs > rhs:
+                    apart = True
+        near[k] = not apart
+    return gap, near
+
+
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
                      margin: float, parts: np.ndarray | None = None) -> tuple[float, str, str] | None:
     """The first pair of samples and parts of the two chunked sample sets found closer
@@ -213,9 +270,10 @@ def _close_samples(pair, a, chunks_a, b, chunks_b, cand, margin):
     si = chunks_a[0][ka][row] + offset // nb[row]
     sj = chunks_b[0][kb][row] + offset % nb[row]
     pi, pj = pa[row], pb[row]
-    g = box_gap(a.lo[si, pi], a.hi[si, pi], b.lo[sj, pj], b.hi[sj, pj])
+    g, near = near_samples(si, sj, pi, pj, a.lo, a.hi, a.obb_centre, a.rot, a.half, b.lo, b.hi, b.obb_centre, b.rot,
+                           b.half, margin)
     keep = g < margin
-    si, sj, pi, pj, g = si[keep], sj[keep], pi[keep], pj[keep], g[keep]
+    si, sj, pi, pj, g, near = si[keep], sj[keep], pi[keep], pj[keep], g[keep], near[keep]
     if len(g) == 0:
         return None
     req = coal.DistanceRequest()
@@ -234,8 +292,7 @@ def _close_samples(pair, a, chunks_a, b, chunks_b, cand, margin):
     hit = first_hit(probe)
     if hit is not None:
         return hit
-    keep = ~obb_apart(a.obb_centre[si, pi], a.rot[si, pi], a.half[pi] + 0.5 * margin,
-                       b.obb_centre[sj, pj], b.rot[sj, pj], b.half[pj] + 0.5 * margin)
+    keep = near.copy()
     keep[probe] = False
     return first_hit(np.nonzero(keep)[0][np.argsort(g[keep], kind="stable")])
 
