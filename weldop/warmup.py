@@ -30,7 +30,7 @@ def _kernels() -> list:
 
     return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
-            ils.iterated_local_search, interlock._rendezvous_dp, pair.near_samples]
+            ils.iterated_local_search, interlock._rendezvous_dp, pair.near_samples, pair.near_chunks]
 
 
 def cold() -> bool:
@@ -45,7 +45,7 @@ def compile_search() -> None:
     """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
     import numpy as np
 
-    from weldop.collision.pair import near_samples
+    from weldop.collision.pair import near_chunks, near_samples
     from weldop.plan.interlock import Conflicts, schedule_syncs
     from weldop.sequence import Problem, ils, solve
 
@@ -54,6 +54,7 @@ def compile_search() -> None:
     one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
     rot = np.eye(3)[None, None].copy()
     near_samples(one, one, one, one, box, box, box, rot, np.ones((1, 3)), box, box, box, rot, np.ones((1, 3)), 0.01)
+    near_chunks(box, box, box, box, one, one, 0.01)
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     ils.compile_bottom_up()

@@ -89,3 +89,26 @@ def test_the_sample_kernel_gives_the_array_tests_answers():
                       centre[1][sj, pj], rot[1][sj, pj], half[1][pj] + 0.5 * margin)
     np.testing.assert_array_equal(near, close & ~apart)
     assert 0.1 < near.mean() < close.mean() < 0.9  # both tests cull some pairs here
+
+
+def test_the_chunk_kernel_gives_the_array_gaps():
+    """``near_chunks`` against ``box_gap`` over every (chunk, part, chunk, part): the same
+    rows below the margin, in the array's order, with the same gaps to the bit."""
+    from weldop.collision.pair import box_gap, near_chunks
+
+    rng = np.random.default_rng(12)
+    for parts_a, parts_b in ((3, 4), (1, 2)):
+        lo_a, lo_b = rng.uniform(-1, 1, (30, parts_a, 3)), rng.uniform(-1, 1, (25, parts_b, 3))
+        hi_a, hi_b = lo_a + rng.uniform(0, 0.4, lo_a.shape), lo_b + rng.uniform(0, 0.4, lo_b.shape)
+        gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
+        want = np.argwhere(gap < 0.3)  # (ka, pa, kb, pb)
+        pairs = np.argwhere(np.ones((parts_a, parts_b), dtype=bool))
+        rows, gaps = near_chunks(lo_a, hi_a, lo_b, hi_b, pairs[:, 0].copy(), pairs[:, 1].copy(), 0.3)
+        order = np.lexsort((rows[:, 3], rows[:, 1], rows[:, 2], rows[:, 0]))  # the kernel's rows run kb before pa
+        np.testing.assert_array_equal(rows[order], want[np.lexsort((want[:, 3], want[:, 1], want[:, 2],
+                                                                    want[:, 0]))])
+        np.testing.assert_array_equal(gaps[order], gap[tuple(rows[order].T)])
+        assert 0 < len(rows) < gap.size
+        some = pairs[::2]  # only some part pairs
+        rows2, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, some[:, 0].copy(), some[:, 1].copy(), 0.3)
+        assert {tuple(r) for r in rows2} == {tuple(r) for r in rows if any((r[1], r[3]) == tuple(p) for p in some)}

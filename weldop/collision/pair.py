@@ -177,6 +177,30 @@ def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
 
 
 @njit(cache=True)
+def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
+    """The (chunk of a, part, chunk of b, part) rows, parts from the pairs (pa[k], pb[k]),
+    whose boxes (lo, hi: (chunks, parts, 3)) are nearer than ``margin`` (m), and their
+    gaps (``box_gap``'s arithmetic)."""
+    rows = np.empty((lo_a.shape[0] * lo_b.shape[0] * len(pa), 4), dtype=np.int64)
+    gaps = np.empty(len(rows))
+    n = 0
+    for ka in range(lo_a.shape[0]):
+        for kb in range(lo_b.shape[0]):
+            for k in range(len(pa)):
+                p, q = pa[k], pb[k]
+                acc = 0.0
+                for x in range(3):
+                    d = max(0.0, max(lo_b[kb, q, x] - hi_a[ka, p, x], lo_a[ka, p, x] - hi_b[kb, q, x]))
+                    acc += d * d
+                g = np.sqrt(acc)
+                if g < margin:
+                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
+                    gaps[n] = g
+                    n += 1
+    return rows[:n].copy(), gaps[:n].copy()
+
+
+@njit(cache=True)
 def near_samples(si, sj, pi, pj, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b, centre_b, rot_b, half_b, margin):
     """Per sample pair k (samples si[k] of a and sj[k] of b, parts pi[k] and pj[k]): the
     gap (m) of the parts' axis-aligned boxes (``box_gap``), and whether their oriented
@@ -241,15 +265,9 @@ def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, ch
     ``parts`` (K, 2): the only part pairs whose boxes may come that close (all by default)."""
     lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
     if parts is None:
-        gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
-        cand = np.argwhere(gap < margin)
-        cand = cand[np.argsort(gap[tuple(cand.T)], kind="stable")]
-    else:  # the same candidates in the same order, from the given part pairs only
-        pa, pb = parts[:, 0], parts[:, 1]
-        gap = box_gap(lo_a[:, None, pa], hi_a[:, None, pa], lo_b[None, :, pb], hi_b[None, :, pb])  # (Ca, Cb, K)
-        ka, kb, k = np.nonzero(gap < margin)
-        cand = np.stack([ka, pa[k], kb, pb[k]], axis=1)
-        cand = cand[np.lexsort((cand[:, 3], cand[:, 2], cand[:, 1], cand[:, 0], gap[ka, kb, k]))]
+        parts = np.argwhere(np.ones((lo_a.shape[1], lo_b.shape[1]), dtype=bool))
+    cand, gap = near_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
+    cand = cand[np.lexsort((cand[:, 3], cand[:, 2], cand[:, 1], cand[:, 0], gap))]  # nearest first, then in order
     start, size = 0, 16
     while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
         hit = _close_samples(pair, a, chunks_a, b, chunks_b, cand[start:start + size], margin)
