@@ -143,6 +143,8 @@ def test_yaml_syntax_error(tmp_path):
          "integer"),
         (lambda d: d["process"].update(advanced={"sequencing": {"exact_up_to": 20}}),
          "process.advanced.sequencing.exact_up_to", "<= 12"),
+        (lambda d: d["process"].update(advanced={"sequencing": {"measured_slack_s": -0.1}}),
+         "process.advanced.sequencing.measured_slack_s", ">= 0"),
         (lambda d: d["process"].update(advanced={"ant_colony": {"ants": 0}}), "process.advanced.ant_colony.ants",
          ">= 1"),
         (lambda d: d["process"].update(advanced={"assignment": {"quick_population": 1}}),
@@ -251,12 +253,14 @@ def test_advanced_options_reach_the_algorithms_in_si(tmp_path):
 
     doc = copy.deepcopy(BASE)
     doc["process"]["advanced"] = {"interlocks": {"sweep_joint_step_deg": 2, "sweep_tcp_step_mm": 3, "rechecks": 0},
-                                  "sequencing": {"exact_up_to": 0}, "joint_space": {"max_iterations": 50},
+                                  "sequencing": {"exact_up_to": 0, "measured_rounds": 0, "measured_slack_s": 0.5},
+                                  "joint_space": {"max_iterations": 50},
                                   "ant_colony": {"beta": 9.5}}
     opts = planner_options(load_cell(write_cell(tmp_path, doc)).process.advanced)
     assert opts.interlocks.sweep_joint_step == pytest.approx(math.radians(2))
     assert opts.interlocks.sweep_tcp_step == 0.003
     assert opts.interlocks.rechecks == 0 and opts.sequencing.exact_up_to == 0 and opts.ant_colony.beta == 9.5
+    assert opts.sequencing.measured_rounds == 0 and opts.sequencing.measured_slack == 0.5
     assert opts.program.joint_space.max_iterations == 50 == opts.joint_space.max_iterations
     assert opts.assignment == planner_options({}).assignment  # untouched sections keep their defaults
 

@@ -277,3 +277,27 @@ def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limi
         assert [t for t, _, _ in again] == [t for t, _, _ in found]  # seeded
         gains.append(1.0 - last / start[0])
     assert min(gains) >= 0.02 and np.mean(gains) >= 0.04, gains
+
+
+def test_ruckig_duration_never_exceeds_the_tcp_limited_time(sample_robots):
+    """The early rejection of fly-by candidates is exact: Ruckig's duration without the
+    TCP limit is at most ``time_segment``'s, and equal where the TCP keeps its limit."""
+    from weldop.plan.jerk import ruckig_duration
+
+    robot = sample_robots[0]
+    rng = np.random.default_rng(4)
+    stretched = 0
+    for _ in range(40):
+        qa = robot.spec.home + rng.uniform(-0.5, 0.5, 6)
+        qb = qa + rng.uniform(-0.6, 0.6, 6)
+        vb = 0.3 * robot.velocity * rng.uniform(-1, 1, 6)
+        for limit in (0.3, 5.0):
+            seg = time_segment(robot, qa, qb, limit, np.zeros(6), vb)
+            raw = ruckig_duration(robot, qa, qb, np.zeros(6), vb)
+            if seg is None:
+                continue
+            assert raw <= seg.duration + 1e-12
+            if limit == 5.0:
+                assert raw == seg.duration
+            stretched += raw < seg.duration - 1e-6
+    assert stretched >= 10

@@ -93,6 +93,15 @@ def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
     return float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / (duration / SAMPLES))
 
 
+def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO,
+                    vb: np.ndarray = ZERO) -> float | None:
+    """Ruckig's duration (s) of the move, without the TCP limit: ``time_segment`` takes at
+    least as long (it only ever stretches), so a caller can reject a candidate on it
+    before the TCP checks. None where Ruckig cannot join the fly-by states."""
+    traj = _calculate(robot, qa, qb, None, va, vb)
+    return None if traj is None else traj.duration
+
+
 def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float, va: np.ndarray = ZERO,
                  vb: np.ndarray = ZERO) -> Segment | None:
     """Jerk-limited move qa -> qb (rad) from joint velocity ``va`` to ``vb`` (rad/s; zero:

@@ -12,7 +12,8 @@ from collections.abc import Callable
 import numpy as np
 
 from weldop.collision.pair import PairDistance
-from weldop.plan.jerk import VIA_RULES, Segment, sample_positions, time_segment, via_velocities, within_limits
+from weldop.plan.jerk import (VIA_RULES, Segment, ruckig_duration, sample_positions, time_segment, via_velocities,
+                              within_limits)
 
 DT = 0.01  # s, finest sampling of the common clock
 RELATIVE_SPEED = 12.0  # m/s, bound on how fast any point of one robot closes on the other (2 x 6 m/s)
@@ -134,6 +135,8 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, chain, durations, min(lims), rule, scale)
+            if not _may_beat(robot, chain, vel, to_beat):
+                continue
             trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1])
                      for i in range(len(lims))]
             if any(sg is None for sg in trial):
@@ -163,6 +166,19 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     return None
 
 
+def _may_beat(robot, chain, vel, to_beat: float) -> bool:
+    """Whether the chain with these via velocities may take less than ``to_beat`` (s):
+    its pieces' Ruckig durations without the TCP limit (which only stretches them) sum
+    to less. The TCP checks are the expensive part of timing a candidate."""
+    total = 0.0
+    for i in range(len(chain) - 1):
+        d = ruckig_duration(robot, chain[i], chain[i + 1], vel[i], vel[i + 1])
+        if d is None:
+            return False
+        total += d
+    return total < to_beat - 1e-6
+
+
 def _search_velocities(robot, chain, lims, vel, total):
     """Random local search over the via velocities from ``vel`` (timing ``total`` s): each
     trial moves every via velocity by a normal step (FLYBY_STEP of the axis speed limits,
@@ -180,6 +196,8 @@ def _search_velocities(robot, chain, lims, vel, total):
         noise = rng.normal(size=(len(chain) - 2, len(robot.velocity)))
         cand = [vel[0]] + [within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[k - 1], tcp)
                            for k in range(1, len(chain) - 1)] + [vel[-1]]
+        if not _may_beat(robot, chain, cand, total):
+            continue
         trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], cand[i], cand[i + 1]) for i in range(len(lims))]
         if any(sg is None for sg in trial):
             continue
