@@ -120,9 +120,9 @@ def test_coordinating_again_reuses_the_sequencing_and_adds_the_reversed_order(sa
     calls = []
     real = pipeline._sequence_job
 
-    def counted(env, index, joint_ids, forbidden):
+    def counted(env, index, *rest):
         calls.append(index)
-        return real(env, index, joint_ids, forbidden)
+        return real(env, index, *rest)
 
     monkeypatch.setattr(pipeline, "_sequence_job", counted)
     assignment = {"T_ROB1": [19, 20, 21, 29], "T_ROB2": [1, 2, 3, 6]}
@@ -135,3 +135,17 @@ def test_coordinating_again_reuses_the_sequencing_and_adds_the_reversed_order(sa
     assert [r.joint_id for r in built2[0][1].raws if r.kind == "weld"] == other2
     run = pipeline.coordinate_assignment(sample_env, assignment, both_directions=True)
     assert run.directions == 2 and sorted(calls) == [0, 1]
+
+
+def test_a_robot_well_below_the_others_time_keeps_its_first_program(sample_env):
+    """``sequencing.measured_within``: the sample's T_ROB1 (its first program 25.65 s)
+    against another robot estimated at 32 s does not set the cycle: no measured round,
+    the first order's program; at 27 s it would, and gets the rounds."""
+    from weldop.plan.pipeline import _sequence_job, program_robot
+
+    joints = [j.id for j in sample_env.cell.joints if j.id >= 19]
+    (order, _, built), _ = _sequence_job(sample_env, 0, joints, set(), 32.0)
+    first = program_robot(sample_env, 0, order)
+    assert built.timeline.end() == pytest.approx(first.timeline.end(), abs=1e-12)
+    (order2, _, built2), _ = _sequence_job(sample_env, 0, joints, set(), 27.0)
+    assert built2.timeline.end() < built.timeline.end() - 0.2

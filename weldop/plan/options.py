@@ -26,6 +26,7 @@ class SequencingOptions:
     retries: int = 2  # orders tried again without an air move that no attempt could make
     measured_rounds: int = 2  # orders solved again with the air moves the program measured slower than estimated
     measured_slack: float = 0.2  # s an air move may take beyond its estimate before it counts as slower
+    measured_within: float = 0.1  # no rounds for a robot this fraction below another's estimated time
 
 
 @dataclass(frozen=True)
@@ -52,9 +53,11 @@ FILE_UNITS = {
 }
 ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", "shortcut_passes",
                 "joint_space_pairs", "config_retries", "exact_up_to", "retries", "measured_rounds", "measured_slack",
+                "measured_within",
                 "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep"}
-AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1}  # held_karp: 2^n n; shortcut 0/1
+# held_karp: 2^n n; shortcut 0/1; measured_within a fraction
+AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "measured_within": 1.0}
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with
 INT_MOST = 100_000  # any count: larger asks for hours (the products are checked at load too)
 WORK = {("assignment", "quick_population", "quick_iterations"): 2e6, ("ant_colony", "ants", "iterations"): 2e6}

@@ -363,12 +363,15 @@ def programmed_moves(built: Built) -> dict:
     return out
 
 
-def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set):
+def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set, longest: float = 0.0):
     """The robot's order, its program (None if an air move of it has no collision-free
     attempt: the caller sequences again) and the routes found on the way (for the other
     process's cache). Air moves the program measures more than
     ``sequencing.measured_slack`` slower than their estimate raise their cost, and the
-    order is solved again (``sequencing.measured_rounds`` times); the quickest program is kept."""
+    order is solved again (``sequencing.measured_rounds`` times); the quickest program is
+    kept. A robot whose first program ends more than ``sequencing.measured_within`` below
+    ``longest`` (s: the longest estimated time of the other robots) does not set the
+    cycle and keeps it."""
     known, robot, options = set(env.ctx.cache), env.robots[index], env.options.sequencing
 
     def ordered(measured, start=None):
@@ -390,7 +393,8 @@ def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set)
             best = (order, curve, built)
         slower = {pair: t for pair, t in programmed_moves(built).items()
                   if t > estimates[pair] + options.measured_slack and measured.get(pair, 0.0) < t}
-        if not slower or rnd == options.measured_rounds:
+        off_cycle = built.timeline.end() < (1.0 - options.measured_within) * longest
+        if not slower or rnd == options.measured_rounds or off_cycle:
             break
         measured.update(slower)
         order, _, estimates = ordered(measured, order)
@@ -425,8 +429,11 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
     history: list = []  # (robot index, (failure, message)) of every round
     for _ in range(env.options.sequencing.retries + 1):
         orders, prebuilt = [], []
-        keys = [(i, tuple(assignment[r.task]), frozenset(forbidden[i])) for i, r in enumerate(robots)]
-        jobs = [(i, assignment[r.task], forbidden[i]) for i, r in enumerate(robots) if keys[i] not in env.sequenced]
+        estimated = [env.robot_time(r.task, assignment[r.task]) for r in robots]
+        longest = [max([t for k, t in enumerate(estimated) if k != i], default=0.0) for i in range(len(robots))]
+        keys = [(i, tuple(assignment[r.task]), frozenset(forbidden[i]), longest[i]) for i, r in enumerate(robots)]
+        jobs = [(i, assignment[r.task], forbidden[i], longest[i]) for i, r in enumerate(robots)
+                if keys[i] not in env.sequenced]
         for job, (result, routes) in zip(jobs, env.side_by_side(_sequence_job, jobs)):
             env.sequenced[keys[job[0]]] = result
             ctx.cache.update(routes)

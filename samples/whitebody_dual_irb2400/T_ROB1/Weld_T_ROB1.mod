@@ -1,8 +1,8 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 24.749 s, interlock waits 0.000 s
-    ! weld order: 27 28 26 25 23 24 22 21 20 19 29 30 31
+    ! timing model: ruckig; cycle time 25.650 s, interlock waits 0.000 s
+    ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
     ! gun I/O: doGun1Close, doGun1Open (EIO_weldop.cfg)
@@ -22,32 +22,39 @@ MODULE Weld_T_ROB1
     CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
-    CONST zonedata zAir7 := [FALSE,7,10.5,10.5,1.05,10.5,1.05];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir9 := [FALSE,9,13.5,13.5,1.35,13.5,1.35];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir8 := [FALSE,8,12,12,1.2,12,1.2];  ! air zone cut: clearance less the margin
     CONST zonedata zAir10 := [FALSE,10,15,15,1.5,15,1.5];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir14 := [FALSE,14,21,21,2.1,21,2.1];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
-    CONST robtarget pVH_027_1 := [[160.000,-400.000,125.000],[0.500545,-0.509610,0.510411,0.478783],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 27, tong pose 1
-    CONST robtarget pA027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW027 := [[150.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 28, tong pose 1
-    CONST robtarget pA028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW028 := [[400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_026_1 := [[119.651,-311.707,87.362],[0.509195,-0.491623,0.491236,0.507656],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 26, tong pose 1
-    CONST robtarget pA026 := [[-150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW026 := [[-150.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR026 := [[-150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 25, tong pose 1
-    CONST robtarget pA025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW025 := [[-400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV025_023_1 := [[-260.000,-395.000,122.500],[0.461210,-0.672086,0.432011,0.385943],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV025_023_2 := [[-120.000,-440.000,170.000],[0.399937,-0.811408,0.342962,0.253072],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 31, tong pose 1
+    CONST robtarget pA031 := [[300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW031 := [[300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR031 := [[300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 30, tong pose 1
+    CONST robtarget pA030 := [[0.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW030 := [[0.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR030 := [[0.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 29, tong pose 1
+    CONST robtarget pA029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW029 := [[-300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV029_019_1 := [[-430.498,-268.213,160.825],[0.000000,-1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 19, tong pose 1
+    CONST robtarget pA019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW019 := [[-500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 20, tong pose 1
+    CONST robtarget pA020 := [[-300.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW020 := [[-300.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR020 := [[-300.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 21, tong pose 1
+    CONST robtarget pA021 := [[-100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW021 := [[-100.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR021 := [[-100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 22, tong pose 1
+    CONST robtarget pA022 := [[100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW022 := [[100.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR022 := [[100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 23, tong pose 1
     CONST robtarget pA023 := [[300.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW023 := [[300.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -56,35 +63,26 @@ MODULE Weld_T_ROB1
     CONST robtarget pA024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW024 := [[500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 22, tong pose 1
-    CONST robtarget pA022 := [[100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW022 := [[100.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR022 := [[100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 21, tong pose 1
-    CONST robtarget pA021 := [[-100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW021 := [[-100.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR021 := [[-100.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 20, tong pose 1
-    CONST robtarget pA020 := [[-300.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW020 := [[-300.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR020 := [[-300.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 19, tong pose 1
-    CONST robtarget pA019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW019 := [[-500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV019_029_1 := [[-350.000,-215.000,115.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 29, tong pose 1
-    CONST robtarget pA029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW029 := [[-300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 30, tong pose 1
-    CONST robtarget pA030 := [[0.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW030 := [[0.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR030 := [[0.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    ! joint 31, tong pose 1
-    CONST robtarget pA031 := [[300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pW031 := [[300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pR031 := [[300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_1 := [[315.000,-435.000,165.000],[0.197845,-0.972473,0.118354,0.033848],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_2 := [[-42.500,-392.500,120.000],[0.382847,-0.807818,0.339237,0.292876],[-1,1,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 25, tong pose 1
+    CONST robtarget pA025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW025 := [[-400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 26, tong pose 1
+    CONST robtarget pA026 := [[-150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW026 := [[-150.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR026 := [[-150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 27, tong pose 1
+    CONST robtarget pA027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW027 := [[150.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR027 := [[150.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    ! joint 28, tong pose 1
+    CONST robtarget pA028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pW028 := [[400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pR028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_1 := [[350.000,-365.000,60.000],[0.511534,-0.506255,0.506343,0.475032],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_2 := [[175.000,-570.516,456.231],[0.435948,-0.563715,0.563759,0.417553],[-1,-2,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -95,30 +93,42 @@ MODULE Weld_T_ROB1
         ENDIF
         MoveAbsJ jHome, vHome, fine, tGun1;
         WaitSyncTask syncStart, taskList;
-        MoveJ pVH_027_1, vAir, zAir, tGun1 \WObj:=wobjPart;
-        ! joint 27
-        MoveJ pA027, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW027, vApproach, fine, tGun1 \WObj:=wobjPart;
+        ! joint 31
+        MoveJ pA031, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW031, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR027, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 28
-        MoveJ pA028, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW028, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR031, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 30
+        MoveJ pA030, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW030, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR028, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV028_026_1, vAir, zAir10, tGun1 \WObj:=wobjPart;
-        ! joint 26
-        MoveJ pA026, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW026, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR030, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 29
+        MoveJ pA029, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW029, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR026, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 25
-        MoveJ pA025, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW025, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR029, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        MoveJ pV029_019_1, vAir, zAir10, tGun1 \WObj:=wobjPart;
+        ! joint 19
+        MoveJ pA019, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW019, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR025, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV025_023_1, vAir, zAir7, tGun1 \WObj:=wobjPart;
-        MoveJ pV025_023_2, vAir, zAir14, tGun1 \WObj:=wobjPart;
+        MoveL pR019, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 20
+        MoveJ pA020, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW020, vApproach, fine, tGun1 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR020, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 21
+        MoveJ pA021, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW021, vApproach, fine, tGun1 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR021, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 22
+        MoveJ pA022, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW022, vApproach, fine, tGun1 \WObj:=wobjPart;
+        WeldSpot 0.5;
+        MoveL pR022, vApproach, zApproach, tGun1 \WObj:=wobjPart;
         ! joint 23
         MoveJ pA023, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW023, vApproach, fine, tGun1 \WObj:=wobjPart;
@@ -129,42 +139,30 @@ MODULE Weld_T_ROB1
         MoveL pW024, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR024, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 22
-        MoveJ pA022, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW022, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveJ pV024_025_1, vAir, fine, tGun1 \WObj:=wobjPart;
+        MoveJ pV024_025_2, vAir, fine, tGun1 \WObj:=wobjPart;
+        ! joint 25
+        MoveJ pA025, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW025, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR022, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 21
-        MoveJ pA021, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW021, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR025, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 26
+        MoveJ pA026, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW026, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR021, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 20
-        MoveJ pA020, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW020, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR026, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 27
+        MoveJ pA027, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW027, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR020, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 19
-        MoveJ pA019, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW019, vApproach, fine, tGun1 \WObj:=wobjPart;
+        MoveL pR027, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        ! joint 28
+        MoveJ pA028, vAir, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pW028, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
-        MoveL pR019, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV019_029_1, vAir, zAir9, tGun1 \WObj:=wobjPart;
-        ! joint 29
-        MoveJ pA029, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW029, vApproach, fine, tGun1 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR029, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 30
-        MoveJ pA030, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW030, vApproach, fine, tGun1 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR030, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        ! joint 31
-        MoveJ pA031, vAir, zApproach, tGun1 \WObj:=wobjPart;
-        MoveL pW031, vApproach, fine, tGun1 \WObj:=wobjPart;
-        WeldSpot 0.5;
-        MoveL pR031, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        MoveL pR028, vApproach, zApproach, tGun1 \WObj:=wobjPart;
+        MoveJ pV028_H_1, vAir, zAir8, tGun1 \WObj:=wobjPart;
+        MoveJ pV028_H_2, vAir, zAir8, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
