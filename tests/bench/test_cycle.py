@@ -38,15 +38,15 @@ def test_direct_air_moves_meet_the_bound_and_vias_are_cut_out(sample_robots):
 
 
 def test_the_tcp_speed_bounds_a_long_air_move(sample_robots):
-    """A move whose TCP must travel 3 m at 1 m/s takes at least 3 s however fast the joints
-    are; a short one keeps its joint bound."""
+    """A move whose TCP must travel 3 m at 1 m/s takes at least 3 s (less the 0.1 % the
+    timing tolerates) however fast the joints are; a short one keeps its joint bound."""
     robot = sample_robots[0]
     home, app = [0, -30, 0, 0, 60, 0], [20, 10, 5, 0, 50, 10]
     joint_time = float(np.max(rest_to_rest_time(np.abs(np.radians(app) - np.radians(home)), robot.velocity,
                                                 robot.spec.accel_limits, robot.spec.jerk_limits)))
     assert joint_time < 3.0
     steps = [step("home", home, 0, 0), step("approach", app, 4.0, 4.0, (3.0, 0.0, 0.0))]
-    assert robot_bound(steps, robot, 1.0)[2] == pytest.approx(3.0)
+    assert robot_bound(steps, robot, 1.0)[2] == pytest.approx(3.0 / 1.001)  # the timing's TCP tolerance
     assert robot_bound(steps, robot)[2] == pytest.approx(joint_time)  # no TCP limit given
     near = [step("home", home, 0, 0), step("approach", app, 4.0, 4.0, (0.1, 0.0, 0.0))]
     assert robot_bound(near, robot, 1.0)[2] == pytest.approx(joint_time)

@@ -141,11 +141,45 @@ def test_a_robot_well_below_the_others_time_keeps_its_first_program(sample_env):
     """``sequencing.measured_within``: the sample's T_ROB1 (its first program 25.65 s)
     against another robot estimated at 32 s does not set the cycle: no measured round,
     the first order's program; at 27 s it would, and gets the rounds."""
-    from weldop.plan.pipeline import _sequence_job, program_robot
+    from weldop.plan.pipeline import _sequence_job, order_joints, program_robot
 
-    joints = [j.id for j in sample_env.cell.joints if j.id >= 19]
-    (order, _, built), _ = _sequence_job(sample_env, 0, joints, set(), 32.0)
-    first = program_robot(sample_env, 0, order)
-    assert built.timeline.end() == pytest.approx(first.timeline.end(), abs=1e-12)
-    (order2, _, built2), _ = _sequence_job(sample_env, 0, joints, set(), 27.0)
-    assert built2.timeline.end() < built.timeline.end() - 0.2
+    env = sample_env
+    robot = env.robots[0]
+    joints = [j.id for j in env.cell.joints if j.id >= 19]
+    first, _, _ = order_joints(env.cell, robot, env.ctx, joints, env.seed, 0, env.candidates, {}, set(),
+                               env.options.sequencing)
+    (order, _, built), _ = _sequence_job(env, 0, joints, set(), 32.0)
+    assert order == first  # the sequencer's own order, no round after it
+    assert built.timeline.end() == pytest.approx(program_robot(env, 0, first).timeline.end(), abs=1e-12)
+    (order2, _, built2), _ = _sequence_job(env, 0, joints, set(), 27.0)
+    assert order2 != first and built2.timeline.end() < built.timeline.end() - 0.2
+
+
+def test_the_air_move_memo_changes_no_result(sample_env, monkeypatch):
+    """``plan_program`` with the air moves of earlier calls (``legs``) gives what a first
+    call gives, also where configuration pairs of a move failed before: the failures are
+    counted per call (kept across calls, the second call would give up after one more)."""
+    import weldop.plan.program as program
+
+    env = sample_env
+    robot, ac = env.robots[0], env.arms[0]
+    order = [19, 20, 21]
+    layers = [env.candidates[(robot.task, j)] for j in order]
+    real, bad = program.air_move, []
+
+    def flaky(cell, robot, ac, ctx, a, b, seed, change, options=program.ProgramOptions(), joint_space=True):
+        key = (a.q.tobytes(), b.q.tobytes())
+        if (a.joint_id, b.joint_id) == (19, 20) and (len(bad) < 2 or key in bad):
+            bad.append(key)  # the first two configuration pairs of 19 -> 20 tried fail
+            return None, ["flaky"]
+        return real(cell, robot, ac, ctx, a, b, seed, change, options, joint_space)
+
+    monkeypatch.setattr(program, "air_move", flaky)
+    fresh = program.plan_program(env.cell, robot, ac, env.ctx, order, layers, env.seed)
+    assert fresh[0] is not None and len(bad) == 2
+    legs: dict = {}
+    for _ in range(2):
+        bad.clear()
+        again = program.plan_program(env.cell, robot, ac, env.ctx, order, layers, env.seed, legs=legs)
+        assert again[0] is not None
+        assert [(r.target, r.q.tobytes()) for r in again[0]] == [(r.target, r.q.tobytes()) for r in fresh[0]]

@@ -6,8 +6,8 @@ waits out, and replaces every air move (home or a retract point to the next appr
 point, or home) by the longer of the direct jerk-limited rest-to-rest joint move between
 its end configurations (closed form, the URDF velocity and the cell's acceleration and
 jerk limits; obstacles ignored) and the straight TCP distance between its ends at the
-cell's TCP speed (no path can be shorter, and the programs keep that speed): a lower
-bound of any plan with that order.
+cell's TCP speed (no path can be shorter, and the programs keep that speed, to the
+timing's tolerance of 0.1 %): a lower bound of any plan with that order.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from weldop.plan.jerk import rest_to_rest_time, time_segment
+from weldop.plan.jerk import TCP_TOLERANCE, rest_to_rest_time, time_segment
 
 
 def robot_bound(steps, robot, tcp_speed: float = np.inf, movej: bool = False) -> tuple[float, float, float]:
@@ -39,7 +39,8 @@ def robot_bound(steps, robot, tcp_speed: float = np.inf, movej: bool = False) ->
                 t_bound = time_segment(robot, steps[start].q, s.q, tcp_speed).duration
             else:
                 t_bound = max(float(np.max(rest_to_rest_time(np.abs(s.q - steps[start].q), v, a, j))),
-                              float(np.linalg.norm(s.pose[:3, 3] - steps[start].pose[:3, 3])) / tcp_speed)
+                              float(np.linalg.norm(s.pose[:3, 3] - steps[start].pose[:3, 3]))
+                              / (TCP_TOLERANCE * tcp_speed))
             planned_air += t_plan
             bound_air += t_bound
             total += t_bound

@@ -22,6 +22,7 @@ from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
 from weldop.kinematics import Robot, fk_tcp
 
 SAMPLES = 40  # TCP speed checks per segment
+TCP_TOLERANCE = 1.001  # a segment keeps the TCP limit when its sampled peak is at most this times it
 STRETCH_ROUNDS = 6
 
 
@@ -114,14 +115,14 @@ def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float,
     if traj is None:
         return None
     lim = _limits(robot)
-    if tcp_peak_speed(robot, traj, traj.duration) <= tcp_limit * 1.001:
+    if tcp_peak_speed(robot, traj, traj.duration) <= tcp_limit * TCP_TOLERANCE:
         return Segment(qa, qb, traj.duration, traj, (qa, qb, None, va, vb, *lim))
     # stretch: find a long-enough duration, then bisect down to the shortest that keeps the limit
     lo, hi = traj.duration, traj.duration * 2.0
     best = None
     for _ in range(12):
         cand = _calculate(robot, qa, qb, hi, va, vb)
-        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
+        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * TCP_TOLERANCE:
             best, best_min = cand, hi
             break
         lo, hi = hi, hi * 2.0
@@ -132,7 +133,7 @@ def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float,
     for _ in range(STRETCH_ROUNDS):
         mid = 0.5 * (lo + hi)
         cand = _calculate(robot, qa, qb, mid, va, vb)
-        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * 1.001:
+        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * TCP_TOLERANCE:
             best, best_min, hi = cand, mid, mid
         else:
             lo = mid

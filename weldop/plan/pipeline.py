@@ -270,7 +270,7 @@ class Stages:
     progress: Progress
     options: PlannerOptions = PlannerOptions()
     helper: Helper | None = None  # the plan's helper process (this process's copy only)
-    air_moves: dict = dataclasses.field(default_factory=dict)  # task -> (legs, failed) of build_program
+    air_moves: dict = dataclasses.field(default_factory=dict)  # task -> the air moves built (build_program's legs)
     sequenced: dict = dataclasses.field(default_factory=dict)  # _sequence_job's results (this process's)
 
     def side_by_side(self, fn, argsets: list[tuple]) -> list:
@@ -320,7 +320,7 @@ def program_robot(env: Stages, index: int, order: list[int]) -> Built:
     cell, robot, proc = env.cell, env.robots[index], env.cell.process
     raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
                                           [env.candidates[(robot.task, j)] for j in order], env.seed,
-                                          env.options.program, *env.air_moves.setdefault(robot.task, ({}, {})))
+                                          env.options.program, env.air_moves.setdefault(robot.task, {}))
     if raws is None:
         return Built(None, None, failure, message)
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
@@ -369,9 +369,9 @@ def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set,
     process's cache). Air moves the program measures more than
     ``sequencing.measured_slack`` slower than their estimate raise their cost, and the
     order is solved again (``sequencing.measured_rounds`` times); the quickest program is
-    kept. A robot whose first program ends more than ``sequencing.measured_within`` below
-    ``longest`` (s: the longest estimated time of the other robots) does not set the
-    cycle and keeps it."""
+    kept (with the first order's sequencer curve). A round whose program ends more than
+    ``sequencing.measured_within`` below ``longest`` (s: the longest estimated time of the
+    other robots) is the last: the robot does not set the cycle."""
     known, robot, options = set(env.ctx.cache), env.robots[index], env.options.sequencing
 
     def ordered(measured, start=None):
@@ -391,8 +391,8 @@ def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set,
             break
         if best[2] is None or best[2].raws is None or built.timeline.end() < best[2].timeline.end() - 1e-9:
             best = (order, curve, built)
-        slower = {pair: t for pair, t in programmed_moves(built).items()
-                  if t > estimates[pair] + options.measured_slack and measured.get(pair, 0.0) < t}
+        slower = {pair: t for pair, t in programmed_moves(built).items()  # home -> home (no joints): none
+                  if t > estimates.get(pair, math.inf) + options.measured_slack and measured.get(pair, 0.0) < t}
         off_cycle = built.timeline.end() < (1.0 - options.measured_within) * longest
         if not slower or rnd == options.measured_rounds or off_cycle:
             break

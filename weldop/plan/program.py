@@ -388,16 +388,16 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
     prev_tong = None
 
     def leg(k: int, a: Raw, b: Raw, change: bool):
-        key = (a.joint_id, b.joint_id, a.q.tobytes(), b.q.tobytes(), change)
+        pair = (a.joint_id, b.joint_id)
+        planner = failed.get(pair, 0) < options.joint_space_pairs  # the joint-space planner for this pair too
+        key = (a.joint_id, b.joint_id, a.q.tobytes(), b.q.tobytes(), change, planner)
         if key not in legs:
-            pair = (a.joint_id, b.joint_id)
             vias, tried = air_move(cell, robot, ac, ctx, a, b, seed_for(seed, a.joint_id, b.joint_id), change, options,
-                                   failed.get(pair, 0) < options.joint_space_pairs)
+                                   planner)
             legs[key] = (vias, tried, b.clearance)
-            if vias is None:
-                failed[pair] = failed.get(pair, 0) + 1
         vias, tried, clear = legs[key]
-        if vias is None:
+        if vias is None:  # counted whether found now or in ``legs``: the same as a first search
+            failed[pair] = failed.get(pair, 0) + 1
             return None, AirMoveFailure(k, route_label(a, b), tuple(tried), (a.joint_id, b.joint_id))
         b.clearance = min(b.clearance, clear)
         return [copy.copy(v) for v in vias], None
@@ -432,18 +432,18 @@ def build_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext,
 
 def plan_program(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, order: list[int],
                  layers: list[list[Candidate]], seed: int, options: ProgramOptions = ProgramOptions(),
-                 legs: dict | None = None, failed: dict | None = None
-                 ) -> tuple[list[Raw] | None, AirMoveFailure | None, str]:
+                 legs: dict | None = None) -> tuple[list[Raw] | None, AirMoveFailure | None, str]:
     """The cheapest configuration chain whose every air move can be made collision-free:
     an air move that fails every attempt becomes an infinite edge of the configuration
     graph and the chain is chosen again (up to ``options.config_retries`` times, and
     ``options.leg_retries`` configuration pairs per move). Returns the program, or None
-    with the failing move and a one-line account of what was tried. ``legs`` and
-    ``failed`` keep the air moves and the failed configuration pairs per move (its joint
-    ids) between calls for the same robot (``build_program``)."""
+    with the failing move and a one-line account of what was tried. ``legs`` keeps the
+    air moves between calls for the same robot (``build_program``): only a memo, the
+    failed configuration pairs are counted per call, so a call's result is the same
+    with or without it."""
     blocked: set = set()
     legs = {} if legs is None else legs
-    failed = {} if failed is None else failed
+    failed: dict = {}  # failed configuration pairs per move (its joint ids), counted by build_program
     last = None
     for _ in range(options.config_retries + 1):
         chosen = choose_configurations(robot, robot.spec.home, layers, frozenset(blocked))
