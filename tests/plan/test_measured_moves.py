@@ -183,3 +183,10 @@ def test_the_air_move_memo_changes_no_result(sample_env, monkeypatch):
         again = program.plan_program(env.cell, robot, ac, env.ctx, order, layers, env.seed, legs=legs)
         assert again[0] is not None
         assert [(r.target, r.q.tobytes()) for r in again[0]] == [(r.target, r.q.tobytes()) for r in fresh[0]]
+
+
+def test_a_robot_without_joints_is_sequenced_home_to_home(sample_env):
+    from weldop.plan.pipeline import _sequence_job
+
+    (order, _, built), _ = _sequence_job(sample_env, 0, [], set(), 0.0)
+    assert order == [] and [r.kind for r in built.raws] == ["home", "home"]
