@@ -11,8 +11,11 @@ kernels and the cost matrices' one itself (``compile_grid``: the two shares take
 as long, 6-7 s on the 2-core machine), waits for that process (``finish``), and only then
 forks its helper, which finds every kernel compiled or cached (numba writes its cache
 files atomically). The kernels are compiled through small calls with the types the
-planner passes, so the cached signatures are the ones the plan looks up. Compiling
-changes no result: the plan is the same bytes either way.
+planner passes, so the cached signatures are the ones the plan looks up. The conflict
+search's kernels (``compile_late``) are needed only when the robots are coordinated:
+``start_late`` compiles them in a process started after the fork, beside the
+assignment and the sequencing. Compiling changes no result: the plan is the same bytes
+either way.
 """
 
 from __future__ import annotations
@@ -23,20 +26,25 @@ from pathlib import Path
 
 def _kernels() -> list:
     """Every top-level kernel the planner calls, in the order a plan first needs them."""
+    return _early_kernels() + _late_kernels()
+
+
+def _early_kernels() -> list:
+    """The kernels ``start``'s process and ``compile_grid`` compile before the helper forks."""
     from weldop.avoid import aco
-    from weldop.collision import pair
     from weldop.plan import costs, interlock
     from weldop.sequence import ils, kernels
 
     return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
-            ils.iterated_local_search, interlock._rendezvous_dp, pair.near_samples, pair.near_chunks]
+            ils.iterated_local_search, interlock._rendezvous_dp]
 
 
-def cold() -> bool:
-    """Whether some kernel has no cache file yet (it would be compiled on its first call)."""
+def cold(kernels: list | None = None) -> bool:
+    """Whether some kernel (default: every one) has no cache file yet (it would be
+    compiled on its first call)."""
     try:
-        return any(not Path(k._cache._cache_file._index_path).exists() for k in _kernels())
+        return any(not Path(k._cache._cache_file._index_path).exists() for k in kernels or _kernels())
     except AttributeError:  # another numba's cache layout: just compile as the plan goes
         return False
 
@@ -45,16 +53,11 @@ def compile_search() -> None:
     """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
     import numpy as np
 
-    from weldop.collision.pair import near_chunks, near_samples
     from weldop.plan.interlock import Conflicts, schedule_syncs
     from weldop.sequence import Problem, ils, solve
 
     conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
     schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
-    one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
-    rot = np.eye(3)[None, None].copy()
-    near_samples(one, one, one, one, box, box, box, rot, np.ones((1, 3)), box, box, box, rot, np.ones((1, 3)), 0.01)
-    near_chunks(box, box, box, box, one, one, 0.01)
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     ils.compile_bottom_up()
@@ -82,18 +85,38 @@ def compile_grid() -> None:
     quickest_pairs(np.zeros((2, 2, 6)), 0, np.array([1], dtype=np.int64), np.ones(6), np.ones(6), np.ones(6))
 
 
+def _late_kernels() -> list:
+    """The kernels a plan needs only when it coordinates the robots (the conflict search)."""
+    from weldop.collision import pair
+
+    return [pair.near_samples, pair.near_chunks]
+
+
+def compile_late() -> None:
+    """The conflict search's kernels, through one sample pair."""
+    import numpy as np
+
+    from weldop.collision.pair import near_chunks, near_samples
+
+    one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
+    rot = np.eye(3)[None, None].copy()
+    near_samples(one, one, one, one, box, box, box, rot, np.ones((1, 3)), box, box, box, rot, np.ones((1, 3)), 0.01)
+    near_chunks(box, box, box, box, one, one, 0.01)
+
+
 def compile_kernels() -> None:
     """Every kernel, in one process."""
     compile_search()
     compile_grid()
+    compile_late()
 
 
-def _run() -> None:
+def _run(target=None) -> None:
     from weldop.parallel import worker_signals
 
     worker_signals()  # Ctrl-C and SIGTERM are the plan's: it ends this process (stop)
     try:
-        compile_search()
+        (target or compile_search)()
     except Exception:  # noqa: BLE001 - a failed warm-up only means the plan compiles for itself
         pass
 
@@ -105,9 +128,25 @@ def start():
     from weldop.parallel import start_method
 
     method = start_method()
-    if method is None or not cold():
+    if method is None or not cold(_early_kernels()):
         return None
     proc = mp.get_context(method).Process(target=_run, name="weldop-warmup", daemon=True)
+    proc.start()
+    return proc
+
+
+def start_late():
+    """The process compiling the conflict search's kernels when they are not cached yet
+    (else None), started once the helper has forked: the plan needs them only when it
+    coordinates the robots, after the assignment and the sequencing, so they compile
+    while those run instead of before them (a caller that gets there first compiles for
+    itself). ``stop`` ends it."""
+    from weldop.parallel import start_method
+
+    method = start_method()
+    if method is None or not cold(_late_kernels()):
+        return None
+    proc = mp.get_context(method).Process(target=_run, args=(compile_late,), name="weldop-warmup-late", daemon=True)
     proc.start()
     return proc
 

@@ -743,12 +743,15 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     seed = cell.seed if seed is None else seed
     options = planner_options(cell.process.advanced)
     compiling = warmup.start()  # first run on this machine: the kernels compile beside the plan
+    late = None
     try:
         with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
             env = prepare(cell, robots, seed, options, progress)
             warmup.finish(compiling)  # the helper forked next finds every kernel compiled
             env.helper = helper
             helper.ready(env)
+            if len(robots) > 1:  # the conflict search's kernels, beside the assignment and the sequencing
+                late = warmup.start_late()
             progress("assign: the paper's principles, then balance the robots' times")
             estimate_times(env)
             assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
@@ -756,6 +759,7 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
             run = best_coordinated(env, assignment, trace)
     finally:
         warmup.stop(compiling)
+        warmup.stop(late)
     trace = [{"step": k, **{key: v for key, v in rec.items() if key != "step"}} for k, rec in enumerate(trace)]
     return Plan(cell.name, cell.workpiece.pose, cell.process, seed, robot_plans(cell, run), "ruckig",
                 input_hash(cell), (), (timing_note(len(robots)),), tuple(run.interlocks), run.robot_clear, tuple(trace),
