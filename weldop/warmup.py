@@ -111,12 +111,12 @@ def compile_kernels() -> None:
     compile_late()
 
 
-def _run(target=None) -> None:
+def _run(target) -> None:
     from weldop.parallel import worker_signals
 
     worker_signals()  # Ctrl-C and SIGTERM are the plan's: it ends this process (stop)
     try:
-        (target or compile_search)()
+        target()
     except Exception:  # noqa: BLE001 - a failed warm-up only means the plan compiles for itself
         pass
 
@@ -125,14 +125,7 @@ def start():
     """The process compiling the sequencer's and the interlocks' kernels when some kernel
     is not cached yet (else None); ``finish`` waits for it. None when planning in one
     process (WELDOP_JOBS=1)."""
-    from weldop.parallel import start_method
-
-    method = start_method()
-    if method is None or not cold(_early_kernels()):
-        return None
-    proc = mp.get_context(method).Process(target=_run, name="weldop-warmup", daemon=True)
-    proc.start()
-    return proc
+    return _start(_early_kernels(), compile_search, "weldop-warmup")
 
 
 def start_late():
@@ -141,12 +134,18 @@ def start_late():
     coordinates the robots, after the assignment and the sequencing, so they compile
     while those run instead of before them (a caller that gets there first compiles for
     itself). ``stop`` ends it."""
+    return _start(_late_kernels(), compile_late, "weldop-warmup-late")
+
+
+def _start(kernels: list, target, name: str):
+    """A process running ``target`` when one of ``kernels`` is not cached yet, else None
+    (also when planning in one process)."""
     from weldop.parallel import start_method
 
     method = start_method()
-    if method is None or not cold(_late_kernels()):
+    if method is None or not cold(kernels):
         return None
-    proc = mp.get_context(method).Process(target=_run, args=(compile_late,), name="weldop-warmup-late", daemon=True)
+    proc = mp.get_context(method).Process(target=_run, args=(target,), name=name, daemon=True)
     proc.start()
     return proc
 

@@ -177,6 +177,17 @@ def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
 
 
 @njit(cache=True)
+def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
+    """``box_gap`` of box (i, p) of a and box (j, q) of b ((boxes, parts, 3) bounds), the
+    same arithmetic."""
+    acc = 0.0
+    for x in range(3):
+        d = max(0.0, max(lo_b[j, q, x] - hi_a[i, p, x], lo_a[i, p, x] - hi_b[j, q, x]))
+        acc += d * d
+    return np.sqrt(acc)
+
+
+@njit(cache=True)
 def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
     """The (chunk of a, part, chunk of b, part) rows, parts from the pairs (pa[k], pb[k]),
     whose boxes (lo, hi: (chunks, parts, 3)) are nearer than ``margin`` (m), and their
@@ -188,11 +199,7 @@ def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
         for kb in range(lo_b.shape[0]):
             for k in range(len(pa)):
                 p, q = pa[k], pb[k]
-                acc = 0.0
-                for x in range(3):
-                    d = max(0.0, max(lo_b[kb, q, x] - hi_a[ka, p, x], lo_a[ka, p, x] - hi_b[kb, q, x]))
-                    acc += d * d
-                g = np.sqrt(acc)
+                g = _box_gap(lo_a, hi_a, ka, p, lo_b, hi_b, kb, q)
                 if g < margin:
                     rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
                     gaps[n] = g
@@ -216,11 +223,7 @@ def near_samples(si, sj, pi, pj, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b
     tb = np.empty(3)
     for k in range(n):
         i, j, p, q = si[k], sj[k], pi[k], pj[k]
-        acc = 0.0
-        for x in range(3):
-            d = max(0.0, max(lo_b[j, q, x] - hi_a[i, p, x], lo_a[i, p, x] - hi_b[j, q, x]))
-            acc += d * d
-        gap[k] = np.sqrt(acc)
+        gap[k] = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
         if gap[k] >= margin:
             continue
         ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin

@@ -380,16 +380,15 @@ def _sequence_job(env: Stages, index: int, joint_ids: list[int], forbidden: set,
 
     measured: dict = {}
     order, curve, estimates = ordered(measured)
-    best = (order, curve, None)
+    best = None  # (order, curve, built): set by the first round, replaced only by a quicker program
     tried = set()
     for rnd in range(options.measured_rounds + 1):
         tried.add(tuple(order))
         built = program_robot(env, index, order)
         if built.raws is None:
-            if best[2] is None:
-                best = (order, curve, built)
+            best = best or (order, curve, built)
             break
-        if best[2] is None or best[2].raws is None or built.timeline.end() < best[2].timeline.end() - 1e-9:
+        if best is None or built.timeline.end() < best[2].timeline.end() - 1e-9:
             best = (order, curve, built)
         slower = {pair: t for pair, t in programmed_moves(built).items()  # home -> home (no joints): none
                   if t > estimates.get(pair, math.inf) + options.measured_slack and measured.get(pair, 0.0) < t}
