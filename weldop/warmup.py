@@ -35,7 +35,7 @@ def _early_kernels() -> list:
     from weldop.plan import costs, interlock
     from weldop.sequence import ils, kernels
 
-    return [aco.dilate_kernel, aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
+    return [aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
             ils.iterated_local_search, interlock._rendezvous_dp]
 
@@ -65,12 +65,11 @@ def compile_search() -> None:
 
 
 def compile_grid() -> None:
-    """The grid's kernels (routes, detours, dilation), through a tiny grid, and the cost
-    matrices' shortlist."""
+    """The grid's kernels (routes, detours), through a tiny grid, and the cost matrices'
+    shortlist."""
     import numpy as np
 
     from weldop.avoid.aco import ACOOptions, aco_path, shortest_grid_path
-    from weldop.avoid.grid import dilate
     from weldop.avoid.route import segment_mask_check
     from weldop.plan.costs import quickest_pairs
 
@@ -79,9 +78,6 @@ def compile_grid() -> None:
     aco_path(free, start, goal, 1, ACOOptions(iterations=1, ants=1))
     shortest_grid_path(free, start, goal)
     segment_mask_check(free, np.zeros(3, dtype=np.int64), np.zeros(3), 0.005, np.zeros(3), np.full(3, 0.01), 0.0025)
-    occupied = np.zeros((5, 5, 5), dtype=bool)
-    occupied[2, 2, 2] = True
-    dilate(occupied, 1.5)
     quickest_pairs(np.zeros((2, 2, 6)), 0, np.array([1], dtype=np.int64), np.ones(6), np.ones(6), np.ones(6))
 
 

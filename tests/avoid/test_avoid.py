@@ -9,7 +9,7 @@ import trimesh
 
 from weldop.avoid.aco import aco_path
 from weldop.collision.points import fixture_distance
-from weldop.avoid.grid import build_grid, sample_segment
+from weldop.avoid.grid import ball_offsets, build_grid, dilate, sample_segment
 from weldop.avoid.route import (air_path, grid_route, make_context, path_length, segment_clear, shortcut,
                                 transition_point)
 from weldop.cell.model import Cell, Fixture, Primitive, ProcessSettings, Workpiece
@@ -37,6 +37,29 @@ def wall_cell(tmp_path, fixtures=()):
     proc = ProcessSettings(safety_distance=0.02, clearance_margin=0.0)
     return Cell("wall", Path(tmp_path) / "cell.yaml", 1, proc, (), Workpiece(Path("wall.stl"), np.eye(4), mesh),
                 tuple(fixtures), ())
+
+
+def _stamped(occupied, radius_cells):
+    """The oracle: every ball offset stamped around every occupied cube."""
+    out = occupied.copy()
+    for x, y, z in np.argwhere(occupied):
+        for dx, dy, dz in ball_offsets(radius_cells):
+            if 0 <= x + dx < out.shape[0] and 0 <= y + dy < out.shape[1] and 0 <= z + dz < out.shape[2]:
+                out[x + dx, y + dy, z + dz] = True
+    return out
+
+
+def test_dilation_grows_by_exactly_the_ball():
+    rng = np.random.default_rng(7)
+    for _ in range(60):
+        occupied = rng.random(rng.integers(1, 12, 3)) < rng.random() * 0.08
+        radius = float(rng.choice([0.0, 0.5, 1.0, 1.5, np.sqrt(2.0), np.sqrt(3.0), 2.0, rng.random() * 5.0]))
+        assert np.array_equal(dilate(occupied, radius), _stamped(occupied, radius))
+    # one cube grown by sqrt(2): its 6 faces and 12 edges, not the 8 corners
+    one = np.zeros((5, 5, 5), dtype=bool)
+    one[2, 2, 2] = True
+    assert int(dilate(one, np.sqrt(2.0)).sum()) == 19
+    assert ball_offsets(np.sqrt(2.0)).shape == (19, 3)
 
 
 def test_blocked_segment_gets_an_ant_path_shortened_by_the_second_optimisation(tmp_path):

@@ -267,28 +267,6 @@ def shortest_grid_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray) ->
 
 
 @njit(cache=True)
-def dilate_kernel(occ, offsets):
-    nx, ny, nz = occ.shape
-    out = occ.copy()
-    for x in range(nx):
-        for y in range(ny):
-            for z in range(nz):
-                if not occ[x, y, z]:
-                    continue
-                # interior cubes (all 6 face neighbours occupied) add nothing new beyond their neighbours
-                if 0 < x < nx - 1 and 0 < y < ny - 1 and 0 < z < nz - 1 and occ[x - 1, y, z] and occ[x + 1, y, z] \
-                        and occ[x, y - 1, z] and occ[x, y + 1, z] and occ[x, y, z - 1] and occ[x, y, z + 1]:
-                    continue
-                for k in range(offsets.shape[0]):
-                    xx = x + offsets[k, 0]
-                    yy = y + offsets[k, 1]
-                    zz = z + offsets[k, 2]
-                    if 0 <= xx < nx and 0 <= yy < ny and 0 <= zz < nz:
-                        out[xx, yy, zz] = True
-    return out
-
-
-@njit(cache=True)
 def segment_mask_check(free, lo, origin, pitch, a, b, step):
     """Sample the segment a-b every ``step``; return 0 if a sample inside the mask is blocked,
     1 if all samples are inside the mask and free, 2 if all inside ones are free but some lie

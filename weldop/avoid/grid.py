@@ -8,6 +8,7 @@ of the triangle's plane. Built per triangle over the cubes of its bounding box
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -95,6 +96,8 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
 
 
 def ball_offsets(radius_cells: float) -> np.ndarray:
+    """The integer offsets (k, 3) within ``radius_cells`` of the origin (the ball that
+    ``dilate`` grows by)."""
     r = int(np.ceil(radius_cells))
     ax = np.arange(-r, r + 1)
     g = np.stack(np.meshgrid(ax, ax, ax, indexing="ij"), axis=-1).reshape(-1, 3)
@@ -102,9 +105,37 @@ def ball_offsets(radius_cells: float) -> np.ndarray:
 
 
 def dilate(occupied: np.ndarray, radius_cells: float) -> np.ndarray:
-    """Occupied cubes grown by a ball of ``radius_cells`` (Euclidean, in cubes)."""
-    from weldop.avoid.aco import dilate_kernel
+    """Occupied cubes grown by a ball of ``radius_cells`` (Euclidean, in cubes): a cube
+    is in the result when some occupied cube is within that distance of it (the same
+    cubes as stamping every offset of ``ball_offsets`` around every occupied cube).
 
+    Through the squared distance transform, one axis at a time: the squared distance to
+    the nearest occupied cube is the least, over the x offsets, of that within the (y, z)
+    plane plus the offset squared, and so on down to the distance along z. Offsets beyond
+    the radius and distances above it are left out: whole-array passes of exact integer
+    arithmetic (0.035 s on the sample's grid against 0.35 s for stamping the 1863
+    offsets of a 7.7-cube ball)."""
     if radius_cells <= 0:
         return occupied.copy()
-    return dilate_kernel(np.ascontiguousarray(occupied), ball_offsets(radius_cells))
+    occ = np.asarray(occupied, dtype=bool)
+    radius_sq = int(np.floor(radius_cells ** 2 + 1e-9))  # integer d2 <= r^2 + 1e-9 exactly when <= this
+    far = radius_sq + 1  # every squared distance above the radius is the same here
+    r = math.isqrt(radius_sq)  # the largest offset along one axis
+    nz = occ.shape[2]
+    dt = np.int16 if 2 * max(far, nz) + 2 < 2 ** 15 else np.int64  # sums stay below 2 far + nz
+    z = np.arange(nz, dtype=dt)
+    below = np.maximum.accumulate(np.where(occ, z, dt(-far)), axis=2)  # nearest occupied at or below z
+    above = np.minimum.accumulate(np.where(occ, z, dt(nz + far))[:, :, ::-1], axis=2)[:, :, ::-1]
+    d = np.minimum(np.minimum(z - below, above - z), dt(r + 1))
+    d *= d
+    np.minimum(d, dt(far), out=d)
+    for axis in (1, 0):
+        n = d.shape[axis]
+        out = d.copy()
+        for k in range(1, min(r, n - 1) + 1):
+            low = tuple(slice(0, n - k) if a == axis else slice(None) for a in range(3))
+            high = tuple(slice(k, n) if a == axis else slice(None) for a in range(3))
+            np.minimum(out[high], d[low] + dt(k * k), out=out[high])
+            np.minimum(out[low], d[high] + dt(k * k), out=out[low])
+        d = out
+    return d <= radius_sq
