@@ -5,14 +5,15 @@ numba compiles each kernel on its first call and caches the machine code on disk
 writable, or ``NUMBA_CACHE_DIR``). On a fresh install that is seconds before the first
 plan can go on, and the plan's helper process (forked once the plan's state is built)
 would compile the same kernels again beside this one. So when some kernel has no cache
-yet (``cold``), ``start`` compiles the sequencer's and the interlocks' kernels in a
-process of its own while the plan builds its state; the plan compiles the grid's
+yet (``cold``), ``start`` compiles the sequencer's kernels in a process of its own
+while the plan builds its state; the plan compiles the grid's
 kernels and the cost matrices' one itself (``compile_grid``: the two shares take about
 as long, 6-7 s on the 2-core machine), waits for that process (``finish``), and only then
 forks its helper, which finds every kernel compiled or cached (numba writes its cache
 files atomically). The kernels are compiled through small calls with the types the
-planner passes, so the cached signatures are the ones the plan looks up. The conflict
-search's kernels (``compile_late``) are needed only when the robots are coordinated:
+planner passes, so the cached signatures are the ones the plan looks up. The
+coordination's kernels (``compile_late``: the conflict search's and the rendezvous'
+dynamic programme) are needed only when the robots are coordinated:
 ``start_late`` compiles them in a process started after the fork, beside the
 assignment and the sequencing. Compiling changes no result: the plan is the same bytes
 either way.
@@ -32,12 +33,12 @@ def _kernels() -> list:
 def _early_kernels() -> list:
     """The kernels ``start``'s process and ``compile_grid`` compile before the helper forks."""
     from weldop.avoid import aco
-    from weldop.plan import costs, interlock
+    from weldop.plan import costs
     from weldop.sequence import ils, kernels
 
     return [aco.segment_mask_check, aco._astar, aco._aco, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
-            ils.iterated_local_search, interlock._rendezvous_dp]
+            ils.iterated_local_search]
 
 
 def cold(kernels: list | None = None) -> bool:
@@ -50,14 +51,11 @@ def cold(kernels: list | None = None) -> bool:
 
 
 def compile_search() -> None:
-    """The sequencer's and the interlocks' kernels, through a tiny problem of each."""
+    """The sequencer's kernels, through a tiny problem."""
     import numpy as np
 
-    from weldop.plan.interlock import Conflicts, schedule_syncs
     from weldop.sequence import Problem, ils, solve
 
-    conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
-    schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
     pts = np.random.default_rng(0).random((12, 2))
     cost = np.linalg.norm(pts[:, None] - pts[None], axis=2)
     ils.compile_bottom_up()
@@ -82,22 +80,27 @@ def compile_grid() -> None:
 
 
 def _late_kernels() -> list:
-    """The kernels a plan needs only when it coordinates the robots (the conflict search)."""
+    """The kernels a plan needs only when it coordinates the robots (the conflict search
+    and the rendezvous' dynamic programme)."""
     from weldop.collision import pair
+    from weldop.plan import interlock
 
-    return [pair.near_samples, pair.near_chunks]
+    return [pair.near_samples, pair.near_chunks, interlock._rendezvous_dp]
 
 
 def compile_late() -> None:
-    """The conflict search's kernels, through one sample pair."""
+    """The coordination's kernels, through one sample pair and a one-unit rendezvous."""
     import numpy as np
 
     from weldop.collision.pair import near_chunks, near_samples
+    from weldop.plan.interlock import Conflicts, schedule_syncs
 
     one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
     rot = np.eye(3)[None, None].copy()
     near_samples(one, one, one, one, box, box, box, rot, np.ones((1, 3)), box, box, box, rot, np.ones((1, 3)), 0.01)
     near_chunks(box, box, box, box, one, one, 0.01)
+    conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
+    schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
 
 
 def compile_kernels() -> None:
@@ -118,14 +121,14 @@ def _run(target) -> None:
 
 
 def start():
-    """The process compiling the sequencer's and the interlocks' kernels when some kernel
-    is not cached yet (else None); ``finish`` waits for it. None when planning in one
-    process (WELDOP_JOBS=1)."""
+    """The process compiling the sequencer's kernels when some kernel is not cached yet
+    (else None); ``finish`` waits for it. None when planning in one process
+    (WELDOP_JOBS=1)."""
     return _start(_early_kernels(), compile_search, "weldop-warmup")
 
 
 def start_late():
-    """The process compiling the conflict search's kernels when they are not cached yet
+    """The process compiling the coordination's kernels when they are not cached yet
     (else None), started once the helper has forked: the plan needs them only when it
     coordinates the robots, after the assignment and the sequencing, so they compile
     while those run instead of before them (a caller that gets there first compiles for

@@ -155,11 +155,12 @@ def _bounds_data(ac: ArmCollision):
             corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
             world = corners @ obj.placement.rotation.T + obj.placement.translation
             boxes.append((world.min(axis=0), world.max(axis=0)))
-        centre = np.array([c for c, _ in parts])
+        centre = [c for c, _ in parts]  # a list: zipped with the placements, no numpy indexing per part
         radius = np.array([r for _, r in parts])
         lo = np.array([b[0] for b in boxes])[ac.pair_obstacle]
         hi = np.array([b[1] for b in boxes])[ac.pair_obstacle]
-        ac.extra["bounds"] = (centre, radius[ac.pair_robot], lo, hi)
+        tip_mask = (ac.pair_robot == ac.tip) & (ac.pair_obstacle == ac.workpiece)
+        ac.extra["bounds"] = (centre, radius[ac.pair_robot], lo, hi, tip_mask)
     return ac.extra["bounds"]
 
 
@@ -171,10 +172,10 @@ def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False
     under ``below`` and otherwise only known to be at least ``below`` (a motion check
     passes its smallest clearance so far)."""
     pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
-    centre, radius, lo, hi = _bounds_data(ac)
-    c = np.array([ac.gdata.oMg[k].act(centre[k]) for k in range(len(centre))])[ac.pair_robot]
+    centre, radius, lo, hi, tip_mask = _bounds_data(ac)
+    # the robot parts' placements come first in oMg: zip stops at the last part
+    c = np.array([placement.act(local) for placement, local in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
     gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1) - radius
-    tip_mask = (ac.pair_robot == ac.tip) & (ac.pair_obstacle == ac.workpiece)
     tip_d = float(gap[tip_mask].min()) if tip_mask.any() else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
         tip_d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(np.nonzero(tip_mask)[0][0])).min_distance)
