@@ -53,10 +53,15 @@ def _distance(cell: Cell, robot_spec, joint) -> float:
 def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int], list[Candidate]],
                   robot_time: Callable[[str, list[int]], float],
                   estimate: Callable[[str, list[int], list[int], list[int]], float] | None = None,
-                  options: AssignOptions = AssignOptions()) -> tuple[dict[str, list[int]], list[dict]]:
+                  options: AssignOptions = AssignOptions(),
+                  prefetch: Callable[[list[tuple[str, list[int]]]], None] | None = None,
+                  ) -> tuple[dict[str, list[int]], list[dict]]:
     """``robot_time(task, joint_ids)`` estimates a robot's time for a set of joints (s);
     ``estimate(task, joint_ids, removed, added)``, if given, screens the local search's
-    changes cheaply so that only the most promising are solved with ``robot_time``."""
+    changes cheaply so that only the most promising are solved with ``robot_time``.
+    ``prefetch(sets)``, if given, is told every (task, joint ids) the search is about to
+    ask ``robot_time`` for at once (to solve them side by side): it changes no result."""
+    prefetch = prefetch or (lambda sets: None)
     specs = {r.task: r for r in cell.robots}
     reach = {j.id: [t for t in tasks if candidates.get((t, j.id))] for j in cell.joints}
     trace: list[dict] = []
@@ -82,6 +87,7 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
         if any(mapping[j.pose] not in reach[j.id] for j in pending if j.pose != 0):
             continue
         start = start_for(mapping)
+        prefetch([(t, start[t]) for t in tasks])
         starts.append((_objective({t: robot_time(t, start[t]) for t in tasks}), len(starts), mapping, start))
     if not starts:  # no robot reaches a whole group: each joint of it to the nearer robot
         starts.append(((0.0, 0.0), 0, {}, start_for(None)))
@@ -101,19 +107,21 @@ def assign_joints(cell: Cell, tasks: list[str], candidates: dict[tuple[str, int]
         trace.append({"step": len(trace), "joint": j.id, "to": t, "rule": rule})
     if len(tasks) < 2:
         return out, trace
-    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options)
+    out, trace = _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options, prefetch)
     if len(starts) > 1:
-        return _next_mapping(cell, tasks, reach, specs, starts[1], out, trace, robot_time, estimate, options)
+        return _next_mapping(cell, tasks, reach, specs, starts[1], out, trace, robot_time, estimate, options,
+                             prefetch)
     return out, trace
 
 
 def _next_mapping(cell: Cell, tasks: list[str], reach: dict, specs: dict, start: tuple, out: dict, trace: list,
-                  robot_time, estimate, options: AssignOptions) -> tuple[dict[str, list[int]], list[dict]]:
+                  robot_time, estimate, options: AssignOptions, prefetch) -> tuple[dict[str, list[int]], list[dict]]:
     """The next best mapping of the pose groups (``start``), balanced too: the better of it
     and the balanced ``out``, recorded in the trace."""
     alt_trace = [{"step": 0, "rule": "alternative: the next best mapping of the tong pose groups, "
                   + ", ".join(f"pose {p} -> {t}" for p, t in start[2].items())}]
-    alt, alt_trace = _balance(cell, tasks, reach, specs, start[3], alt_trace, robot_time, estimate, options)
+    alt, alt_trace = _balance(cell, tasks, reach, specs, start[3], alt_trace, robot_time, estimate, options,
+                              prefetch)
     if alt_trace[-1]["makespan_s"] < trace[-1]["makespan_s"] - 1e-6:
         for rec in alt_trace:
             rec["step"] = len(trace)
@@ -126,8 +134,9 @@ def _next_mapping(cell: Cell, tasks: list[str], reach: dict, specs: dict, start:
     return out, trace
 
 
-def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options):
+def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, options, prefetch):
     out = {t: list(v) for t, v in out.items()}
+    prefetch([(t, out[t]) for t in tasks])
     times = {t: robot_time(t, out[t]) for t in tasks}
     trace.append({"step": len(trace), "rule": "balance: start", "times_s": {t: round(v, 3) for t, v in times.items()},
                   "makespan_s": round(max(times.values()), 3)})
@@ -143,6 +152,7 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
         tried.add(jid)
         new_slow = [k for k in out[slow] if k != jid]
         new_fast = out[fast] + [jid]
+        prefetch([(slow, new_slow), (fast, new_fast)])
         t_slow, t_fast = robot_time(slow, new_slow), robot_time(fast, new_fast)
         before, after = max(times.values()), max({**times, slow: t_slow, fast: t_fast}.values())
         keep = after < before - 1e-6
@@ -155,7 +165,8 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
         out[slow], out[fast] = new_slow, new_fast
         times[slow], times[fast] = t_slow, t_fast
     # then (beyond the paper) local search, and a few perturbations of its result
-    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options)
+    out, times, records = _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options,
+                                        prefetch)
     for rec in records:
         trace.append(dict(rec, step=len(trace)))
     rng = np.random.default_rng(len(cell.joints))
@@ -171,9 +182,10 @@ def _balance(cell, tasks, reach, specs, out, trace, robot_time, estimate, option
         gb = [int(j) for j in rng.choice(mb, 2, replace=False)]
         start = {**out, a: sorted([j for j in out[a] if j not in ga] + gb),
                  b: sorted([j for j in out[b] if j not in gb] + ga)}
+        prefetch([(t, start[t]) for t in tasks])
         t0 = {t: robot_time(t, start[t]) for t in tasks}
         alt, alt_times, alt_records = _local_search(cell, tasks, reach, specs, start, t0, robot_time, estimate,
-                                                    options)
+                                                    options, prefetch)
         keep = _objective(alt_times) < _objective(times)
         trace.append({"step": len(trace), "rule": f"balance: perturbation {kick + 1}: swap joints {ga} with {gb}, "
                       "then local search", "makespan_s": round(max(alt_times.values()), 3), "kept": keep})
@@ -191,7 +203,7 @@ def _objective(times: dict) -> tuple[float, float]:
     return (round(max(times.values()), 9), round(sum(times.values()), 9))
 
 
-def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options):
+def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, options, prefetch):
     """The best single move of a movable joint either way, or swap of two movable joints,
     between any two robots, while one improves ``_objective``; candidates are the movable
     joints nearest the other robot. Returns (assignment, times, trace records)."""
@@ -224,6 +236,11 @@ def _local_search(cell, tasks, reach, specs, out, times, robot_time, estimate, o
             size = options.screen
             batches = [ranked[i:i + size] for i in range(0, min(len(ranked), size * options.screen_batches), size)]
         for batch in batches:
+            sets = []
+            for src, dst, give_ids, take_ids in batch:
+                sets += [(src, [k for k in out[src] if k not in give_ids] + take_ids),
+                         (dst, [k for k in out[dst] if k not in take_ids] + give_ids)]
+            prefetch(sets)
             for src, dst, give_ids, take_ids in batch:
                 new_src = [k for k in out[src] if k not in give_ids] + take_ids
                 new_dst = [k for k in out[dst] if k not in take_ids] + give_ids

@@ -185,9 +185,17 @@ class RobotTimes:
         return self.full[task]
 
     def __call__(self, task: str, joint_ids: list[int]) -> float:
-        return self._solve(task, joint_ids)[0]
+        return self.solved(task, joint_ids)[0]
 
-    def _solve(self, task: str, joint_ids: list[int]) -> tuple[float, list[int]]:
+    def knows(self, task: str, joint_ids: list[int]) -> bool:
+        return (task, tuple(sorted(joint_ids))) in self.seen
+
+    def remember(self, task: str, joint_ids: list[int], result: tuple[float, list[int]]) -> None:
+        """``solved``'s result for the set, found in another process."""
+        self.seen[(task, tuple(sorted(joint_ids)))] = result
+
+    def solved(self, task: str, joint_ids: list[int]) -> tuple[float, list[int]]:
+        """(time s, the order of the joints) of the set, cached."""
         if not joint_ids:
             return 0.0, []
         key = (task, tuple(sorted(joint_ids)))
@@ -204,7 +212,7 @@ class RobotTimes:
 
     def estimate(self, task: str, joint_ids: list[int], removed: list[int], added: list[int]) -> float:
         """Approximate time (s) of ``joint_ids`` minus ``removed`` plus ``added``."""
-        t, tour = self._solve(task, joint_ids)
+        t, tour = self.solved(task, joint_ids)
         pos, p, own = self.matrix(task)
         seq = [pos[j] for j in tour]
 
@@ -650,11 +658,42 @@ def _matrix_job(env: Stages, index: int):
 
 
 def estimate_times(env: Stages) -> None:
-    """The assignment's time estimates: every robot's cost matrix, side by side."""
+    """The assignment's time estimates: every robot's cost matrix, side by side; then the
+    helper gets the matrices it did not compute (``solve_side_by_side`` solves on them)."""
     for robot, (full, memo, routes) in zip(env.robots, env.side_by_side(_matrix_job, [(i,) for i in
                                                                                      range(len(env.robots))])):
         env.robot_time.full[robot.task], env.memos[robot.task] = full, memo
         env.ctx.cache.update(routes)
+    env.side_by_side(_share_matrices_job, [(env.robot_time.full,), ({},)])
+
+
+def _share_matrices_job(env: Stages, full: dict) -> None:
+    """Keep the cost matrices this process does not have yet (the same values)."""
+    for task, matrix in full.items():
+        env.robot_time.full.setdefault(task, matrix)
+
+
+def _solves_job(env: Stages, sets: list[tuple[str, list[int]]]) -> list[tuple[float, list[int]]]:
+    """The quick estimate (time, order) of every (task, sorted joint ids)."""
+    return [env.robot_time.solved(task, ids) for task, ids in sets]
+
+
+def solve_side_by_side(env: Stages, sets: list[tuple[str, list[int]]]) -> None:
+    """The assignment's quick estimates of ``sets`` not yet known, half of them in the
+    helper: each is a function of its joint set alone (its own seeded generator), so
+    where it is solved changes nothing."""
+    todo, keys = [], set()
+    for task, ids in sets:
+        key = (task, tuple(sorted(ids)))
+        if ids and key not in keys and not env.robot_time.knows(task, ids):
+            keys.add(key)
+            todo.append((task, list(key[1])))
+    if env.helper is None or len(todo) < 2:
+        return
+    halves = [todo[0::2], todo[1::2]]
+    for half, results in zip(halves, env.side_by_side(_solves_job, [(h,) for h in halves])):
+        for (task, ids), result in zip(half, results):
+            env.robot_time.remember(task, ids, result)
 
 
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
@@ -754,7 +793,8 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
             progress("assign: the paper's principles, then balance the robots' times")
             estimate_times(env)
             assignment, trace = assign_joints(cell, [r.task for r in robots], env.candidates, env.robot_time,
-                                              env.robot_time.estimate, options.assignment)
+                                              env.robot_time.estimate, options.assignment,
+                                              lambda sets: solve_side_by_side(env, sets))
             run = best_coordinated(env, assignment, trace)
     finally:
         warmup.stop(compiling)
