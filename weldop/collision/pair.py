@@ -31,13 +31,13 @@ class PairDistance:
                 items.append((k, geom, float(geom.aabb_radius), np.array(geom.aabb_center)))
             self.parts.append(items)
         self.req = coal.DistanceRequest()
+        self.world = [_world_model(ac) for ac in self.arms]
 
     def placements(self, i: int, q: np.ndarray) -> list:
         """World placement (pin.SE3) of each part of robot i at joints q (copies)."""
-        ac = self.arms[i]
-        pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
-        base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
-        return [base * ac.gdata.oMg[k] for k, _, _, _ in self.parts[i]]
+        model, data, gmodel, gdata = self.world[i]
+        pin.updateGeometryPlacements(model, data, gmodel, gdata, np.asarray(q, dtype=float))
+        return [placement.copy() for placement, _ in zip(gdata.oMg, self.parts[i])]  # the parts come first
 
     def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
         """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
@@ -65,6 +65,25 @@ class PairDistance:
         if best[0] == math.inf:
             return bound, "", "", bound
         return best + (bound,)
+
+
+def _world_model(ac: ArmCollision) -> tuple:
+    """(model, data, geometry model, geometry data) of the arm placed in the world: the
+    robot's base placement folded into the joints and parts fixed to the universe, so
+    one placement update gives world placements (a robot's own model is in its base
+    frame). The same placements as the base placement times the base-frame ones, to
+    rounding (2e-16)."""
+    base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
+    model = pin.Model(ac.robot.model)
+    for j in range(1, model.njoints):
+        if model.parents[j] == 0:
+            model.jointPlacements[j] = base * model.jointPlacements[j]
+    gmodel = ac.gmodel.copy()
+    for k in range(gmodel.ngeoms):
+        obj = gmodel.geometryObjects[k]
+        if obj.parentJoint == 0:
+            obj.placement = base * obj.placement
+    return model, model.createData(), gmodel, pin.GeometryData(gmodel)
 
 
 CHUNK = 8  # consecutive samples bounded together by one box per part
