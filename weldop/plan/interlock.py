@@ -95,13 +95,19 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
     """Every unit pair whose sweeps come closer than ``margin`` (m), and the standing poses
     that do (only unit pairs whose boxes come that close are looked at)."""
     ua, ub = len(a.unit), len(b.unit)
-    part_gaps = box_gap(a.unit_lo[:, :, None, None], a.unit_hi[:, :, None, None],
-                        b.unit_lo[None, None], b.unit_hi[None, None])  # (Ua, parts, Ub, parts)
-    gaps = part_gaps.min(axis=(1, 3))
+    # the boxes of whole units first (each holds its parts' boxes, so its gap is at most
+    # theirs); the parts' boxes only for the unit pairs those leave
+    whole = box_gap(a.unit_lo.min(axis=1)[:, None], a.unit_hi.max(axis=1)[:, None],
+                    b.unit_lo.min(axis=1)[None], b.unit_hi.max(axis=1)[None])  # (Ua, Ub)
+    ci, cj = np.nonzero(whole < margin)
+    part_gaps = box_gap(a.unit_lo[ci][:, :, None], a.unit_hi[ci][:, :, None],
+                        b.unit_lo[cj][:, None], b.unit_hi[cj][:, None])  # (candidates, parts of a, parts of b)
     units = np.zeros((ua, ub), dtype=bool)
     example = {}
-    for i, j in zip(*np.nonzero(gaps < margin)):
-        near = np.argwhere(part_gaps[i, :, j, :] < margin)  # only these parts' chunks can come that close
+    for i, j, gaps in zip(ci, cj, part_gaps):
+        near = np.argwhere(gaps < margin)  # only these parts' chunks can come that close
+        if len(near) == 0:
+            continue
         hit = first_close_pair(pair, a, a.chunks[i], b, b.chunks[j], margin, near)
         if hit is not None:
             units[i, j] = True
