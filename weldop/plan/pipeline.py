@@ -614,10 +614,10 @@ def check_home_clearance(cell: Cell, robots: list[Robot], arms: list) -> None:
                              "part and the fixtures")
 
 
-def reachable(cell: Cell, robots: list[Robot], arms: list,
-              options: ReachOptions = ReachOptions()) -> dict[tuple[str, int], list]:
-    """Every usable IK candidate per (task, joint id); refuses joints no robot reaches."""
-    reports = reach(cell, robots, arms, options)
+def reachable(cell: Cell, robots: list[Robot], reports: dict[tuple[str, int], list[PoseReach]]
+              ) -> dict[tuple[str, int], list]:
+    """Every usable IK candidate per (task, joint id) of ``reach``'s reports; refuses
+    joints no robot reaches."""
     candidates = candidates_of(reports)
     unreached = [j for j in cell.joints if not any(candidates[(r.task, j.id)] for r in robots)]
     if unreached:
@@ -626,19 +626,56 @@ def reachable(cell: Cell, robots: list[Robot], arms: list,
 
 
 def prepare(cell: Cell, robots: list[Robot], seed: int, options: PlannerOptions,
-            progress: Progress = lambda msg: None) -> Stages:
+            progress: Progress = lambda msg: None, with_reach: bool = True) -> Stages:
     """Everything the stages share, up to the assignment's (still empty) time estimates:
-    the home checks, the collision models, the reach, the avoidance context."""
+    the home checks, the collision models, the avoidance context, the reach (or, with
+    ``with_reach`` False, no candidates yet: ``find_reach`` finds them later, side by
+    side once the plan's helper runs)."""
     check_home_limits(cell, robots)
-    progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
     arms = [build_arm_collision(cell, robot) for robot in robots]
     check_home_clearance(cell, robots, arms)
-    candidates = reachable(cell, robots, arms, options.reach)
     progress("avoid: 3-D grid of the part and free space around the fixtures")
     ctx = make_context(cell, aco=options.ant_colony)
     memos: dict[str, dict] = {}
+    candidates: dict[tuple[str, int], list] = {}  # filled in place: the time estimates hold it
     robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos, options=options.assignment)
-    return Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress, options)
+    env = Stages(cell, robots, arms, ctx, candidates, robot_time, memos, seed, progress, options)
+    if with_reach:
+        find_reach(env)
+    return env
+
+
+def _reach_job(env: Stages, pairs: list[tuple[int, int]]) -> list[list[PoseReach]]:
+    """``joint_reach`` of each (robot index, joint index)."""
+    return [joint_reach(env.cell, env.robots[i], env.arms[i], env.cell.joints[k], env.options.reach)
+            for i, k in pairs]
+
+
+def _keep_candidates_job(env: Stages, candidates: dict) -> None:
+    """Keep the candidates this process does not have yet (the same values)."""
+    for key, found in candidates.items():
+        env.candidates.setdefault(key, found)
+
+
+def find_reach(env: Stages) -> None:
+    """Every robot's IK candidates per joint (refusing joints no robot reaches), half of
+    the (robot, joint) pairs in the helper when one runs. Each pair's reach depends on
+    that pair alone, so where it is found changes nothing."""
+    cell, robots = env.cell, env.robots
+    env.progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
+    pairs = [(i, k) for i in range(len(robots)) for k in range(len(cell.joints))]
+    halves = [pairs[0::2], pairs[1::2]]
+    found: dict[tuple[int, int], list[PoseReach]] = {}
+    for half, results in zip(halves, env.side_by_side(_reach_job, [(h,) for h in halves])):
+        found.update(zip(half, results))
+    reports = {(robots[i].task, cell.joints[k].id): found[(i, k)] for i, k in pairs}
+    env.candidates.update(reachable(cell, robots, reports))
+
+
+def share_reach(env: Stages) -> None:
+    """The helper keeps this process's candidates (one it spawned, or forked before
+    ``find_reach``, has none)."""
+    env.side_by_side(_keep_candidates_job, [(env.candidates,), ({},)])
 
 
 def _quiet(message: str) -> None:
@@ -646,8 +683,10 @@ def _quiet(message: str) -> None:
 
 
 def helper_stages(cell: Cell, seed: int) -> Stages:
-    """The helper process's own Stages, built from the cell as this process builds its own."""
-    return prepare(cell, [load_robot(s) for s in cell.robots], seed, planner_options(cell.process.advanced), _quiet)
+    """The helper process's own Stages, built from the cell as this process builds its own
+    (the candidates come from ``find_reach``)."""
+    return prepare(cell, [load_robot(s) for s in cell.robots], seed, planner_options(cell.process.advanced), _quiet,
+                   with_reach=False)
 
 
 def _matrix_job(env: Stages, index: int):
@@ -784,10 +823,16 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     late = None
     try:
         with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
-            env = prepare(cell, robots, seed, options, progress)
+            env = prepare(cell, robots, seed, options, progress, with_reach=False)
+            cold = compiling is not None
+            if cold:  # first run: the reach here, while the kernels compile beside it
+                find_reach(env)
             warmup.finish(compiling)  # the helper forked next finds every kernel compiled
             env.helper = helper
             helper.ready(env)
+            if not cold:
+                find_reach(env)  # half in the helper
+            share_reach(env)
             if len(robots) > 1:  # the conflict search's kernels, beside the assignment and the sequencing
                 late = warmup.start_late()
             progress("assign: the paper's principles, then balance the robots' times")
