@@ -2,10 +2,17 @@
 exact box distances on random boxes: the separating-axis test never calls boxes apart
 that are nearer, and the projection gap never exceeds the distance."""
 
+import copy
+
 import coal
 import numpy as np
+import pinocchio as pin
 
-from weldop.collision.pair import obb_apart, obb_gap
+from conftest import BASE, write_cell
+from weldop.cell import load_cell
+from weldop.collision.arm import build_arm_collision
+from weldop.kinematics import load_robot
+from weldop.collision.pair import PairDistance, obb_apart, obb_gap
 
 
 def random_rotations(rng, n):
@@ -112,3 +119,42 @@ def test_the_chunk_kernel_gives_the_array_gaps():
         some = pairs[::2]  # only some part pairs
         rows2, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, some[:, 0].copy(), some[:, 1].copy(), 0.3)
         assert {tuple(r) for r in rows2} == {tuple(r) for r in rows if any((r[1], r[3]) == tuple(p) for p in some)}
+
+
+def test_robot_distance_equals_every_part_pair_computed(tmp_path):
+    """distance_and_bound against coal on every part pair, placed as base x the robot's
+    own (base-frame) placements: the same nearest pair and distance; the sphere bound
+    never above it; with a cutoff, the exact distance when it is under the cutoff (and
+    one above the cutoff when the true one is)."""
+    doc = copy.deepcopy(BASE)
+    doc["robots"][1]["base_frame"]["xyz_mm"] = [0, -200, 0]  # 1.2 m from the first, facing it
+    cell = load_cell(write_cell(tmp_path, doc))
+    robots = [load_robot(s) for s in cell.robots]
+    arms = [build_arm_collision(cell, r) for r in robots]
+    pair = PairDistance(*arms)
+    rng = np.random.default_rng(3)
+    req = coal.DistanceRequest()
+    checked = 0
+    for _ in range(40):
+        qs = [r.spec.home + rng.uniform(-0.8, 0.8, 6) for r in robots]
+        placed = []
+        for r, ac, q in zip(robots, arms, qs):
+            pin.updateGeometryPlacements(r.model, r.data, ac.gmodel, ac.gdata, q)
+            base = pin.SE3(r.spec.base[:3, :3], r.spec.base[:3, 3])
+            placed.append([base * ac.gdata.oMg[k] for k in range(len(ac.robot_names))])
+        best = (np.inf, "", "")
+        for ka, ta in enumerate(placed[0]):
+            for kb, tb in enumerate(placed[1]):
+                d = coal.distance(arms[0].gmodel.geometryObjects[ka].geometry,
+                                  coal.Transform3s(ta.rotation, ta.translation),
+                                  arms[1].gmodel.geometryObjects[kb].geometry,
+                                  coal.Transform3s(tb.rotation, tb.translation), req, coal.DistanceResult())
+                if d < best[0]:
+                    best = (d, arms[0].robot_names[ka], arms[1].robot_names[kb])
+        d, part_a, part_b, bound = pair.distance_and_bound(qs[0], qs[1], np.inf)
+        assert abs(d - best[0]) < 1e-9 and (part_a, part_b) == best[1:]
+        assert bound <= d + 1e-12
+        cut = pair.distance_and_bound(qs[0], qs[1], 0.25)[0]
+        assert abs(cut - d) < 1e-12 if d <= 0.25 else cut > 0.25
+        checked += d <= 0.25
+    assert checked >= 5  # the cutoff case was met

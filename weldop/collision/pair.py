@@ -32,12 +32,19 @@ class PairDistance:
             self.parts.append(items)
         self.req = coal.DistanceRequest()
         self.world = [_world_model(ac) for ac in self.arms]
+        self.centres = [[c for _, _, _, c in items] for items in self.parts]  # in each part's frame
+        self.radii = [np.array([r for _, _, r, _ in items]) for items in self.parts]
+
+    def _placed(self, i: int, q: np.ndarray):
+        """Robot i's world placements at joints q: pinocchio's own (live: valid until
+        robot i is placed again), the parts first."""
+        model, data, gmodel, gdata = self.world[i]
+        pin.updateGeometryPlacements(model, data, gmodel, gdata, np.asarray(q, dtype=float))
+        return gdata.oMg
 
     def placements(self, i: int, q: np.ndarray) -> list:
         """World placement (pin.SE3) of each part of robot i at joints q (copies)."""
-        model, data, gmodel, gdata = self.world[i]
-        pin.updateGeometryPlacements(model, data, gmodel, gdata, np.asarray(q, dtype=float))
-        return [placement.copy() for placement, _ in zip(gdata.oMg, self.parts[i])]  # the parts come first
+        return [placement.copy() for placement, _ in zip(self._placed(i, q), self.parts[i])]
 
     def distance(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str]:
         """Smallest distance (m) and the two parts; pairs whose bounding spheres are more than
@@ -46,17 +53,16 @@ class PairDistance:
 
     def distance_and_bound(self, qa: np.ndarray, qb: np.ndarray, cutoff: float) -> tuple[float, str, str, float]:
         """``distance`` and the bounding spheres' smallest gap (m, a lower bound of the distance)."""
-        pa, pb = self.placements(0, qa), self.placements(1, qb)
-        ca_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pa, self.parts[0])])
-        cb_all = np.array([tf.act(c) for tf, (_, _, _, c) in zip(pb, self.parts[1])])
-        ra = np.array([r for _, _, r, _ in self.parts[0]])
-        rb = np.array([r for _, _, r, _ in self.parts[1]])
-        gaps = np.linalg.norm(ca_all[:, None, :] - cb_all[None, :, :], axis=2) - ra[:, None] - rb[None, :]
+        pa, pb = self._placed(0, qa), self._placed(1, qb)  # the two robots' own: both stay valid here
+        ca_all = np.array([tf.act(c) for tf, c in zip(pa, self.centres[0])])
+        cb_all = np.array([tf.act(c) for tf, c in zip(pb, self.centres[1])])
+        diff = ca_all[:, None, :] - cb_all[None, :, :]
+        gaps = np.sqrt(np.add.reduce(diff * diff, axis=2)) - self.radii[0][:, None] - self.radii[1][None, :]
         best = (math.inf, "", "")
         bound = float(gaps.min())  # the spheres' gap never exceeds the true distance
         for ia, ib in zip(*np.nonzero(gaps <= cutoff)):
-            (ka, ga, _, _), ta = self.parts[0][ia], pa[ia]
-            (kb, gb, _, _), tb = self.parts[1][ib], pb[ib]
+            (ka, ga, _, _), ta = self.parts[0][ia], pa[int(ia)]
+            (kb, gb, _, _), tb = self.parts[1][ib], pb[int(ib)]
             res = coal.DistanceResult()
             d = coal.distance(ga, coal.Transform3s(ta.rotation, ta.translation), gb,
                               coal.Transform3s(tb.rotation, tb.translation), self.req, res)
