@@ -71,6 +71,7 @@ def test_yaml_syntax_error(tmp_path):
         (lambda d: d["weld_joints"][3].update(id=7.5), "weld_joints[3].id", "integer"),
         (lambda d: d["process"].update(tcp_speed_mm_s=True), "process.tcp_speed_mm_s", "number"),
         (lambda d: d["process"].update(tcp_speed_mm_s=-5), "process.tcp_speed_mm_s", "> 0"),
+        (lambda d: d["process"].update(clearance_margin_mm=0), "process.clearance_margin_mm", "> 0"),
         (lambda d: d["robots"][0].update(home_deg=[0, 0, 0, 0, 0]), "robots[0].home_deg", "list of 6"),
         (lambda d: d["weld_joints"][2]["position_mm"].__setitem__(1, float("nan")), "weld_joints[2].position_mm[1]",
          "finite"),

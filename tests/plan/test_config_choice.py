@@ -131,4 +131,5 @@ def test_a_home_outside_the_joint_limits_is_refused_naming_it(tmp_path):
     cell = load_cell(write_cell(tmp_path, doc))
     with pytest.raises(InputError) as err:
         plan_cell(cell, [load_robot(r) for r in cell.robots])
-    assert err.value.key == "robots[1].home_deg" and "within the joint limits" in err.value.expected
+    assert err.value.key == "robots[1].home_deg[1]"
+    assert err.value.expected == "expected axis 2 within its joint limits -20 to 90 deg, got -30"

@@ -208,12 +208,25 @@ def test_robots_that_cannot_be_kept_apart_are_refused_naming_the_joints(pair, sa
         tl.segments[1] = Segment(MID, MID, 0.0, None)
         tl.segments[-1] = time_segment(sample_robots[0], AWAY, MID, 10.0)
     steps = [[(k, j) for k, j in zip(kinds, [None, 7, 7, 7, 8, 8, 8, None])] for kinds in (kinds_a, kinds_b)]
-    assert unit_labels(kinds_a, [j for _, j in steps[0]]) == ["its move to joint 7", "its weld at joint 7",
-                                                               "its move to joint 8", "its weld at joint 8",
-                                                               "its move home"]
+    assert unit_labels(kinds_a, [j for _, j in steps[0]]) == ["move to joint 7", "weld at joint 7",
+                                                               "move to joint 8", "weld at joint 8", "move home"]
     with pytest.raises(InputError) as err:
         plan_syncs([a, b], steps, pair.arms, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
-    assert "cannot be kept apart" in str(err.value) and "joint 7" in str(err.value)
+    assert "cannot be kept apart" in str(err.value) and "T_ROB1's move to joint 7" in str(err.value)
+
+
+def test_a_plan_whose_interlocks_leave_a_timing_too_close_is_refused(pair, sample_robots, monkeypatch):
+    """The any-timing clearance is the last word: below the margin, no plan is written
+    (the conflicts rule it out; this stands in for a fault that let one through)."""
+    import weldop.plan.interlock as interlock
+
+    (a, kinds_a), (b, kinds_b) = program(sample_robots[0], [MID, AWAY]), program(sample_robots[1], [MID, AWAY])
+    steps = [[(k, None) for k in kinds] for kinds in (kinds_a, kinds_b)]
+    monkeypatch.setattr(interlock, "any_timing_minimum", lambda *args: (0.004, "tool_0", "tool_0"))
+    with pytest.raises(InputError) as err:
+        plan_syncs([a, b], steps, pair.arms, MARGIN, ["T_ROB1", "T_ROB2"], "cell.yaml")
+    assert err.value.key == "robots"
+    assert "T_ROB1 and T_ROB2 can come 4.0 mm close at a timing the interlocks allow (margin 10 mm)" in str(err.value)
 
 
 @pytest.mark.slow

@@ -57,9 +57,9 @@ KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
 
 # process keys by kind: > 0, >= 0, any number
 PROCESS_POSITIVE = ("tcp_speed_mm_s", "approach_speed_mm_s", "approach_distance_mm", "grid_pitch_mm",
-                    "obstacle_threshold_mm", "sync_timeout_s", "home_speed_mm_s", "home_tolerance_deg")
-PROCESS_NON_NEGATIVE = ("air_zone_mm", "approach_zone_mm", "reversal_time_s", "safety_distance_mm",
-                        "clearance_margin_mm")
+                    "obstacle_threshold_mm", "sync_timeout_s", "home_speed_mm_s", "home_tolerance_deg",
+                    "clearance_margin_mm")  # a zero margin: boxes that touch would bound nothing
+PROCESS_NON_NEGATIVE = ("air_zone_mm", "approach_zone_mm", "reversal_time_s", "safety_distance_mm")
 
 
 def first_overlap(spans) -> tuple[tuple, tuple] | None:

@@ -133,7 +133,7 @@ class Clearance:
 
     def text(self) -> str:
         """"link_4_0 comes 6.0 mm from workpiece", as refusals say it."""
-        return f"{self.robot_part} comes {self.distance * 1000:.1f} mm from {self.obstacle}"
+        return f"{self.robot_part} comes {round(self.distance * 1000, 1) + 0.0:.1f} mm from {self.obstacle}"  # no -0.0
 
 
 def _bounds_data(ac: ArmCollision):

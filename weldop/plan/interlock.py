@@ -211,8 +211,8 @@ def unit_labels(kinds: list[str], joint_ids: list[int | None]) -> list[str]:
     out = []
     for u in range(len(bounds) - 1):
         last = bounds[u + 1] - 1
-        out.append({"approach": f"its move to joint {joint_ids[last]}",
-                    "retract": f"its weld at joint {joint_ids[last]}"}.get(kinds[last], "its move home"))
+        out.append({"approach": f"move to joint {joint_ids[last]}",
+                    "retract": f"weld at joint {joint_ids[last]}"}.get(kinds[last], "move home"))
     return out
 
 
@@ -274,7 +274,7 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         (i, j), (d, part_a, part_b) = min(conf.example.items())
         return PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} {text} (they conflict e.g. in "
                              f"{tasks[x]}'s {labels[0][i]} and {tasks[y]}'s {labels[1][j]}: {part_a} / {part_b} "
-                             f"{d * 1000:.1f} mm); check the home poses and the assignment")
+                             f"{d * 1000:.2f} mm); check the home poses and the assignment")
 
     for _ in range(options.rechecks + 1):
         coupled = [p for p in pairs if conflicts(p).units.any()]
@@ -290,11 +290,18 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         apply_meets(work, meets)
         worst = {p: clock_clearance(work[p[0]], work[p[1]], pairs[p], margin) for p in pairs}
         if min(worst.values()) >= margin:
-            anytime = math.inf  # the pairs nearest on the clock first: the others only where they come nearer still
+            anytime, nearest = math.inf, None  # the pairs nearest on the clock first: the others only where nearer
             for x, y in sorted(pairs, key=lambda p: (worst[p], p)):
                 blocks = side_by_side_blocks([bounds[x], bounds[y]],
                                              [(m[1], m[3]) for m in meets if (m[0], m[2]) == (x, y)])
-                anytime = min(anytime, any_timing_minimum(pairs[(x, y)], sweeps[x], sweeps[y], blocks, anytime)[0])
+                d = any_timing_minimum(pairs[(x, y)], sweeps[x], sweeps[y], blocks, anytime)[0]
+                if d < anytime:
+                    anytime, nearest = d, (x, y)
+            if anytime < margin:  # the conflicts rule this out: a plan the interlocks do not protect is never written
+                x, y = nearest
+                raise PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} can come {anytime * 1000:.1f} mm "
+                                    f"close at a timing the interlocks allow (margin {margin * 1000:.0f} mm); no plan "
+                                    "keeps them apart at every timing")
             return StationSyncs(meets, max(t.end() for t in work), min(worst.values()), anytime)
         for p, d in worst.items():
             if d < margin:

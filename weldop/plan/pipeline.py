@@ -599,9 +599,12 @@ def nearest_split(cell: Cell, robots: list[Robot], candidates: dict,
 
 def check_home_limits(cell: Cell, robots: list[Robot]) -> None:
     for r in robots:
-        if np.any(r.spec.home < r.lower - 1e-9) or np.any(r.spec.home > r.upper + 1e-9):
-            raise InputError(str(cell.path), f"{r.spec.key}.home_deg",
-                             "expected home joint values within the joint limits")
+        out = np.flatnonzero((r.spec.home < r.lower - 1e-9) | (r.spec.home > r.upper + 1e-9))
+        if len(out):
+            k = int(out[0])
+            raise InputError(str(cell.path), f"{r.spec.key}.home_deg[{k}]",
+                             f"expected axis {k + 1} within its joint limits {math.degrees(r.lower[k]):g} to "
+                             f"{math.degrees(r.upper[k]):g} deg, got {math.degrees(r.spec.home[k]):g}")
 
 
 def check_home_clearance(cell: Cell, robots: list[Robot], arms: list) -> None:
