@@ -7,8 +7,8 @@ plan can go on, and the plan's helper process (forked once the plan's state is b
 would compile the same kernels again beside this one. So when some kernel has no cache
 yet (``cold``), ``start`` compiles the sequencer's kernels in a process of its own
 while the plan builds its state; the plan compiles the grid's
-kernels and the cost matrices' one itself (``compile_grid``: the two shares take about
-as long, 6-7 s on the 2-core machine), waits for that process (``finish``), and only then
+kernels and the cost matrices' one itself (``compile_grid``: 5.3 s and 3.7 s on the
+2-core machine, the plan's share beside its own state), waits for that process (``finish``), and only then
 forks its helper, which finds every kernel compiled or cached (numba writes its cache
 files atomically). The kernels are compiled through small calls with the types the
 planner passes, so the cached signatures are the ones the plan looks up. The

@@ -55,6 +55,10 @@ def test_dilation_grows_by_exactly_the_ball():
         occupied = rng.random(rng.integers(1, 12, 3)) < rng.random() * 0.08
         radius = float(rng.choice([0.0, 0.5, 1.0, 1.5, np.sqrt(2.0), np.sqrt(3.0), 2.0, rng.random() * 5.0]))
         assert np.array_equal(dilate(occupied, radius), _stamped(occupied, radius))
+    # a column too long for 16-bit sums (the 64-bit path), with a few cubes
+    column = np.zeros((2, 3, 16400), dtype=bool)
+    column[0, 1, [5, 9000, 16399]] = True
+    assert np.array_equal(dilate(column, 2.5), _stamped(column, 2.5))
     # one cube grown by sqrt(2): its 6 faces and 12 edges, not the 8 corners
     one = np.zeros((5, 5, 5), dtype=bool)
     one[2, 2, 2] = True

@@ -1,6 +1,8 @@
 """The oriented-box bounds the robot-robot distance searches cull with, against coal's
 exact box distances on random boxes: the separating-axis test never calls boxes apart
-that are nearer, and the projection gap never exceeds the distance."""
+that are nearer, and the projection gap never exceeds the distance; the sample and
+chunk kernels against the array code; the robot-robot distance against coal on every
+part pair."""
 
 import copy
 

@@ -78,7 +78,7 @@ def _world_model(ac: ArmCollision) -> tuple:
     robot's base placement folded into the joints and parts fixed to the universe, so
     one placement update gives world placements (a robot's own model is in its base
     frame). The same placements as the base placement times the base-frame ones, to
-    rounding (2e-16)."""
+    rounding (under 1e-15 m)."""
     base = pin.SE3(ac.robot.spec.base[:3, :3], ac.robot.spec.base[:3, 3])
     model = pin.Model(ac.robot.model)
     for j in range(1, model.njoints):

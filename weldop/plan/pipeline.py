@@ -1,6 +1,6 @@
 """``plan_cell``: the pipeline from a loaded cell to a checked, timed Plan, as a list of
-stages: home checks -> reach (every IK candidate of every joint, with a clean linear
-approach) -> avoid (the part's grid, fixture distances) -> time estimates -> assign
+stages: home checks -> avoid (the part's grid, fixture distances) -> reach (every IK
+candidate of every joint, with a clean linear approach) -> time estimates -> assign
 -> per assignment ``coordinate_assignment``: order (sequencer on a cost matrix that
 includes detours and reversals), configuration choice and program (routed air
 moves, whole-arm checked motions), timing, and the rendezvous of every pair of robots -> the
@@ -687,7 +687,7 @@ def _quiet(message: str) -> None:
 
 def helper_stages(cell: Cell, seed: int) -> Stages:
     """The helper process's own Stages, built from the cell as this process builds its own
-    (the candidates come from ``find_reach``)."""
+    (the candidates come from ``share_reach``)."""
     return prepare(cell, [load_robot(s) for s in cell.robots], seed, planner_options(cell.process.advanced), _quiet,
                    with_reach=False)
 
@@ -818,7 +818,7 @@ def robot_plans(cell: Cell, run: Coordinated) -> tuple[RobotPlan, ...]:
 
 def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
               progress: Progress = lambda msg: None) -> Plan:
-    """The cell's Plan: reach, avoid, assign, then sequence, program, time and coordinate
+    """The cell's Plan: avoid, reach, assign, then sequence, program, time and coordinate
     (``coordinate_assignment``), and the result as plain data."""
     seed = cell.seed if seed is None else seed
     options = planner_options(cell.process.advanced)
@@ -835,8 +835,9 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
             helper.ready(env)
             if not cold:
                 find_reach(env)  # half in the helper
-            share_reach(env)
-            if len(robots) > 1:  # the conflict search's kernels, beside the assignment and the sequencing
+            if not (cold and helper.method == "fork"):  # a helper forked after the reach has it
+                share_reach(env)
+            if len(robots) > 1:  # the coordination's kernels, beside the assignment and the sequencing
                 late = warmup.start_late()
             progress("assign: the paper's principles, then balance the robots' times")
             estimate_times(env)
