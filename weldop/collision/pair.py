@@ -130,9 +130,9 @@ def sweep(pair: PairDistance, side: int, samples: list[np.ndarray]) -> Sweep:
     for qs in samples:
         start = len(rots)
         for q in qs:
-            tfs = pair.placements(side, q)
-            rots.append([tf.rotation.copy() for tf in tfs])
-            poss.append([tf.translation.copy() for tf in tfs])
+            placed = list(zip(pair._placed(side, q), pair.parts[side]))  # live: copied into arrays at once
+            rots.append(np.array([tf.rotation for tf, _ in placed]))
+            poss.append(np.array([tf.translation for tf, _ in placed]))
         unit.append(np.arange(start, len(rots)))
     rot, pos = np.array(rots), np.array(poss)
     local = []
