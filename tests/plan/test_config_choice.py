@@ -133,3 +133,21 @@ def test_a_home_outside_the_joint_limits_is_refused_naming_it(tmp_path):
         plan_cell(cell, [load_robot(r) for r in cell.robots])
     assert err.value.key == "robots[1].home_deg[1]"
     assert err.value.expected == "expected axis 2 within its joint limits -20 to 90 deg, got -30"
+
+
+def test_robots_that_meet_at_home_are_refused_before_planning(tmp_path):
+    import copy
+
+    from conftest import BASE, write_cell
+    from weldop.cell import load_cell
+    from weldop.errors import InputError
+    from weldop.kinematics import load_robot
+    from weldop.plan.pipeline import plan_cell
+
+    doc = copy.deepcopy(BASE)
+    doc["robots"][1]["base_frame"] = copy.deepcopy(doc["robots"][0]["base_frame"])  # both robots on one spot
+    cell = load_cell(write_cell(tmp_path, doc))
+    with pytest.raises(InputError) as err:
+        plan_cell(cell, [load_robot(r) for r in cell.robots])
+    assert err.value.key == "robots[1].base_frame"
+    assert "T_ROB2 at home: its " in err.value.expected and " overlaps T_ROB1's " in err.value.expected

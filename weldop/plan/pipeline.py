@@ -617,6 +617,22 @@ def check_home_clearance(cell: Cell, robots: list[Robot], arms: list) -> None:
                              "part and the fixtures")
 
 
+def check_homes_apart(cell: Cell, robots: list[Robot], arms: list) -> None:
+    """Every two robots keep the clearance margin at their home poses, where they all
+    start and end: refused here, before any planning, where they do not."""
+    margin = cell.process.clearance_margin
+    for x in range(len(robots)):
+        for y in range(x + 1, len(robots)):
+            d, part_x, part_y = PairDistance(arms[x], arms[y]).distance(robots[x].spec.home, robots[y].spec.home,
+                                                                        margin)
+            if d < margin:  # exact below the cutoff
+                what = "overlaps" if d <= 0.0 else f"comes {d * 1000:.1f} mm from"
+                raise InputError(str(cell.path), f"{robots[y].spec.key}.base_frame",
+                                 f"{robots[y].task} at home: its {part_y} {what} {robots[x].task}'s {part_x} at home "
+                                 f"(margin {margin * 1000:.0f} mm); expected the robots apart at their home poses "
+                                 "(check the base frames and home_deg)")
+
+
 def reachable(cell: Cell, robots: list[Robot], reports: dict[tuple[str, int], list[PoseReach]]
               ) -> dict[tuple[str, int], list]:
     """Every usable IK candidate per (task, joint id) of ``reach``'s reports; refuses
@@ -637,6 +653,7 @@ def prepare(cell: Cell, robots: list[Robot], seed: int, options: PlannerOptions,
     check_home_limits(cell, robots)
     arms = [build_arm_collision(cell, robot) for robot in robots]
     check_home_clearance(cell, robots, arms)
+    check_homes_apart(cell, robots, arms)
     progress("avoid: 3-D grid of the part and free space around the fixtures")
     ctx = make_context(cell, aco=options.ant_colony)
     memos: dict[str, dict] = {}
