@@ -135,15 +135,9 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, chain, durations, min(lims), rule, scale)
-            if not _may_beat(robot, chain, vel, to_beat):
-                continue
-            trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1])
-                     for i in range(len(lims))]
-            if any(sg is None for sg in trial):
-                continue
-            total = sum(sg.duration for sg in trial)
-            if total < to_beat - 1e-6:
-                timed.append((total, len(timed), trial, vel))
+            quicker = _quicker_chain(robot, chain, lims, vel, to_beat)
+            if quicker is not None:
+                timed.append((quicker[0], len(timed), quicker[1], vel))
     if timed:
         quickest = min(timed, key=lambda c: (c[0], c[1]))
         for found in _search_velocities(robot, chain, lims, quickest[3], quickest[0]):
@@ -164,6 +158,18 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
         if clear is not None:
             return trial, clear
     return None
+
+
+def _quicker_chain(robot, chain, lims, vel, to_beat: float):
+    """(total s, segments) of the chain timed with these via velocities, if it takes less
+    than ``to_beat`` (s), else None (also where a piece cannot be timed)."""
+    if not _may_beat(robot, chain, vel, to_beat):
+        return None
+    trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1]) for i in range(len(lims))]
+    if any(sg is None for sg in trial):
+        return None
+    total = sum(sg.duration for sg in trial)
+    return (total, trial) if total < to_beat - 1e-6 else None
 
 
 def _may_beat(robot, chain, vel, to_beat: float) -> bool:
@@ -196,15 +202,10 @@ def _search_velocities(robot, chain, lims, vel, total):
         noise = rng.normal(size=(len(chain) - 2, len(robot.velocity)))
         cand = [vel[0]] + [within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[k - 1], tcp)
                            for k in range(1, len(chain) - 1)] + [vel[-1]]
-        if not _may_beat(robot, chain, cand, total):
-            continue
-        trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], cand[i], cand[i + 1]) for i in range(len(lims))]
-        if any(sg is None for sg in trial):
-            continue
-        t = sum(sg.duration for sg in trial)
-        if t < total - 1e-6:
-            total, vel = t, cand
-            found.append((t, trial, cand))
+        quicker = _quicker_chain(robot, chain, lims, cand, total)
+        if quicker is not None:
+            total, vel = quicker[0], cand
+            found.append((quicker[0], quicker[1], cand))
     return found
 
 
