@@ -5,18 +5,16 @@ numba compiles each kernel on its first call and caches the machine code on disk
 writable, or ``NUMBA_CACHE_DIR``). On a fresh install that is seconds before the first
 plan can go on, and the plan's helper process (forked once the plan's state is built)
 would compile the same kernels again beside this one. So when some kernel has no cache
-yet (``cold``), ``start`` compiles the sequencer's kernels in a process of its own
-while the plan builds its state; the plan compiles the grid's
-kernels and the cost matrices' one itself (``compile_grid``: 5.3 s and 3.7 s on the
-2-core machine, the plan's share beside its own state), waits for that process (``finish``), and only then
-forks its helper, which finds every kernel compiled or cached (numba writes its cache
-files atomically). The kernels are compiled through small calls with the types the
-planner passes, so the cached signatures are the ones the plan looks up. The
-coordination's kernels (``compile_late``: the conflict search's and the rendezvous'
-dynamic programme) are needed only when the robots are coordinated:
-``start_late`` compiles them in a process started after the fork, beside the
-assignment and the sequencing. Compiling changes no result: the plan is the same bytes
-either way.
+yet (``cold``), ``start`` compiles the sequencer's kernels in a process of its own (5.3
+s on the 2-core machine) while the plan builds its state and compiles the grid's kernels
+and the cost matrices' one itself (``compile_grid``: 3.7 s), waits for that process
+(``finish``), and only then forks its helper, which finds every kernel compiled or
+cached (numba writes its cache files atomically). The kernels are compiled through small
+calls with the types the planner passes, so the cached signatures are the ones the plan
+looks up. The coordination's kernels (``compile_late``: the conflict search's and the
+rendezvous' dynamic programme) are needed only when the robots are coordinated:
+``start_late`` compiles them in a process started after the fork, beside the assignment
+and the sequencing. Compiling changes no result: the plan is the same bytes either way.
 """
 
 from __future__ import annotations
