@@ -155,7 +155,7 @@ def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots)
     from the quickest of them: with every candidate accepted, the chain's time is the
     quickest candidate's; with the quickest refused by the check, the next quickest."""
     from weldop.plan.jerk import VIA_RULES, time_segment, via_velocities
-    from weldop.plan.schedule import FLYBY_SCALES, _quickest_flyby, _search_velocities
+    from weldop.plan.schedule import FLYBY_SCALES, _quickest_flyby, _search_velocities, spread
 
     robot = sample_robots[0]
     qs = _chain(robot)
@@ -171,7 +171,7 @@ def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots)
                 totals.append(sum(s.duration for s in segs))
                 if best is None or totals[-1] < best[0]:
                     best = (totals[-1], vel)
-    totals += [t for t, _, _ in _search_velocities(robot, qs, lims, best[1], best[0])]
+    totals += [t for t, _, _ in spread(_search_velocities(robot, qs, lims, best[1], best[0]))]
     totals.sort()
     assert len(totals) >= 2 and totals[0] < sum(durations)
     found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, lambda q: 1.0)
@@ -240,7 +240,8 @@ def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limi
     """A via point a few degrees off the straight joint move: the rules' velocities come
     from each axis' own pieces, the search from all axes together. Every improvement it
     returns is quicker than the one before, its velocities within the axis limits and the
-    TCP at the via point at most 0.9 x the TCP limit; on these chains it gains 2.8-8 %."""
+    TCP at the via point at most 0.9 x the TCP limit; on these chains it gains 3.0-9.6 %
+    (moving every via point at once, as the search did before, 2.8-8.2 %, mean 5.6 %)."""
     from weldop.plan.jerk import VIA_RULES, via_velocities
     from weldop.plan.schedule import FLYBY_SCALES, _search_velocities
 
@@ -276,7 +277,7 @@ def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limi
         again = _search_velocities(robot, qs, lims, start[1], start[0])
         assert [t for t, _, _ in again] == [t for t, _, _ in found]  # seeded
         gains.append(1.0 - last / start[0])
-    assert min(gains) >= 0.02 and np.mean(gains) >= 0.04, gains
+    assert min(gains) >= 0.025 and np.mean(gains) >= 0.06, gains
 
 
 def test_ruckig_duration_never_exceeds_the_tcp_limited_time(sample_robots):
@@ -301,3 +302,12 @@ def test_ruckig_duration_never_exceeds_the_tcp_limited_time(sample_robots):
                 assert raw == seg.duration
             stretched += raw < seg.duration - 1e-6
     assert stretched >= 10
+
+
+def test_spread_keeps_the_last_improvement_and_evenly_before_it():
+    from weldop.plan.schedule import spread
+
+    assert spread(list(range(10)), 4) == [2, 4, 7, 9]
+    assert spread([5, 6], 4) == [5, 6]
+    assert spread([], 4) == []
+    assert spread(list(range(3)), 1) == [2]

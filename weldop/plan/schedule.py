@@ -121,8 +121,11 @@ def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[f
 
 FLYBY_SCALES = (1.0, 1.5, 2.0, 3.0)  # via velocities tried, times the rule's
 FLYBY_CHECKS = 12  # the quickest timed candidates checked whole-arm, at most
-FLYBY_SEARCH = 48  # trials of the random local search from the quickest rule's velocities
-FLYBY_STEP = 0.25  # its first step, a fraction of each axis' speed limit (halved every 16 trials)
+FLYBY_SEARCH = 64  # trials per via point of the local search from the quickest rule's velocities
+FLYBY_SEARCH_MAX = 512  # trials of one chain's search, at most
+FLYBY_STEP = 0.25  # its first step, a fraction of each axis' speed limit (halved every FLYBY_HALVE rounds)
+FLYBY_SEARCH_PICKS = 4  # of its improvements, how many (the last and evenly before it) are candidates
+FLYBY_HALVE = 16  # rounds (one trial at every via point) between halvings of the step
 
 
 def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
@@ -140,7 +143,7 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
                 timed.append((quicker[0], len(timed), quicker[1], vel))
     if timed:
         quickest = min(timed, key=lambda c: (c[0], c[1]))
-        for found in _search_velocities(robot, chain, lims, quickest[3], quickest[0]):
+        for found in spread(_search_velocities(robot, chain, lims, quickest[3], quickest[0])):
             timed.append((found[0], len(timed), found[1], found[2]))
     lo, hi = robot.lower - 1e-9, robot.upper + 1e-9
     for _, _, trial, _ in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
@@ -158,6 +161,13 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
         if clear is not None:
             return trial, clear
     return None
+
+
+def spread(found: list, picks: int = FLYBY_SEARCH_PICKS) -> list:
+    """The search's last improvement and ``picks`` - 1 evenly before it, in the order
+    found: where the quickest fails the whole-arm check, its near twins mostly fail too,
+    so the checks go to the rules' candidates and a few earlier, gentler improvements."""
+    return [found[i] for i in sorted({len(found) - 1 - (len(found) * k) // picks for k in range(picks)}) if i >= 0]
 
 
 def _quicker_chain(robot, chain, lims, vel, to_beat: float):
@@ -186,26 +196,45 @@ def _may_beat(robot, chain, vel, to_beat: float) -> bool:
 
 
 def _search_velocities(robot, chain, lims, vel, total):
-    """Random local search over the via velocities from ``vel`` (timing ``total`` s): each
-    trial moves every via velocity by a normal step (FLYBY_STEP of the axis speed limits,
-    halved every 16 trials), within the axis and TCP limits (``within_limits``), and is
-    kept if the chain is quicker. The rules set the velocity of each axis from its own
-    pieces; the quickest chain depends on all axes at once (Ruckig synchronises them).
-    Returns every improvement found, as (total s, segments, velocities). Seeded: the same
-    chain gives the same result."""
+    """Random local search over the via velocities from ``vel`` (timing ``total`` s), one
+    via point at a time in turn: a trial moves that point's velocity by a normal step
+    (FLYBY_STEP of the axis speed limits, halved every FLYBY_HALVE rounds), within the
+    axis and TCP limits (``within_limits``), and is kept if the chain is quicker. Only
+    the two pieces on either side of the point change, so only they are timed again
+    (Ruckig's duration without the TCP limit first: it rejects most trials before the
+    TCP checks). The rules set the velocity of each axis from its own pieces; the
+    quickest chain depends on all axes at once (Ruckig synchronises them). Returns every
+    improvement found, as (total s, segments, velocities). Seeded: the same chain gives
+    the same result."""
+    inner = len(chain) - 2
+    if inner < 1:
+        return []
     rng = np.random.default_rng(FLYBY_SEARCH)
     tcp = min(lims)
+    vel = list(vel)
+    segs = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1]) for i in range(len(lims))]
+    if any(sg is None for sg in segs):
+        return []
     found, step = [], FLYBY_STEP
-    for trial_no in range(FLYBY_SEARCH):
-        if trial_no and trial_no % 16 == 0:
+    trials = min(FLYBY_SEARCH_MAX, FLYBY_SEARCH * inner)
+    noise = rng.normal(size=(trials, len(robot.velocity)))
+    for trial_no in range(trials):
+        if trial_no and trial_no % (FLYBY_HALVE * inner) == 0:
             step *= 0.5
-        noise = rng.normal(size=(len(chain) - 2, len(robot.velocity)))
-        cand = [vel[0]] + [within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[k - 1], tcp)
-                           for k in range(1, len(chain) - 1)] + [vel[-1]]
-        quicker = _quicker_chain(robot, chain, lims, cand, total)
-        if quicker is not None:
-            total, vel = quicker[0], cand
-            found.append((quicker[0], quicker[1], cand))
+        k = 1 + trial_no % inner
+        cand = within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[trial_no], tcp)
+        others = total - segs[k - 1].duration - segs[k].duration
+        into = ruckig_duration(robot, chain[k - 1], chain[k], vel[k - 1], cand)
+        out = None if into is None else ruckig_duration(robot, chain[k], chain[k + 1], cand, vel[k + 1])
+        if out is None or others + into + out >= total - 1e-6:
+            continue
+        first = time_segment(robot, chain[k - 1], chain[k], lims[k - 1], vel[k - 1], cand)
+        second = None if first is None else time_segment(robot, chain[k], chain[k + 1], lims[k], cand, vel[k + 1])
+        if second is None or others + first.duration + second.duration >= total - 1e-6:
+            continue
+        segs[k - 1], segs[k], vel[k] = first, second, cand
+        total = sum(sg.duration for sg in segs)
+        found.append((total, list(segs), list(vel)))
     return found
 
 
