@@ -153,37 +153,57 @@ def test_a_route_found_the_other_way_costs_the_same_both_ways(sample_cell, sampl
 def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots):
     """Against brute force over the via-velocity rules and scales, and the local search
     from the quickest of them: with every candidate accepted, the chain's time is the
-    quickest candidate's; with the quickest refused by the check, the next quickest."""
+    quickest candidate's; with the quickest refused by the check, the first blend of its
+    via velocities with the next quickest's that is quicker than that (else the next
+    quickest itself); with the quickest two refused, the blend with the third's."""
     from weldop.plan.jerk import VIA_RULES, time_segment, via_velocities
-    from weldop.plan.schedule import FLYBY_SCALES, _quickest_flyby, _search_velocities, spread
+    from weldop.plan.schedule import FLYBY_BLENDS, FLYBY_SCALES, _quickest_flyby, _search_velocities, spread
 
     robot = sample_robots[0]
     qs = _chain(robot)
     lims = [2.0] * (len(qs) - 1)
     rest = [time_segment(robot, qa, qb, 2.0) for qa, qb in zip(qs[:-1], qs[1:])]
     durations = [s.duration for s in rest]
-    totals, best = [], None
+
+    def timed(vel):
+        segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(len(lims))]
+        return None if any(s is None for s in segs) else sum(s.duration for s in segs)
+
+    cands = []
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, qs, durations, 2.0, rule, scale)
-            segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(len(lims))]
-            if all(s is not None for s in segs):
-                totals.append(sum(s.duration for s in segs))
-                if best is None or totals[-1] < best[0]:
-                    best = (totals[-1], vel)
-    totals += [t for t, _, _ in spread(_search_velocities(robot, qs, lims, best[1], best[0]))]
-    totals.sort()
-    assert len(totals) >= 2 and totals[0] < sum(durations)
+            if (t := timed(vel)) is not None:
+                cands.append((t, vel))
+    best = min(cands, key=lambda c: c[0])
+    cands += [(t, vel) for t, _, vel in spread(_search_velocities(robot, qs, lims, best[1], best[0]))]
+    cands.sort(key=lambda c: c[0])
+    assert len(cands) >= 3 and cands[0][0] < sum(durations)
     found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, lambda q: 1.0)
-    assert sum(s.duration for s in found) == pytest.approx(totals[0])
-    calls = []
+    assert sum(s.duration for s in found) == pytest.approx(cands[0][0])
 
-    def refuse_first(q):  # refuses every segment of the first candidate checked
-        calls.append(1)
-        return None if len(calls) == 1 else 1.0
+    def expected(refused: int) -> float:
+        partner = cands[refused]
+        for share in FLYBY_BLENDS:
+            t = timed([share * f + (1.0 - share) * p for f, p in zip(cands[0][1], partner[1])])
+            if t is not None and t < partner[0]:
+                return t
+        return partner[0]
 
-    found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, refuse_first)
-    assert sum(s.duration for s in found) == pytest.approx(totals[1])
+    def refusing(refused: int):
+        calls = []
+
+        def refuse(q):  # refuses the first ``refused`` candidates checked (at their first segment)
+            calls.append(1)
+            return None if len(calls) <= refused else 1.0
+        return refuse
+
+    for refused in (1, 2):
+        refuse = refusing(refused)
+
+        found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, refuse)
+        assert sum(s.duration for s in found) == pytest.approx(expected(refused))
+        assert sum(s.duration for s in found) < cands[refused][0]  # a blend is quicker here
 
 
 def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):

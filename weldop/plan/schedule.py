@@ -125,6 +125,7 @@ FLYBY_SEARCH = 64  # trials per via point of the local search from the quickest 
 FLYBY_SEARCH_MAX = 512  # trials of one chain's search, at most
 FLYBY_STEP = 0.25  # its first step, a fraction of each axis' speed limit (halved every FLYBY_HALVE rounds)
 FLYBY_SEARCH_PICKS = 4  # of its improvements, how many (the last and evenly before it) are candidates
+FLYBY_BLENDS = (0.9, 0.75, 0.5)  # shares of a refused candidate's via velocities blended with a passing one's
 FLYBY_HALVE = 16  # rounds (one trial at every via point) between halvings of the step
 
 
@@ -133,7 +134,10 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     (``via_velocities``) that is faster than ``to_beat`` (s), stays within the joint
     limits (sampled every 10 ms) and passes ``check``:
     (segments, clearance per step) or None. Timing is cheap and the whole-arm check is
-    not, so the candidates are timed first and checked quickest first."""
+    not, so the candidates are timed first and checked quickest first. Where the
+    quickest fails, blends of its via velocities with those of the one that passed (or
+    with rest, if none did) are tried too (``FLYBY_BLENDS``): slower fly-bys leave the
+    checked joint lines less."""
     timed = []
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
@@ -145,22 +149,40 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
         quickest = min(timed, key=lambda c: (c[0], c[1]))
         for found in spread(_search_velocities(robot, chain, lims, quickest[3], quickest[0])):
             timed.append((found[0], len(timed), found[1], found[2]))
-    lo, hi = robot.lower - 1e-9, robot.upper + 1e-9
-    for _, _, trial, _ in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
-        samples = [sample_positions(sg) for sg in trial]
-        if not all(np.all((q >= lo) & (q <= hi)) for qs in samples for q in qs):
-            continue  # a fly-by velocity carries an axis past its limit before it turns
-        clear = {}
-        if check is not None:
-            for i, qs in enumerate(samples):
-                d = check(qs)
-                if d is None:
-                    clear = None
-                    break
-                clear[first + i] = d
+    failed, passed = None, None
+    for total, _, trial, vel in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
+        clear = _flyby_clearance(robot, trial, first, check)
         if clear is not None:
-            return trial, clear
-    return None
+            passed = (total, trial, clear, vel)
+            break
+        failed = failed or vel
+    if failed is None:
+        return None if passed is None else passed[1:3]
+    partner, slowest = (passed[3], passed[0]) if passed is not None else ([np.zeros_like(v) for v in failed], to_beat)
+    for share in FLYBY_BLENDS:
+        vel = [share * f + (1.0 - share) * p for f, p in zip(failed, partner)]  # within the axis and TCP limits
+        quicker = _quicker_chain(robot, chain, lims, vel, slowest)
+        if quicker is not None and (clear := _flyby_clearance(robot, quicker[1], first, check)) is not None:
+            return quicker[1], clear
+    return None if passed is None else passed[1:3]
+
+
+def _flyby_clearance(robot, trial, first, check) -> dict | None:
+    """The clearance per step of a timed fly-by chain (``check`` on its samples every
+    10 ms; empty without one), or None where an axis passes its limit or ``check``
+    refuses a piece."""
+    lo, hi = robot.lower - 1e-9, robot.upper + 1e-9
+    samples = [sample_positions(sg) for sg in trial]
+    if not all(np.all((q >= lo) & (q <= hi)) for qs in samples for q in qs):
+        return None  # a fly-by velocity carries an axis past its limit before it turns
+    clear = {}
+    if check is not None:
+        for i, qs in enumerate(samples):
+            d = check(qs)
+            if d is None:
+                return None
+            clear[first + i] = d
+    return clear
 
 
 def spread(found: list, picks: int = FLYBY_SEARCH_PICKS) -> list:
