@@ -206,6 +206,34 @@ def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots)
         assert sum(s.duration for s in found) < cands[refused][0]  # a blend is quicker here
 
 
+def test_flyby_blends_with_rest_where_every_checked_candidate_is_refused(sample_robots):
+    """With the first FLYBY_CHECKS candidates refused, the quickest is blended with rest
+    (its via velocities scaled by FLYBY_BLENDS): a fly-by quicker than the rest-to-rest
+    chain is the result, and its clearances are the check's, per piece."""
+    from weldop.plan.jerk import time_segment
+    from weldop.plan.schedule import FLYBY_CHECKS, _quickest_flyby
+
+    robot = sample_robots[0]
+    qa = robot.spec.home
+    qb = qa + np.radians([80, 10, -10, 0, 20, 0])
+    qs = [qa + (qb - qa) * k / 6 for k in range(7)]
+    lims = [2.0] * 6
+    durations = [time_segment(robot, a, b, 2.0).duration for a, b in zip(qs[:-1], qs[1:])]
+    calls = []
+
+    def refuse(q):
+        calls.append(1)
+        return None if len(calls) <= FLYBY_CHECKS else 0.5
+
+    segs, clear = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, refuse)
+    assert len(calls) == FLYBY_CHECKS + len(segs)  # each refused at its first piece, then one blend
+    assert sorted(clear) == list(range(1, 7)) and set(clear.values()) == {0.5}
+    total = sum(s.duration for s in segs)
+    assert total < sum(durations)
+    vias = [s.inputs[4] for s in segs[:-1]]  # each piece's end velocity but the last: the via velocities
+    assert all(np.max(np.abs(v)) > 0 for v in vias)  # a fly-by, not the stops
+
+
 def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):
     """Random chains with a via point 0.1 deg inside a joint limit: the fly-by chosen stays
     within the limits, sampled every 2 ms (five times finer than the planner samples),
