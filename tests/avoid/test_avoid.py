@@ -30,6 +30,20 @@ def test_single_triangle_grid_matches_hand_count():
     assert not g.blocked(np.array([[0.005, 0.005, 0.010]]))[0]
 
 
+@pytest.mark.parametrize("inset, cubes", [(0.0, 45), (5e-7, 45), (2e-6, 9)])
+def test_cube_centres_on_an_edge_count_to_a_micrometre(inset, cubes):
+    """The hand-count triangle with its three edges moved inwards by ``inset`` (m): the 12
+    centres on its edges stay obstacle cubes up to 1 um (a part read from STEP, its
+    corners off by float rounding, grids like its STL), and are free beyond."""
+    corners = np.array([[0, 0, 0], [0.02, 0, 0], [0, 0.02, 0]], dtype=float)
+    sides = np.linalg.norm(corners[[1, 2, 0]] - corners[[2, 0, 1]], axis=1)  # opposite each corner
+    incentre = sides @ corners / sides.sum()
+    inradius = 0.5 * 0.02 * 0.02 / (0.5 * sides.sum())
+    shrunk = incentre + (corners - incentre) * (1.0 - inset / inradius)
+    g = build_grid(trimesh.Trimesh(vertices=shrunk, faces=[[0, 1, 2]], process=False), 0.005, 0.006)
+    assert int(g.occupied.sum()) == cubes
+
+
 def wall_cell(tmp_path, fixtures=()):
     """A cell whose part is a 300 x 10 x 200 mm wall (x in [-5, 5] mm)."""
     mesh = trimesh.creation.box(extents=[0.01, 0.3, 0.2],

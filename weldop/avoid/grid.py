@@ -50,6 +50,9 @@ def sample_segment(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
     return a + t * (b - a)
 
 
+ON_EDGE = 1e-6  # m: a cube centre this close outside a triangle's edge counts as inside it
+
+
 def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
     """Grid of the mesh (workpiece frame, m): cubes of ``pitch`` over the mesh bounds
     grown by ``threshold``, obstacle where the paper's rule says so."""
@@ -66,8 +69,8 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
         if area2 < 1e-15:
             continue
         normal /= area2
-        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold
-        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold
+        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold - ON_EDGE
+        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold + ON_EDGE
         i_lo = np.maximum(np.ceil((t_lo - origin) / pitch).astype(int), 0)
         i_hi = np.minimum(np.floor((t_hi - origin) / pitch).astype(int), shape - 1)
         if np.any(i_hi < i_lo):
@@ -89,7 +92,9 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
         den = d00 * d11 - d01 * d01
         v = (d11 * d20 - d01 * d21) / den
         w = (d00 * d21 - d01 * d20) / den
-        inside = (v >= -1e-12) & (w >= -1e-12) & (v + w <= 1 + 1e-12)
+        # within ON_EDGE (m) of the triangle's edges (v, w are their distances over the heights)
+        inside = ((v >= -ON_EDGE * np.sqrt(d11) / area2) & (w >= -ON_EDGE * np.sqrt(d00) / area2)
+                  & (v + w <= 1 + ON_EDGE * np.linalg.norm(v2 - v1) / area2))
         hit = idx[inside]
         occ[hit[:, 0], hit[:, 1], hit[:, 2]] = True
     return Grid(origin, pitch, occ)
