@@ -115,7 +115,8 @@ def cmd_bench_ik(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_tsp(args: argparse.Namespace) -> int:
-    from weldop.bench.tsp import DEFAULT_INSTANCES, run
+    from weldop.bench import DEFAULT_INSTANCES
+    from weldop.bench.tsp import run
 
     instances = args.instances if args.instances is not None else [] if args.random else list(DEFAULT_INSTANCES)
     print(run(instances, args.algorithms.split(","), args.runs, args.pop, args.iters, args.seed,
@@ -237,7 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeat", type=int, default=5, help="timed passes over the poses")
     b.add_argument("--seed", type=int, default=1)
     b.set_defaults(func=cmd_bench_ik)
-    from weldop.bench.tsp import DEFAULT_INSTANCES
+    from weldop.bench import DEFAULT_INSTANCES
 
     b = bsub.add_parser("tsp", help="the paper's sequencer comparison on TSPLIB instances, and on random ones")
     b.add_argument("--instances", nargs="+", default=None,

@@ -27,9 +27,6 @@ from weldop.sequence.bound import held_karp_bound
 from weldop.sequence.gcpso import improve
 from weldop.sequence.tsplib import Instance, bundled, random_uniform, read_tsplib
 
-PAPER_INSTANCES = ("eil51", "berlin52", "st70", "eil76")
-DEFAULT_INSTANCES = PAPER_INSTANCES + ("kroA100",)
-
 
 def warm_up(algorithms: list[str]) -> None:
     rng = np.random.default_rng(0)
