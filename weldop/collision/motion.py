@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from weldop.collision.arm import ArmCollision, Clearance, clearance
-from weldop.kinematics import fk_tcp
+from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
 MAX_TCP_STEP = 0.005
@@ -26,7 +26,7 @@ def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
         while True:
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
             seg = [qa + t * (qb - qa) for t in ts]
-            pts = np.array([fk_tcp(robot, q)[:3, 3] for q in [qa] + seg])
+            pts = tcp_points(robot, [qa] + seg)
             if np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) <= MAX_TCP_STEP or n > 4096:
                 break
             n *= 2

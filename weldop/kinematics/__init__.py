@@ -2,7 +2,7 @@
 
 from weldop.kinematics.confdata import confdata
 from weldop.kinematics.ik import IKSolution, ik_all, tcp_orientation, weld_tcp_pose
-from weldop.kinematics.robot import Robot, fk_flange, fk_tcp, load_robot
+from weldop.kinematics.robot import Robot, fk_flange, fk_tcp, load_robot, tcp_points
 
 __all__ = [
     "IKSolution",
@@ -13,5 +13,6 @@ __all__ = [
     "ik_all",
     "load_robot",
     "tcp_orientation",
+    "tcp_points",
     "weld_tcp_pose",
 ]

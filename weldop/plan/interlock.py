@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from weldop.errors import PlanningError
-from weldop.kinematics import fk_tcp
+from weldop.kinematics import tcp_points
 from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_gap, chunk_boxes, first_close_pair,
                                    sweep)
 from weldop.plan import rendezvous
@@ -71,7 +71,7 @@ def unit_samples(robot, timeline: Timeline, bounds: list[int],
             n = max(1, math.ceil(float(np.max(np.abs(delta))) / options.sweep_joint_step))
             while True:
                 dense = seg.qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
-                tcp = np.array([fk_tcp(robot, q)[:3, 3] for q in dense])
+                tcp = tcp_points(robot, dense)
                 step = np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1))
                 if step <= options.sweep_tcp_step + 1e-12 or n > 1 << 14:
                     break

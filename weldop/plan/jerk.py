@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
 
-from weldop.kinematics import Robot, fk_tcp
+from weldop.kinematics import Robot, fk_tcp, tcp_points
 
 SAMPLES = 40  # TCP speed checks per segment
 TCP_TOLERANCE = 1.001  # a segment keeps the TCP limit when its sampled peak is at most this times it
@@ -90,7 +90,7 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max):
 
 def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
     ts = np.linspace(0.0, duration, SAMPLES + 1)
-    pts = np.array([fk_tcp(robot, np.asarray(seg_traj.at_time(t)[0]))[:3, 3] for t in ts])
+    pts = tcp_points(robot, [seg_traj.at_time(t)[0] for t in ts])
     return float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / (duration / SAMPLES))
 
 

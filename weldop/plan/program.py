@@ -26,7 +26,7 @@ from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import check_motion, densify, motion_clear
 from weldop.collision.points import min_fixture_distance
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
-from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, weld_tcp_pose
+from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_tcp_pose
 from weldop.plan.configs import Candidate, choose_configurations, ptp_time
 from weldop.plan.model import Step
 
@@ -242,7 +242,7 @@ def joint_move_clear(robot: Robot, ac: ArmCollision, ctx: AvoidContext, qa: np.n
     from the fixtures and above the floor (as the TCP routes do: its TCP path is not the
     straight line a route was found for) and the whole arm, the gun included, the margin
     from the part and everything else."""
-    world = np.array([fk_tcp(robot, q)[:3, 3] for q in [qa] + densify(robot, [qa, qb])])
+    world = tcp_points(robot, [qa] + densify(robot, [qa, qb]))
     if np.any(world[:, 2] < ctx.floor_z):
         return False
     if ctx.cell.fixtures and float(min_fixture_distance(ctx.cell.fixtures, world).min()) < ctx.safety:
