@@ -9,7 +9,7 @@ from collections import deque
 import numpy as np
 import pytest
 
-from weldop.avoid.rrt import RRTOptions, rrt_connect, shortcut
+from weldop.avoid.rrt import RRTOptions, quicken, rrt_connect, shortcut
 
 
 def scene(rng, n):
@@ -94,6 +94,42 @@ def test_shortcut_never_keeps_a_removable_corner():
 
 
 @pytest.mark.slow
+def test_quicken_comes_near_the_best_via_point_of_a_grid_search():
+    """Around one disc with a via point set far out: the quickened path is never longer,
+    keeps its ends, has every piece valid, is the same for the same seed, and is within
+    2 % of the best single via point of a 2 mm grid search (the oracle)."""
+    valid, segment = make_checks([(np.array([0.5, 0.5]), 0.2)])
+    start, goal = np.array([0.05, 0.5]), np.array([0.95, 0.5])
+    path = [start, np.array([0.5, 0.98]), goal]
+
+    def length(p):
+        return sum(float(np.linalg.norm(b - a)) for a, b in zip(p[:-1], p[1:]))
+
+    def piece(a, b):
+        return float(np.linalg.norm(b - a))
+
+    xs, ys = np.meshgrid(np.linspace(0.0, 1.0, 501), np.linspace(0.0, 1.0, 501))
+    vias = np.stack([xs.ravel(), ys.ravel()], axis=1)
+    costs = np.linalg.norm(vias - start, axis=1) + np.linalg.norm(vias - goal, axis=1)
+
+    def apart(a, b):  # exactly: the segment's nearest point to the disc's centre is outside it
+        t = np.clip(np.dot(np.array([0.5, 0.5]) - a, b - a) / max(np.dot(b - a, b - a), 1e-18), 0.0, 1.0)
+        return np.linalg.norm(a + t * (b - a) - 0.5) >= 0.2
+
+    best = next(costs[k] for k in np.argsort(costs)  # the cheapest valid one: checked cheapest first
+                if valid(vias[k]) and apart(start, vias[k]) and apart(vias[k], goal))
+    options = RRTOptions(quicken_trials=400, quicken_step=0.1)
+    out = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2), options)
+    again = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2), options)
+    assert np.array_equal(out[0], start) and np.array_equal(out[-1], goal) and len(out) == 3
+    assert all(segment(a, b) for a, b in zip(out[:-1], out[1:])) and all(valid(q) for q in out)
+    assert length(out) < length(path) and length(out) <= 1.02 * best
+    assert all(np.array_equal(a, b) for a, b in zip(out, again))
+    untouched = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2),
+                        RRTOptions(quicken_trials=0))
+    assert all(np.array_equal(a, b) for a, b in zip(untouched, path))
+
+
 def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
     from conftest import ROOT
     from weldop.avoid.route import make_context

@@ -30,6 +30,8 @@ class RRTOptions:
     # the arm's planner scales by 1 / joint speed, so this is 0.21 s of the slowest joint at full speed)
     goal_bias: float = 0.1  # probability of sampling the other tree's root
     shortcut_passes: int = 3  # greedy shortcutting passes over the found path
+    quicken_trials: int = 50  # seeded moves of the shortcut path's inner configurations tried (``quicken``)
+    quicken_step: float = 0.3  # rad, their first standard deviation at the fastest joint (others by speed)
 
 
 class _Tree:
@@ -116,4 +118,34 @@ def shortcut(path: list[np.ndarray], segment_valid: Segment, passes: int = 3) ->
         if len(out) == len(path):
             break
         path = out
+    return path
+
+
+def quicken(path: list[np.ndarray], piece_cost: Callable[[np.ndarray, np.ndarray], float],
+            valid: Callable[[np.ndarray], bool], segment_valid: Segment, rng: np.random.Generator,
+            lower: np.ndarray, upper: np.ndarray, options: RRTOptions = RRTOptions(),
+            scale: np.ndarray | None = None) -> list[np.ndarray]:
+    """The path with its inner configurations moved where that makes it cheaper: in
+    turn, each is moved by a seeded normal step (``options.quicken_step`` over ``scale``
+    per joint, relative to the smallest: larger for the quicker joints; shrunk by 0.6
+    five times over ``options.quicken_trials``) and kept where the two pieces beside
+    it cost less together (``piece_cost``) and it and both pieces are valid. The
+    planner's paths are shortest in its joint metric, not in time: a piece that swings
+    the tool far is slow under the TCP speed limit."""
+    path = [np.array(q, dtype=float) for q in path]
+    if len(path) < 3 or options.quicken_trials <= 0:
+        return path
+    scale = np.ones(len(path[0])) if scale is None else np.asarray(scale, dtype=float)
+    sigma = options.quicken_step * scale.min() / scale
+    costs = [piece_cost(a, b) for a, b in zip(path[:-1], path[1:])]
+    shrink_every = max(1, options.quicken_trials // 5)
+    for trial in range(options.quicken_trials):
+        if trial and trial % shrink_every == 0:
+            sigma = 0.6 * sigma
+        k = 1 + trial % (len(path) - 2)
+        q = np.clip(path[k] + sigma * rng.normal(size=len(sigma)), lower, upper)
+        before, after = costs[k - 1] + costs[k], (piece_cost(path[k - 1], q), piece_cost(q, path[k + 1]))
+        if (sum(after) < before - 1e-9 and valid(q) and segment_valid(path[k - 1], q)
+                and segment_valid(q, path[k + 1])):
+            path[k], (costs[k - 1], costs[k]) = q, after
     return path

@@ -45,6 +45,7 @@ FILE_UNITS = {
     ("reach", "linear_step"): ("linear_step_mm", 0.001),
     ("reach", "max_joint_step"): ("max_joint_step_deg", math.pi / 180.0),
     ("joint_space", "step"): ("step_deg", math.pi / 180.0),
+    ("joint_space", "quicken_step"): ("quicken_step_deg", math.pi / 180.0),
     ("interlocks", "sweep_joint_step"): ("sweep_joint_step_deg", math.pi / 180.0),
     ("interlocks", "sweep_tcp_step"): ("sweep_tcp_step_mm", 0.001),
     ("interlocks", "sync_cost"): ("sync_cost_s", 1.0),
@@ -55,7 +56,7 @@ ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", 
                 "joint_space_pairs", "config_retries", "exact_up_to", "retries", "measured_rounds", "measured_slack",
                 "measured_within",
                 "alpha", "beta", "sync_cost",
-                "goal_bias", "joint_shortcut", "shortcut_keep"}
+                "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials"}
 # held_karp: 2^n n; shortcut 0/1; measured_within a fraction
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "measured_within": 1.0}
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with

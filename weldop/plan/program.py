@@ -21,13 +21,14 @@ import numpy as np
 
 from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
-from weldop.avoid.rrt import RRTOptions, rrt_connect
+from weldop.avoid.rrt import RRTOptions, quicken, rrt_connect
 from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import check_motion, densify, motion_clear
 from weldop.collision.points import min_fixture_distance
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_tcp_pose
 from weldop.plan.configs import Candidate, choose_configurations, ptp_time
+from weldop.plan.jerk import time_segment
 from weldop.plan.model import Step
 
 SPLIT_STEP = 0.05  # m, shortest MoveJ split in two when its swept arm comes too close
@@ -200,7 +201,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
-    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space)
+    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
@@ -209,10 +210,12 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
 
 
 def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, seed: int,
-                     options: RRTOptions) -> list[Raw] | None:
+                     options: RRTOptions, room: float = 0.0) -> list[Raw] | None:
     """Via targets of a whole-arm joint-space path a -> b (RRT-Connect over the arm's
     joint limits, every configuration and joint-interpolated segment checked whole-arm
-    with the clearance margin), or None."""
+    with the clearance margin), its via points then moved where the rest-to-rest times
+    at the air speed get shorter (``quicken``; the moved ones keep ``room``, m, beyond
+    the margin), or None."""
     margin = cell.process.clearance_margin
     wobj_inv = inverse(cell.workpiece.pose)
 
@@ -227,6 +230,11 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
                        scale=1.0 / robot.velocity)
     if path is None:
         return None
+    tcp_speed, keep = cell.process.tcp_speed, margin + room  # the moved points leave room for a corner zone
+    path = quicken(path, lambda qa, qb: time_segment(robot, qa, qb, tcp_speed).duration,
+                   lambda q: clearance(ac, q, below=keep).distance >= keep,
+                   lambda qa, qb: motion_clear(ac, [qa, qb], keep), rng, robot.lower, robot.upper, options,
+                   scale=1.0 / robot.velocity)
     out = []
     for q in path[1:-1]:
         pose = wobj_inv @ fk_tcp(robot, q)
