@@ -30,18 +30,42 @@ def test_single_triangle_grid_matches_hand_count():
     assert not g.blocked(np.array([[0.005, 0.005, 0.010]]))[0]
 
 
-@pytest.mark.parametrize("inset, cubes", [(0.0, 45), (5e-7, 45), (2e-6, 9)])
-def test_cube_centres_on_an_edge_count_to_a_micrometre(inset, cubes):
-    """The hand-count triangle with its three edges moved inwards by ``inset`` (m): the 12
-    centres on its edges stay obstacle cubes up to 1 um (a part read from STEP, its
-    corners off by float rounding, grids like its STL), and are free beyond."""
-    corners = np.array([[0, 0, 0], [0.02, 0, 0], [0, 0.02, 0]], dtype=float)
+def _within_a_micrometre(corners, x, y):
+    """The oracle: (x, y) inside the flat triangle or at most 1 um from one of its sides."""
+    a, b, c = (np.asarray(k[:2], dtype=float) for k in corners)
+    p = np.array([x, y])
+    signs = [(q - o)[0] * (p - o)[1] - (q - o)[1] * (p - o)[0] for o, q in ((a, b), (b, c), (c, a))]
+    if all(s >= 0 for s in signs) or all(s <= 0 for s in signs):
+        return True
+    for o, q in ((a, b), (b, c), (c, a)):
+        t = min(1.0, max(0.0, float(np.dot(p - o, q - o) / np.dot(q - o, q - o))))
+        if np.linalg.norm(p - o - t * (q - o)) <= 1e-6:
+            return True
+    return False
+
+
+@pytest.mark.parametrize("inset", [0.0, 0.9e-6, 1.1e-6, 5e-6])
+def test_cube_centres_on_a_side_count_to_a_micrometre(inset):
+    """A scalene triangle in z = 0 whose sides pass through cube centres, its sides moved
+    inwards by ``inset`` (m): a cube is an obstacle where its centre projects inside
+    the triangle or within 1 um of a side (a part read from STEP, its corners off by
+    float rounding, grids like its STL), as a point-by-point oracle says; the centres
+    on the sides stay up to 1 um and go beyond, and a corner grows no tip (a line-based
+    tolerance would keep the corners at 0.9 um)."""
+    corners = np.array([[0, 0, 0], [0.03, 0, 0], [0, 0.02, 0]], dtype=float)
     sides = np.linalg.norm(corners[[1, 2, 0]] - corners[[2, 0, 1]], axis=1)  # opposite each corner
     incentre = sides @ corners / sides.sum()
-    inradius = 0.5 * 0.02 * 0.02 / (0.5 * sides.sum())
+    inradius = 0.5 * 0.03 * 0.02 / (0.5 * sides.sum())
     shrunk = incentre + (corners - incentre) * (1.0 - inset / inradius)
     g = build_grid(trimesh.Trimesh(vertices=shrunk, faces=[[0, 1, 2]], process=False), 0.005, 0.006)
-    assert int(g.occupied.sum()) == cubes
+    layer = [tuple(np.round(c[:2] * 1000).astype(int)) for c in g.centre(np.argwhere(g.occupied)) if abs(c[2]) < 1e-9]
+    expected = [(i, j) for i in range(-10, 45, 5) for j in range(-10, 35, 5)
+                if _within_a_micrometre(shrunk, i / 1000, j / 1000)]
+    assert sorted(layer) == sorted(expected)
+    assert int(g.occupied.sum()) == 3 * len(expected)  # the layers at -5, 0 and 5 mm (6 mm threshold)
+    # 19 centres on or in the triangle, 12 of them on its sides; inset, the corners move
+    # farther than the sides (1.27 um at the right angle for 0.9 um) and go first
+    assert len(expected) == {0.0: 19, 0.9e-6: 16}.get(inset, 7)
 
 
 def wall_cell(tmp_path, fixtures=()):

@@ -93,7 +93,6 @@ def test_shortcut_never_keeps_a_removable_corner():
     assert len(shortcut(path, lambda a, b: np.linalg.norm(b - a) < 0.6)) == 3
 
 
-@pytest.mark.slow
 def test_quicken_comes_near_the_best_via_point_of_a_grid_search():
     """Around one disc with a via point set far out: the quickened path is never longer,
     keeps its ends, has every piece valid, is the same for the same seed, and is within
@@ -130,6 +129,7 @@ def test_quicken_comes_near_the_best_via_point_of_a_grid_search():
     assert all(np.array_equal(a, b) for a, b in zip(untouched, path))
 
 
+@pytest.mark.slow
 def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
     from conftest import ROOT
     from weldop.avoid.route import make_context

@@ -38,3 +38,12 @@ def test_an_unaligned_axis_turns_by_rodrigues(sample_robots):
     qs_neg = qs.copy()
     qs_neg[:, 0] *= -1.0
     np.testing.assert_allclose(tcp_points(mirrored, qs_neg), _one_by_one(robot, qs), rtol=0, atol=1e-12)
+
+
+def test_tcp_points_takes_one_configuration_none_and_refuses_a_wrong_shape(sample_robots):
+    robot = sample_robots[0]
+    q = np.zeros(6)
+    np.testing.assert_allclose(tcp_points(robot, q), fk_tcp(robot, q)[None, :3, 3], rtol=0, atol=1e-12)
+    assert tcp_points(robot, []).shape == (0, 3)
+    with pytest.raises(ValueError):
+        tcp_points(robot, np.zeros((6, 20)))  # transposed

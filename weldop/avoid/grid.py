@@ -69,8 +69,8 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
         if area2 < 1e-15:
             continue
         normal /= area2
-        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold - ON_EDGE
-        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold + ON_EDGE
+        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold
+        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold
         i_lo = np.maximum(np.ceil((t_lo - origin) / pitch).astype(int), 0)
         i_hi = np.minimum(np.floor((t_hi - origin) / pitch).astype(int), shape - 1)
         if np.any(i_hi < i_lo):
@@ -92,12 +92,24 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
         den = d00 * d11 - d01 * d01
         v = (d11 * d20 - d01 * d21) / den
         w = (d00 * d21 - d01 * d20) / den
-        # within ON_EDGE (m) of the triangle's edges (v, w are their distances over the heights)
-        inside = ((v >= -ON_EDGE * np.sqrt(d11) / area2) & (w >= -ON_EDGE * np.sqrt(d00) / area2)
-                  & (v + w <= 1 + ON_EDGE * np.linalg.norm(v2 - v1) / area2))
+        inside = (v >= 0.0) & (w >= 0.0) & (v + w <= 1.0)
+        if not inside.all():  # or within ON_EDGE (m) of one of its three sides (segments, not lines)
+            out = ~inside
+            inside[out] = _side_distance(p[out], e1, e2) <= ON_EDGE
         hit = idx[inside]
         occ[hit[:, 0], hit[:, 1], hit[:, 2]] = True
     return Grid(origin, pitch, occ)
+
+
+def _side_distance(p: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """Distance (m) of each point p (k, 3; in the triangle's plane, relative to its first
+    corner) to the nearest of the triangle's sides 0-e1, 0-e2 and e1-e2."""
+    best = np.full(len(p), np.inf)
+    for start, side in ((np.zeros(3), e1), (np.zeros(3), e2), (e1, e2 - e1)):
+        rel = p - start
+        t = np.clip(rel @ side / (side @ side), 0.0, 1.0)
+        best = np.minimum(best, np.linalg.norm(rel - t[:, None] * side, axis=1))
+    return best
 
 
 def ball_offsets(radius_cells: float) -> np.ndarray:

@@ -128,7 +128,7 @@ def quicken(path: list[np.ndarray], piece_cost: Callable[[np.ndarray, np.ndarray
     """The path with its inner configurations moved where that makes it cheaper: in
     turn, each is moved by a seeded normal step (``options.quicken_step`` over ``scale``
     per joint, relative to the smallest: larger for the quicker joints; shrunk by 0.6
-    five times over ``options.quicken_trials``) and kept where the two pieces beside
+    after each fifth of ``options.quicken_trials``) and kept where the two pieces beside
     it cost less together (``piece_cost``) and it and both pieces are valid. The
     planner's paths are shortest in its joint metric, not in time: a piece that swings
     the tool far is slow under the TCP speed limit."""

@@ -187,7 +187,12 @@ def tcp_points(robot: Robot, qs) -> np.ndarray:
     The TCP point is carried from the last joint's frame out to the base (numpy over
     k; an axis-aligned joint turns two coordinates); a chain with branches, or a flange
     on another joint than the last, goes through ``fk_tcp``."""
-    qs = np.asarray(qs, dtype=float).reshape(-1, robot.model.nq)
+    qs = np.asarray(qs, dtype=float)
+    if qs.size == 0:
+        return np.zeros((0, 3))
+    qs = qs[None] if qs.ndim == 1 else qs
+    if qs.ndim != 2 or qs.shape[1] != robot.model.nq:
+        raise ValueError(f"expected configurations of {robot.model.nq} joints, got an array of shape {qs.shape}")
     joints, (f_parent, f_rot, f_pos) = robot.chain
     base = robot.spec.base
     serial = f_parent == len(joints) and all(parent == i for i, (parent, *_) in enumerate(joints))
