@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from weldop.collision.arm import build_arm_collision, clearance
-from weldop.collision.motion import MAX_JOINT_STEP, MAX_TCP_STEP, check_motion, densify
+from weldop.collision.arm import build_arm_collision, clearance, clearance_bound, reach_per_axis
+from weldop.collision.motion import MAX_JOINT_STEP, MAX_TCP_STEP, check_motion, densify, motion_clear
 from weldop.kinematics import fk_tcp, ik_all, weld_tcp_pose
 
 
@@ -88,3 +88,79 @@ def test_bounded_clearance_equals_every_pair_computed(sample_cell, sample_robots
                     assert cb.distance == pytest.approx(dd.min(), abs=1e-5)
                 elif dd.min() > below + 1e-5:
                     assert cb.distance >= below
+
+
+def test_the_lower_bound_holds_whatever_below_is(sample_cell, sample_robots):
+    """``clearance_bound``'s second value is at most the all-pairs minimum (pin computes
+    every pair) for any ``below``, and is that minimum when nothing is left out."""
+    import pinocchio as pin
+
+    rng = np.random.default_rng(5)
+    robot = sample_robots[1]
+    ac = build_arm_collision(sample_cell, robot)
+    for _ in range(200):
+        q = rng.uniform(robot.lower, robot.upper)
+        pin.computeDistances(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, q)
+        true = min(r.min_distance for r in ac.gdata.distanceResults)
+        for below in (0.0, 0.01, 0.1, np.inf):
+            _, lower = clearance_bound(ac, q, below=below)
+            assert lower <= true + 1e-5
+        assert clearance_bound(ac, q)[1] == pytest.approx(true, abs=1e-5)
+
+
+def test_no_arm_point_moves_more_than_the_joint_levers_allow(sample_cell, sample_robots):
+    """Every corner of every part's box (tool included) moves at most |dq| @ reach_per_axis
+    between two configurations, near each other or not."""
+    import pinocchio as pin
+
+    rng = np.random.default_rng(6)
+    robot = sample_robots[0]
+    ac = build_arm_collision(sample_cell, robot)
+    reach = reach_per_axis(ac)
+
+    def corners(q):
+        pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, q)
+        out = []
+        for k in range(len(ac.robot_names)):
+            geom = ac.gmodel.geometryObjects[k].geometry
+            geom.computeLocalAABB()
+            lo, hi = np.array(geom.aabb_local.min_), np.array(geom.aabb_local.max_)
+            box = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+            placement = ac.gdata.oMg[k]
+            out.append(box @ np.array(placement.rotation).T + np.array(placement.translation))
+        return np.concatenate(out)
+
+    for scale in (0.01, 0.3, 3.0):
+        for _ in range(100):
+            q = rng.uniform(robot.lower, robot.upper)
+            dq = rng.normal(size=6) * scale
+            moved = np.linalg.norm(corners(q + dq) - corners(q), axis=1).max()
+            assert moved <= np.abs(dq) @ reach + 1e-12
+    for axis in range(6):  # one axis turned a little: the lever is the bound, and axes 2, 3, 5 come near it
+        ratios = []
+        for _ in range(100):
+            q = rng.uniform(robot.lower, robot.upper)
+            dq = np.zeros(6)
+            dq[axis] = 0.01
+            ratios.append(np.linalg.norm(corners(q + dq) - corners(q), axis=1).max() / (0.01 * reach[axis]))
+        assert max(ratios) <= 1.0 + 1e-9
+        if axis in (1, 2, 4):
+            assert max(ratios) > 0.85
+
+
+def test_motion_clear_answers_as_every_sample_queried(sample_cell, sample_robots):
+    """The samples a nearby query proves clear are skipped, and the answer is the one of
+    querying every sample, on random motions near home (clear and not) at two margins."""
+    rng = np.random.default_rng(9)
+    robot = sample_robots[1]
+    ac = build_arm_collision(sample_cell, robot)
+    home = np.asarray(robot.spec.home, dtype=float)
+    answers = set()
+    for _ in range(120):
+        qa = np.clip(home + rng.normal(size=6) * 0.6, robot.lower, robot.upper)
+        qb = np.clip(qa + rng.normal(size=6) * 0.5, robot.lower, robot.upper)
+        for margin in (0.01, 0.1):
+            every = all(clearance(ac, q, below=margin).distance >= margin for q in densify(robot, [qa, qb]))
+            assert motion_clear(ac, [qa, qb], margin) == every
+            answers.add(every)
+    assert answers == {True, False}

@@ -171,6 +171,14 @@ def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False
     (m), pairs that cannot come under it are not computed: the result is exact if it is
     under ``below`` and otherwise only known to be at least ``below`` (a motion check
     passes its smallest clearance so far)."""
+    return clearance_bound(ac, q, tip_contact_allowed, below)[0]
+
+
+def clearance_bound(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False,
+                    below: float = np.inf) -> tuple[Clearance, float]:
+    """``clearance``, and a lower bound (m) of the true smallest distance that holds
+    whatever ``below`` is: the smaller of the pairs computed and the bounds of those
+    that were not (exact where every pair near enough was computed)."""
     pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
     centre, radius, lo, hi, tip_mask = _bounds_data(ac)
     # the robot parts' placements come first in oMg: zip stops at the last part
@@ -179,19 +187,46 @@ def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False
     tip_d = float(gap[tip_mask].min()) if tip_mask.any() else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
         tip_d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(np.nonzero(tip_mask)[0][0])).min_distance)
-    best, best_k = np.inf, -1
+    best, best_k, lower = np.inf, -1, None
     for k in np.argsort(gap, kind="stable"):
         if tip_contact_allowed and tip_mask[k]:
             continue
         if gap[k] > max(min(best, below), 0.0):  # sorted: no further pair can be nearer (a pair in
-            break  # contact has gap <= 0, and a penetration deeper than the best so far must be found)
+            lower = min(best, float(gap[k]))  # contact has gap <= 0, and a penetration deeper than the
+            break  # best so far must be found); the pairs left are at least their bound away
         d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(k)).min_distance)
         if tip_mask[k]:
             tip_d = d
         if d < best or (d == best and k < best_k):
             best, best_k = d, int(k)
+    lower = best if lower is None else lower
     if best_k < 0:  # no pair can come under ``below``: the smallest bound
         k = int(np.argmin(np.where(tip_mask & tip_contact_allowed, np.inf, gap)))
         return Clearance(max(float(gap[k]), below), ac.robot_names[ac.pair_robot[k]],
-                         ac.obstacle_names[ac.pair_obstacle[k]], tip_d)
-    return Clearance(best, ac.robot_names[ac.pair_robot[best_k]], ac.obstacle_names[ac.pair_obstacle[best_k]], tip_d)
+                         ac.obstacle_names[ac.pair_obstacle[k]], tip_d), lower
+    return (Clearance(best, ac.robot_names[ac.pair_robot[best_k]], ac.obstacle_names[ac.pair_obstacle[best_k]],
+                      tip_d), lower)
+
+
+def reach_per_axis(ac: ArmCollision) -> np.ndarray:
+    """Per joint (index in q), m per rad: at most how far any point of the arm's parts
+    (the tool included) is from that joint's axis, from the joint offsets and each part's
+    bounding sphere (cached). A joint move dq then moves no point of the arm more than
+    ``|dq| @ reach_per_axis`` (m): the lever of each axis times its turn, summed."""
+    if "reach" not in ac.extra:
+        model = ac.robot.model
+        reach = np.zeros(model.nq)
+        for k in range(len(ac.robot_names)):
+            obj = ac.gmodel.geometryObjects[k]
+            geom = obj.geometry
+            geom.computeLocalAABB()
+            dist = float(np.linalg.norm(obj.placement.translation + obj.placement.rotation @ np.array(geom.aabb_center))
+                         + geom.aabb_radius)  # from the origin of the joint that carries the part
+            joint = obj.parentJoint
+            while joint > 0:  # up the tree: each joint that moves the part
+                iq = model.joints[joint].idx_q
+                reach[iq] = max(reach[iq], dist)
+                dist += float(np.linalg.norm(model.jointPlacements[joint].translation))
+                joint = model.parents[joint]
+        ac.extra["reach"] = reach
+    return ac.extra["reach"]

@@ -10,11 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from weldop.collision.arm import ArmCollision, Clearance, clearance
+from weldop.collision.arm import ArmCollision, Clearance, clearance, clearance_bound, reach_per_axis
 from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
 MAX_TCP_STEP = 0.005
+PROVEN_SLACK = 1e-6  # m kept below a lower bound before its neighbours count as proven (distance rounding)
 
 
 def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
@@ -61,7 +62,10 @@ def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float) -> bool:
     """Whether the motion through ``qs`` (joint interpolation; first configuration excluded,
     as in ``check_motion``) keeps the margin everywhere: the same samples as
     ``check_motion``, visited coarse to fine (bisection order) and stopped at the first
-    that comes closer, for planners that only need yes or no."""
+    that comes closer, for planners that only need yes or no. A sample whose arm is
+    provably the margin away is not queried: a query's lower bound (``clearance_bound``)
+    less the most any arm point can move from there (``reach_per_axis``) still keeps it,
+    so the answer is that of querying every sample."""
     dense = densify(ac.robot, qs)
     n = len(dense)
     order, seen, step = [], set(), 1 << max(0, (n - 1).bit_length())
@@ -71,4 +75,18 @@ def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float) -> bool:
                 seen.add(k)
                 order.append(k)
         step //= 2
-    return all(clearance(ac, dense[k], below=margin).distance >= margin for k in order)
+    if n == 0:
+        return True
+    samples, reach = np.array(dense), reach_per_axis(ac)
+    proven = np.zeros(n, dtype=bool)  # samples known to keep the margin without a distance query
+    for k in order:
+        if proven[k]:
+            continue
+        found, lower = clearance_bound(ac, dense[k], below=margin)
+        if found.distance < margin:  # exact under ``below``: the same answer as querying every sample
+            return False
+        # no arm point of a sample within ``room`` (joint lever bound) of this one is nearer than the margin
+        room = lower - margin - PROVEN_SLACK
+        if room > 0.0:
+            proven |= np.abs(samples - samples[k]) @ reach < room
+    return True
