@@ -23,15 +23,16 @@ def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
     more than 1 degree and the TCP no more than 5 mm between consecutive ones."""
     out = []
     for qa, qb in zip(qs[:-1], qs[1:]):
+        qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         n = max(1, math.ceil(float(np.max(np.abs(qb - qa))) / MAX_JOINT_STEP))
         while True:
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
-            seg = [qa + t * (qb - qa) for t in ts]
-            pts = tcp_points(robot, [qa] + seg)
+            seg = qa + ts[:, None] * (qb - qa)  # the same numbers as qa + t * (qb - qa), one row per t
+            pts = tcp_points(robot, np.vstack([qa, seg]))
             if np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) <= MAX_TCP_STEP or n > 4096:
                 break
             n *= 2
-        out += seg
+        out += list(seg)
     return out
 
 
