@@ -126,3 +126,40 @@ def test_relaxing_moves_a_detour_via_to_its_neighbours_midpoint(world, golden_st
                                                                                         margin)
     kept = Raw("transition", "", None, detour, q, "joint", "air", "air", reversal=True)
     assert relax_vias(robot, ac, ctx, cell.workpiece.pose, a, [kept], b, margin) == [kept]
+
+
+def test_the_joint_space_planner_keeps_the_tcp_above_the_floor_and_off_the_fixtures():
+    """The side frame's T_ROB1 move 19 -> 23 (no TCP route works for the arm): with the
+    plan's seed, RRT-Connect checked whole-arm alone dips the TCP 39.7 mm below the floor
+    (the floor is no obstacle of the arm model); with the avoidance context every sample
+    of every piece keeps the floor and the fixtures' safety distance, as a TCP route does."""
+    from conftest import ROOT
+    from weldop.avoid.rrt import RRTOptions
+    from weldop.cell import load_cell
+    from weldop.collision.motion import densify
+    from weldop.collision.points import min_fixture_distance
+    from weldop.kinematics import load_robot, tcp_points
+    from weldop.plan.program import joint_space_move
+
+    cell = load_cell(ROOT / "cells" / "sideframe_upright_irb2400" / "cell.yaml")
+    robot = load_robot(cell.robots[0])
+    ac, ctx = build_arm_collision(cell, robot), make_context(cell)
+    qa = np.radians([28.3, 37.5, -43.5, 180.0, -96.0, 118.3])  # its retract point of joint 19
+    qb = np.radians([38.1, 63.6, 18.3, 38.4, -83.6, -5.0])  # its approach point of joint 23
+    a = Raw("retract", "pR019", 19, np.eye(4), qa, "linear", "approach", "approach")
+    b = Raw("approach", "pA023", 23, np.eye(4), qb, "joint", "air", "approach")
+
+    def tcp_along(vias):
+        chain = [qa] + [v.q for v in vias] + [qb]
+        return np.vstack([tcp_points(robot, [x] + densify(robot, [x, y])) for x, y in zip(chain[:-1], chain[1:])])
+
+    options, seed = RRTOptions(quicken_trials=0), seed_for(1, 19, 23)
+    unguarded = tcp_along(joint_space_move(cell, robot, ac, a, b, seed, options, 0.005))
+    assert unguarded[:, 2].min() < cell.process.floor_z
+    for trials in (0, 50):
+        vias = joint_space_move(cell, robot, ac, a, b, seed, RRTOptions(quicken_trials=trials), 0.005, ctx)
+        world = tcp_along(vias)
+        assert world[:, 2].min() >= ctx.floor_z  # the floor plus the safety distance
+        assert min_fixture_distance(cell.fixtures, world).min() >= cell.process.safety_distance
+        for r0, r1 in zip([a] + vias, vias + [b]):
+            assert check_motion(ac, [r0.q, r1.q], cell.process.clearance_margin).ok

@@ -59,15 +59,16 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
     return MotionCheck(ok, worst, len(dense))
 
 
-def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float) -> bool:
+def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float, dense: list | None = None) -> bool:
     """Whether the motion through ``qs`` (joint interpolation; first configuration excluded,
     as in ``check_motion``) keeps the margin everywhere: the same samples as
     ``check_motion``, visited coarse to fine (bisection order) and stopped at the first
     that comes closer, for planners that only need yes or no. A sample whose arm is
     provably the margin away is not queried: a query's lower bound (``clearance_bound``)
     less the most any arm point can move from there (``reach_per_axis``) still keeps it,
-    so the answer is that of querying every sample."""
-    dense = densify(ac.robot, qs)
+    so the answer is that of querying every sample. ``dense``: ``densify(qs)``, where the
+    caller has it already."""
+    dense = densify(ac.robot, qs) if dense is None else dense
     n = len(dense)
     order, seen, step = [], set(), 1 << max(0, (n - 1).bit_length())
     while step >= 1:

@@ -201,7 +201,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
-    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep)
+    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
@@ -210,31 +210,34 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
 
 
 def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, seed: int,
-                     options: RRTOptions, room: float = 0.0) -> list[Raw] | None:
+                     options: RRTOptions, room: float = 0.0, ctx: AvoidContext | None = None) -> list[Raw] | None:
     """Via targets of a whole-arm joint-space path a -> b (RRT-Connect over the arm's
     joint limits, every configuration and joint-interpolated segment checked whole-arm
-    with the clearance margin), its via points then moved where the rest-to-rest times
-    at the air speed get shorter (``quicken``; the moved ones keep ``room``, m, beyond
-    the margin), or None."""
+    with the clearance margin and, given ``ctx``, the TCP kept above the floor and the
+    safety distance from the fixtures as the TCP routes keep it: ``tcp_keeps``), its via
+    points then moved where the rest-to-rest times at the air speed get shorter
+    (``quicken``; the moved ones keep ``room``, m, beyond the margin), or None."""
     margin = cell.process.clearance_margin
     wobj_inv = inverse(cell.workpiece.pose)
+    tcp_ok = tcp_keeps(robot, ctx, a.q, b.q)
 
-    def valid(q):
-        return clearance(ac, q, below=margin).distance >= margin
+    def valid_with(keep):
+        return lambda q: tcp_ok(q[None]) and clearance(ac, q, below=keep).distance >= keep
 
-    def segment_valid(qa, qb):
-        return motion_clear(ac, [qa, qb], margin)
+    def segment_with(keep):
+        def segment_valid(qa, qb):
+            dense = densify(robot, [qa, qb])
+            return tcp_ok(dense) and motion_clear(ac, [qa, qb], keep, dense)
+        return segment_valid
 
     rng = np.random.default_rng(seed)
-    path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid, segment_valid, rng, options,
+    path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), rng, options,
                        scale=1.0 / robot.velocity)
     if path is None:
         return None
     tcp_speed, keep = cell.process.tcp_speed, margin + room  # the moved points leave room for a corner zone
-    path = quicken(path, lambda qa, qb: time_segment(robot, qa, qb, tcp_speed).duration,
-                   lambda q: clearance(ac, q, below=keep).distance >= keep,
-                   lambda qa, qb: motion_clear(ac, [qa, qb], keep), rng, robot.lower, robot.upper, options,
-                   scale=1.0 / robot.velocity)
+    path = quicken(path, lambda qa, qb: time_segment(robot, qa, qb, tcp_speed).duration, valid_with(keep),
+                   segment_with(keep), rng, robot.lower, robot.upper, options, scale=1.0 / robot.velocity)
     out = []
     for q in path[1:-1]:
         pose = wobj_inv @ fk_tcp(robot, q)
@@ -244,18 +247,41 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     return out
 
 
+def tcp_keeps(robot: Robot, ctx: AvoidContext | None, qa: np.ndarray, qb: np.ndarray):
+    """A test of configurations (k, 6) for a joint-space move qa -> qb: every TCP above
+    the floor (``ctx.floor_z``, the safety distance included) and the safety distance
+    from the fixtures, or no lower and no nearer than the move's own ends where these
+    are (an approach point may lie nearer than a route's cubes); always true without
+    ``ctx``."""
+    if ctx is None:
+        return lambda qs: True
+    fixtures = ctx.cell.fixtures
+    ends = tcp_points(robot, [qa, qb])
+    floor = min(ctx.floor_z, float(ends[:, 2].min()))
+    safety = min(ctx.safety, float(min_fixture_distance(fixtures, ends).min())) if fixtures else 0.0
+
+    def keeps(qs) -> bool:
+        world = tcp_points(robot, qs)
+        if np.any(world[:, 2] < floor):
+            return False
+        return not fixtures or float(min_fixture_distance(fixtures, world).min()) >= safety
+
+    return keeps
+
+
 def joint_move_clear(robot: Robot, ac: ArmCollision, ctx: AvoidContext, qa: np.ndarray, qb: np.ndarray,
                      margin: float) -> bool:
     """Whether the MoveJ qa -> qb (joint interpolation) keeps the TCP the safety distance
     from the fixtures and above the floor (as the TCP routes do: its TCP path is not the
     straight line a route was found for) and the whole arm, the gun included, the margin
     from the part and everything else."""
-    world = tcp_points(robot, [qa] + densify(robot, [qa, qb]))
+    dense = densify(robot, [qa, qb])
+    world = tcp_points(robot, [qa] + dense)
     if np.any(world[:, 2] < ctx.floor_z):
         return False
     if ctx.cell.fixtures and float(min_fixture_distance(ctx.cell.fixtures, world).min()) < ctx.safety:
         return False
-    return motion_clear(ac, [qa, qb], margin)
+    return motion_clear(ac, [qa, qb], margin, dense)
 
 
 def _recheck(ac: ArmCollision, a: Raw, vias: list[Raw], b: Raw, margin: float, b_clearance: float) -> None:
