@@ -11,7 +11,7 @@ import pytest
 
 from rapid_checker import check_module
 from weldop.geometry import quat_to_matrix, rotation_error
-from weldop.kinematics import confdata, fk_flange, ik_all
+from weldop.kinematics import confdata, fk_flange, fk_tcp, ik_all
 from weldop.report import CSV_COLUMNS
 
 
@@ -122,7 +122,8 @@ def check_rows(out_dir, cell, robots):
 def check_motions(out_dir, cell, robots):
     """Every programmed motion, re-planned from the rows alone, keeps the clearance margin
     whole-arm: MoveJ/MoveAbsJ as joint interpolation, MoveL along the TCP line (IK at
-    5 mm, nearest solution), where only the electrode may come closer to the part."""
+    5 mm, nearest solution), where only the electrode may come closer to the part; the
+    joint moves keep the TCP above the floor."""
     from weldop.collision.arm import build_arm_collision
     from weldop.collision.motion import check_motion
 
@@ -149,6 +150,10 @@ def check_motions(out_dir, cell, robots):
                 res = check_motion(ac, path, margin, tip_contact_allowed=True)
             else:
                 res = check_motion(ac, [qs[i - 1], qs[i]], margin)
+                # the air moves keep the TCP above the floor (docs/cell-file.md, floor_z_mm)
+                line = qs[i - 1] + np.linspace(0.0, 1.0, 101)[:, None] * (qs[i] - qs[i - 1])
+                lowest = min(fk_tcp(robot, q)[2, 3] for q in line)
+                assert lowest >= cell.process.floor_z, (robot.task, rows[i]["target"], lowest)
             assert res.ok, (robot.task, rows[i]["target"], res.worst)
 
 
