@@ -466,7 +466,8 @@ def _advanced(r: _Reader, node: Any) -> dict[str, dict[str, float]]:
             x = r.integer(value, where) if kind is int else r.number(value, where)
             if not (low <= x <= high) or (strict and x == low):
                 span = ("> " if strict else ">= ") + f"{low:g}" + ("" if math.isinf(high) else f" and <= {high:g}")
-                raise r.fail(where, f"expected {'an integer' if kind is int else 'a number'} {span}, got {x:g}")
+                got = str(x) if kind is int else f"{x:g}"  # a count as written: 1000000000, not 1e+09
+                raise r.fail(where, f"expected {'an integer' if kind is int else 'a number'} {span}, got {got}")
             out[name][key] = x
     from weldop.plan.options import WORK, planner_options
 
