@@ -21,8 +21,15 @@ PROVEN_SLACK = 1e-6  # m kept below a lower bound before its neighbours count as
 def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
     """Joint-interpolated configurations through ``qs`` (first excluded) so that no joint moves
     more than 1 degree and the TCP no more than 5 mm between consecutive ones."""
-    out = []
-    for qa, qb in zip(qs[:-1], qs[1:]):
+    return densify_tcp(robot, qs)[0]
+
+
+def densify_tcp(robot, qs: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarray]:
+    """``densify``'s configurations, and the world TCP (k + 1, 3), m, of ``qs[0]`` and of
+    each of them, which the TCP steps were measured on (for callers that test the TCP
+    too, without a second FK pass)."""
+    out, tcp = [], []
+    for i, (qa, qb) in enumerate(zip(qs[:-1], qs[1:])):
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         n = max(1, math.ceil(float(np.max(np.abs(qb - qa))) / MAX_JOINT_STEP))
         while True:
@@ -33,7 +40,10 @@ def densify(robot, qs: list[np.ndarray]) -> list[np.ndarray]:
                 break
             n *= 2
         out += list(seg)
-    return out
+        tcp.append(pts if i == 0 else pts[1:])
+    if not tcp:
+        return out, tcp_points(robot, qs[:1])
+    return out, np.vstack(tcp)
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, quicken, rrt_connect
 from weldop.collision.arm import ArmCollision, clearance
-from weldop.collision.motion import check_motion, densify, motion_clear
+from weldop.collision.motion import check_motion, densify_tcp, motion_clear
 from weldop.collision.points import min_fixture_distance
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_tcp_pose
@@ -222,12 +222,12 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     tcp_ok = tcp_keeps(robot, ctx, a.q, b.q)
 
     def valid_with(keep):
-        return lambda q: tcp_ok(q[None]) and clearance(ac, q, below=keep).distance >= keep
+        return lambda q: tcp_ok(tcp_points(robot, q[None])) and clearance(ac, q, below=keep).distance >= keep
 
     def segment_with(keep):
         def segment_valid(qa, qb):
-            dense = densify(robot, [qa, qb])
-            return tcp_ok(dense) and motion_clear(ac, [qa, qb], keep, dense)
+            dense, world = densify_tcp(robot, [qa, qb])
+            return tcp_ok(world) and motion_clear(ac, [qa, qb], keep, dense)
         return segment_valid
 
     rng = np.random.default_rng(seed)
@@ -247,26 +247,27 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     return out
 
 
+def _tcp_within(world: np.ndarray, fixtures, floor: float, safety: float) -> bool:
+    """Whether every world TCP point (k, 3) is at least ``floor`` (m) high and ``safety``
+    (m) from every fixture."""
+    if np.any(world[:, 2] < floor):
+        return False
+    return not fixtures or float(min_fixture_distance(fixtures, world).min()) >= safety
+
+
 def tcp_keeps(robot: Robot, ctx: AvoidContext | None, qa: np.ndarray, qb: np.ndarray):
-    """A test of configurations (k, 6) for a joint-space move qa -> qb: every TCP above
+    """A test of world TCP points (k, 3) for a joint-space move qa -> qb: every one above
     the floor (``ctx.floor_z``, the safety distance included) and the safety distance
     from the fixtures, or no lower and no nearer than the move's own ends where these
     are (an approach point may lie nearer than a route's cubes); always true without
     ``ctx``."""
     if ctx is None:
-        return lambda qs: True
+        return lambda world: True
     fixtures = ctx.cell.fixtures
     ends = tcp_points(robot, [qa, qb])
     floor = min(ctx.floor_z, float(ends[:, 2].min()))
     safety = min(ctx.safety, float(min_fixture_distance(fixtures, ends).min())) if fixtures else 0.0
-
-    def keeps(qs) -> bool:
-        world = tcp_points(robot, qs)
-        if np.any(world[:, 2] < floor):
-            return False
-        return not fixtures or float(min_fixture_distance(fixtures, world).min()) >= safety
-
-    return keeps
+    return lambda world: _tcp_within(world, fixtures, floor, safety)
 
 
 def joint_move_clear(robot: Robot, ac: ArmCollision, ctx: AvoidContext, qa: np.ndarray, qb: np.ndarray,
@@ -275,11 +276,8 @@ def joint_move_clear(robot: Robot, ac: ArmCollision, ctx: AvoidContext, qa: np.n
     from the fixtures and above the floor (as the TCP routes do: its TCP path is not the
     straight line a route was found for) and the whole arm, the gun included, the margin
     from the part and everything else."""
-    dense = densify(robot, [qa, qb])
-    world = tcp_points(robot, [qa] + dense)
-    if np.any(world[:, 2] < ctx.floor_z):
-        return False
-    if ctx.cell.fixtures and float(min_fixture_distance(ctx.cell.fixtures, world).min()) < ctx.safety:
+    dense, world = densify_tcp(robot, [qa, qb])
+    if not _tcp_within(world, ctx.cell.fixtures, ctx.floor_z, ctx.safety):
         return False
     return motion_clear(ac, [qa, qb], margin, dense)
 
