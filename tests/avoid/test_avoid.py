@@ -142,6 +142,34 @@ def test_aco_is_seeded():
     assert length(a) >= length(best) - 1e-9 and length(best) > 24.0  # the wall forces a detour
 
 
+def _colony(free, start, goal, seed, options):
+    from weldop.avoid.aco import OFFSETS, _aco
+
+    d = np.linalg.norm(np.indices(free.shape).reshape(3, -1).T - goal, axis=1).reshape(free.shape)
+    attract = np.pad(np.where(free, np.maximum(d, 1e-3) ** -options.beta, 0.0), 1)
+    return _aco(attract, start + 1, goal + 1, OFFSETS, options.alpha, options.rho, options.q, options.iterations,
+                options.ants, options.tau0, 200, seed, options.give_up_iterations)
+
+
+def test_a_colony_with_no_arrival_gives_up_and_one_with_arrivals_runs_on():
+    from weldop.avoid.aco import ACOOptions
+
+    free = np.ones((30, 20, 20), dtype=bool)
+    free[15, :, :12] = False
+    start, goal = np.array([3, 10, 3]), np.array([27, 10, 3])
+    runs = [_colony(free, start, goal, 5, ACOOptions(give_up_iterations=k)) for k in (1, 3, 50)]
+    for path, curve, ran in runs:  # ants arrive in the first iteration: every colony runs all 50, the same
+        assert ran == 50 and curve[0] < 1e300
+        assert np.array_equal(path, runs[0][0]) and np.array_equal(curve, runs[0][1])
+    shut = free.copy()  # the goal walled in on all sides: no ant can arrive
+    shut[26:29, 9:12, 2:5] = False
+    shut[27, 10, 3] = True
+    for k, runs_for in ((3, 3), (25, 25), (60, 50)):
+        path, curve, ran = _colony(shut, start, goal, 5, ACOOptions(give_up_iterations=k))
+        assert len(path) == 0 and ran == runs_for and np.all(curve == 1e300)
+    assert len(aco_path(shut, start, goal, 5)) == 0
+
+
 def test_transition_point_on_a_thin_plate(tmp_path):
     # part far away; a plate 10 mm thick (x), 200 mm wide (y), top edge at z = 100 mm,
     # standing between s and e: Line 1 (bisector plane x = 0) meets the plate's top

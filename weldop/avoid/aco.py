@@ -34,11 +34,15 @@ class ACOOptions:
     ants: int = 50
     tau0: float = 0.5
     max_steps_factor: float = 6.0  # an ant gives up after this many times the straight distance in steps
+    give_up_iterations: int = 25  # the colony stops when no ant has arrived in this many iterations
 
 
 @njit(cache=True)
-def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed):
+def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up):
     """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide.
+    The colony stops after ``give_up`` iterations in which no ant arrived. Returns the
+    best path, the best length after each iteration (1e300: none yet, also for the
+    iterations not run) and the number of iterations run.
     Cubes are addressed by their index in the C-ordered array (a neighbour is the index
     plus a constant per direction): the same walks as 3-D indexing, with one addition
     per neighbour instead of three index products."""
@@ -67,8 +71,9 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     best_n = -1
     best_len = 1e300
     weights = np.empty(26)
-    curve = np.empty(iterations)
+    curve = np.full(iterations, 1e300)
     tick = 0
+    ran = 0
     scale = 1.0  # tau = scale * stored tau (evaporation applied lazily)
     for it in range(iterations):
         for a in range(ants):
@@ -138,17 +143,25 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
                 tau[p, k] += np.float32(dep)
                 p += step_id[k]
         curve[it] = best_len
+        ran = it + 1
+        if best_n < 0 and it + 1 >= give_up:
+            break
     out = np.empty((max(best_n + 1, 0), 3), dtype=np.int64)
     for s in range(best_n + 1):
         out[s, 0] = best[s] // (ny * nz)
         out[s, 1] = (best[s] // nz) % ny
         out[s, 2] = best[s] % nz
-    return out, curve
+    return out, curve, ran
 
 
 def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
              options: ACOOptions = ACOOptions()) -> np.ndarray:
-    """Best ant path (k, 3) of cube indices from start to goal on ``free``; empty if no ant arrived."""
+    """Best ant path (k, 3) of cube indices from start to goal on ``free``; empty if no ant
+    arrived. On the fine 3-D grid the heuristic's pull is weak far from the goal (the
+    neighbours' eta^11 differ by a few per cent 200 cubes away), so behind a wall the
+    ants wander their whole step budget and none may arrive: a colony with no arrival in
+    ``give_up_iterations`` stops there (the caller takes the A* path) instead of running
+    its remaining iterations for nothing."""
     start, goal = np.asarray(start, dtype=np.int64), np.asarray(goal, dtype=np.int64)
     dist = float(np.max(np.abs(goal - start)))
     max_steps = int(max(50, options.max_steps_factor * dist))
@@ -158,8 +171,9 @@ def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
     d = np.sqrt(ax[0][:, None, None] + ax[1][None, :, None] + ax[2][None, None, :])
     attract = np.where(free, np.maximum(d, 1e-3) ** -options.beta, 0.0)
     attract = np.pad(attract, 1)  # a blocked border: no bounds checks in the walk
-    path, _ = _aco(attract, start + 1, goal + 1, OFFSETS, options.alpha, options.rho, options.q,
-                   options.iterations, options.ants, options.tau0, max_steps, int(seed))
+    path, _, _ = _aco(attract, start + 1, goal + 1, OFFSETS, options.alpha, options.rho, options.q,
+                   options.iterations, options.ants, options.tau0, max_steps, int(seed),
+                   options.give_up_iterations)
     return path - 1 if len(path) else path
 
 
