@@ -50,11 +50,14 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     nx, ny, nz = attract.shape
     cells = nx * ny * nz
     flat = attract.reshape(cells)
-    # pheromone per cube and direction, filled with tau0 when an ant first stands on the
-    # cube: the whole table (hundreds of MB at a fine pitch) is never written at once
-    tau = np.empty((cells, 26), dtype=np.float32)
-    ready = np.zeros(cells, dtype=np.bool_)
-    stamp = np.zeros(cells, dtype=np.int64)
+    # pheromone per direction of the cubes an ant stood on, a row each in the order they
+    # were first stood on (filled with tau0 then): the rows an ant reads lie together in
+    # memory, not one per page of a table of every cube (hundreds of MB at a fine pitch)
+    slot = np.zeros(cells, dtype=np.int32)  # row of a cube's pheromone in tau + 1 (0: none yet)
+    rows = min(cells, iterations * ants * max_steps + 1)
+    tau = np.empty((rows, 26), dtype=np.float32)
+    used = 0
+    stamp = np.zeros(cells, dtype=np.int32)  # the ant that last stood on a cube (its walk avoids them)
     step_len = np.empty(26)
     step_id = np.empty(26, dtype=np.int64)
     for k in range(26):
@@ -78,8 +81,9 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     for it in range(iterations):
         for a in range(ants):
             tick += 1
+            tk = np.int32(tick)
             p = start_id
-            stamp[p] = tick
+            stamp[p] = tk
             path[0] = p
             n = 0
             length = 0.0
@@ -88,18 +92,21 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
                 if p == goal_id:
                     reached = True
                     break
-                if not ready[p]:
+                r0 = slot[p] - 1
+                if r0 < 0:
+                    r0 = used
+                    used += 1
+                    slot[p] = used
                     for k in range(26):
-                        tau[p, k] = np.float32(tau0)
-                    ready[p] = True
+                        tau[r0, k] = np.float32(tau0)
                 total = 0.0
+                row = tau[r0]
                 for k in range(26):
                     nb = p + step_id[k]
                     w = 0.0
-                    e = flat[nb]
-                    if e > 0.0 and stamp[nb] != tick:
-                        t = tau[p, k]
-                        w = (t if alpha == 1.0 else t ** alpha) * e
+                    if stamp[nb] != tk:
+                        t = row[k]
+                        w = (t if alpha == 1.0 else t ** alpha) * flat[nb]
                     weights[k] = w
                     total += w
                 if total <= 0.0:
@@ -114,7 +121,7 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
                     k -= 1
                 moves[n] = k
                 p += step_id[k]
-                stamp[p] = tick
+                stamp[p] = tk
                 length += step_len[k]
                 n += 1
                 path[n] = p
@@ -140,7 +147,7 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
             dep = q / all_len[a] / scale
             for s in range(all_n[a]):
                 k = all_moves[a, s]
-                tau[p, k] += np.float32(dep)
+                tau[slot[p] - 1, k] += np.float32(dep)
                 p += step_id[k]
         curve[it] = best_len
         ran = it + 1
