@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from weldop.collision.arm import build_arm_collision, clearance, clearance_bound, reach_per_axis
+from weldop.collision.arm import build_arm_collision, clearance, clearance_bound, pair_bounds, reach_per_axis
 from weldop.collision.motion import MAX_JOINT_STEP, MAX_TCP_STEP, check_motion, densify, motion_clear
 from weldop.kinematics import fk_tcp, ik_all, weld_tcp_pose
 
@@ -164,3 +164,52 @@ def test_motion_clear_answers_as_every_sample_queried(sample_cell, sample_robots
             assert motion_clear(ac, [qa, qb], margin) == every
             answers.add(every)
     assert answers == {True, False}
+
+
+def test_batch_pair_bounds_are_the_per_configuration_ones(sample_cell, sample_robots):
+    """``pair_bounds`` (joint frames for all configurations at once) gives the bounds
+    ``clearance_bound`` computes from Pinocchio's placements, to rounding; and the
+    clearance with them passed in is the clearance without."""
+    from weldop.collision.arm import _bounds_data
+
+    rng = np.random.default_rng(12)
+    for robot in sample_robots:
+        ac = build_arm_collision(sample_cell, robot)
+        centre, radius, lo, hi, _ = _bounds_data(ac)
+        qs = rng.uniform(robot.lower, robot.upper, size=(60, 6))
+        gaps = pair_bounds(ac, qs)
+        for q, gap in zip(qs, gaps):
+            clearance(ac, q)  # places the parts
+            c = np.array([pl.act(x) for pl, x in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
+            one = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1) - radius
+            np.testing.assert_allclose(gap, one, rtol=0, atol=1e-12)
+            for below in (np.inf, 0.05):  # coal's GJK, warm-started by the call before, agrees to ~1e-6 m
+                c1, low1 = clearance_bound(ac, q, below=below, gap=gap)
+                c2, low2 = clearance_bound(ac, q, below=below)
+                assert (c1.robot_part, c1.obstacle) == (c2.robot_part, c2.obstacle)
+                assert c1.distance == pytest.approx(c2.distance, abs=1e-6) and low1 == pytest.approx(low2, abs=1e-6)
+                assert c1.tip_distance == pytest.approx(c2.tip_distance, abs=1e-6)
+
+
+def test_check_motion_finds_the_smallest_clearance_of_every_sample(sample_cell, sample_robots):
+    """The samples whose bounds cannot beat the worst so far are not queried: the worst
+    clearance is still the smallest of every sample's exact clearance, on random
+    motions near home (with and without the tip allowed to touch the part)."""
+    rng = np.random.default_rng(13)
+    robot = sample_robots[0]
+    ac = build_arm_collision(sample_cell, robot)
+    home = np.asarray(robot.spec.home, dtype=float)
+    for _ in range(40):
+        qa = np.clip(home + rng.normal(size=6) * 0.6, robot.lower, robot.upper)
+        qb = np.clip(qa + rng.normal(size=6) * 0.5, robot.lower, robot.upper)
+        dense = densify(robot, [qa, qb])
+        for allowed in (False, True):
+            every = [clearance(ac, q, allowed) for q in dense]
+            res = check_motion(ac, [qa, qb], 0.01, allowed)
+            touch = [c for c in every if allowed and c.tip_distance <= 0.0]
+            if touch:
+                assert not res.ok and res.worst.distance <= 0.0
+                continue
+            least = min(every, key=lambda c: c.distance)
+            assert res.worst.distance == pytest.approx(least.distance, abs=1e-6)
+            assert res.ok == (least.distance >= 0.01) and res.samples == len(dense)

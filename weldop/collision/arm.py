@@ -15,7 +15,7 @@ import pinocchio as pin
 
 from weldop.cell.model import Cell, Primitive
 from weldop.errors import InputError
-from weldop.kinematics.robot import Robot
+from weldop.kinematics.robot import Robot, joint_frames
 
 
 @dataclass
@@ -164,6 +164,33 @@ def _bounds_data(ac: ArmCollision):
     return ac.extra["bounds"]
 
 
+def _part_lever(ac: ArmCollision) -> tuple[np.ndarray, np.ndarray]:
+    """Per robot part the joint that carries it (index into ``joint_frames``) and its
+    bounding sphere's centre in that joint's frame (cached)."""
+    if "lever" not in ac.extra:
+        centre = _bounds_data(ac)[0]
+        parent, local = [], []
+        for k, c in enumerate(centre):
+            obj = ac.gmodel.geometryObjects[k]
+            parent.append(int(obj.parentJoint))
+            local.append(np.array(obj.placement.act(c)))
+        ac.extra["lever"] = (np.array(parent, dtype=np.int64), np.array(local))
+    return ac.extra["lever"]
+
+
+def pair_bounds(ac: ArmCollision, qs) -> np.ndarray:
+    """``clearance_bound``'s lower bounds (m) of every collision pair's distance (part
+    sphere to obstacle box) for many configurations at once, (k, pairs): the same numbers
+    to rounding (1e-15 m), from the batch joint frames instead of a placement update
+    per configuration."""
+    _, radius, lo, hi, _ = _bounds_data(ac)
+    parent, local = _part_lever(ac)
+    rot, pos = joint_frames(ac.robot, qs)
+    c = np.einsum("kpij,pj->kpi", rot[:, parent], local) + pos[:, parent]  # (k, parts, 3)
+    c = c[:, ac.pair_robot]
+    return np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=2) - radius
+
+
 def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False,
               below: float = np.inf) -> Clearance:
     """The smallest part-obstacle distance at joints q (exact), computing only the pairs
@@ -175,15 +202,17 @@ def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False
 
 
 def clearance_bound(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False,
-                    below: float = np.inf) -> tuple[Clearance, float]:
+                    below: float = np.inf, gap: np.ndarray | None = None) -> tuple[Clearance, float]:
     """``clearance``, and a lower bound (m) of the true smallest distance that holds
     whatever ``below`` is: the smaller of the pairs computed and the bounds of those
-    that were not (exact where every pair near enough was computed)."""
+    that were not (exact where every pair near enough was computed). ``gap``: the
+    pairs' bounds at q (``pair_bounds``), where the caller has them."""
     pin.updateGeometryPlacements(ac.robot.model, ac.robot.data, ac.gmodel, ac.gdata, np.asarray(q, dtype=float))
     centre, radius, lo, hi, tip_mask = _bounds_data(ac)
-    # the robot parts' placements come first in oMg: zip stops at the last part
-    c = np.array([placement.act(local) for placement, local in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
-    gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1) - radius
+    if gap is None:
+        # the robot parts' placements come first in oMg: zip stops at the last part
+        c = np.array([placement.act(local) for placement, local in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
+        gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1) - radius
     tip_d = float(gap[tip_mask].min()) if tip_mask.any() else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
         tip_d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(np.nonzero(tip_mask)[0][0])).min_distance)

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from weldop.collision.arm import ArmCollision, Clearance, clearance, clearance_bound, reach_per_axis
+from weldop.collision.arm import (ArmCollision, Clearance, _bounds_data, clearance_bound, pair_bounds,
+                                  reach_per_axis)
 from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
@@ -58,8 +59,17 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
     """Check a motion through the configurations ``qs`` (joint interpolation between them)."""
     worst = None
     dense = densify(ac.robot, qs)
-    for q in dense:
-        c = clearance(ac, q, tip_contact_allowed, np.inf if worst is None else worst.distance)
+    if not dense:
+        return MotionCheck(True, None, 0)
+    gaps = pair_bounds(ac, dense)  # (samples, pairs): which samples can come nearer than the worst so far
+    tip = _bounds_data(ac)[4]
+    inner = gaps[:, ~tip] if tip_contact_allowed else gaps
+    nearest = inner.min(axis=1) if inner.shape[1] else np.full(len(dense), np.inf)
+    tip_clear = gaps[:, tip].min(axis=1) > 0.0 if tip_contact_allowed and tip.any() else np.ones(len(dense), bool)
+    for q, gap, near, tip_ok in zip(dense, gaps, nearest, tip_clear):
+        if worst is not None and near > max(worst.distance, 0.0) and tip_ok:
+            continue  # no pair can be nearer than the worst so far, nor the tip touch: as clearance would find
+        c = clearance_bound(ac, q, tip_contact_allowed, np.inf if worst is None else worst.distance, gap)[0]
         if worst is None or c.distance < worst.distance:
             worst = c
         if tip_contact_allowed and c.tip_distance <= 0.0:
