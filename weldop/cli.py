@@ -246,7 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
                         + ", or none with --random; pr1002 is bundled too)")
     b.add_argument("--random", type=int, nargs="+", default=None, metavar="N",
                    help="also random uniform instances of N nodes (from --seed), measured against their "
-                        "Held-Karp lower bound")
+                        "Held-Karp lower bound (and rand1000-s1 against its bundled best-known tour too)")
     b.add_argument("--algorithms", default="gcpso,gcpso-ls,pso,ga,gpso,cpso", help="comma-separated")
     b.add_argument("--runs", type=int, default=30)
     b.add_argument("--pop", type=int, default=100)

@@ -5,12 +5,13 @@ import numpy as np
 import pytest
 
 from weldop.cli import main
+from weldop.errors import InputError
 from weldop.sequence import Problem, solve
 from weldop.sequence import ils
 from weldop.sequence.bound import held_karp_bound
 from weldop.sequence.exact import held_karp
 from weldop.sequence.gcpso import draw_kicks, improve, search_space
-from weldop.sequence.tsplib import bundled, random_uniform, read_tsplib
+from weldop.sequence.tsplib import best_known_tour, bundled, random_uniform, read_tour, read_tsplib
 
 
 def euclidean(rng, n):
@@ -148,6 +149,35 @@ def test_bench_tsp_random_reports_the_gap_to_the_bound(capsys):
     assert fields[1] == "gcpso-ls" and fields[2:4] == ["HK", "bound"]
     best, mean = float(fields[5]), float(fields[6])
     assert 0.0 <= best <= mean < 3.0  # at or above the bound, and near it
+
+
+def test_the_bundled_best_known_tour_of_rand1000_is_as_long_as_it_says_and_2_opt_optimal():
+    import re
+
+    inst = random_uniform(1000, 1)
+    tour = best_known_tour(inst)
+    text = bundled("rand1000-s1").with_suffix(".tour").read_text()
+    stated = float(re.search(r"length (\d+)", text).group(1))
+    xy = np.random.default_rng([1000, 1]).integers(0, 1_000_000, size=(1000, 2)).astype(float)
+    nxt = np.roll(tour, -1)
+    edge = np.floor(np.hypot(*(xy[tour] - xy[nxt]).T) + 0.5)  # EUC_2D from the coordinates, not the matrix
+    assert edge.sum() == stated == Problem(inst.cost).length(tour)
+    # no 2-opt move shortens it: edges (i, i+1) and (j, j+1) replaced by (i, j) and (i+1, j+1)
+    c = inst.cost
+    gain = edge[:, None] + edge[None, :] - c[tour[:, None], tour[None, :]] - c[nxt[:, None], nxt[None, :]]
+    k = np.arange(1000)
+    same_or_next = np.abs(k[:, None] - k[None, :]) % 999 <= 1  # one edge, or two sharing a node
+    assert np.where(same_or_next, -np.inf, gain).max() <= 0.0
+    assert best_known_tour(random_uniform(60, 1)) is None
+
+
+def test_a_tour_file_missing_a_node_is_refused(tmp_path):
+    p = tmp_path / "t.tour"
+    p.write_text("NAME : t\nTYPE : TOUR\nDIMENSION : 4\nTOUR_SECTION\n1\n2\n2\n4\n-1\nEOF\n")
+    with pytest.raises(InputError, match="each of the 4 nodes once"):
+        read_tour(p, 4)
+    p.write_text("TOUR_SECTION\n3 1\n4 2\n-1\n")
+    assert read_tour(p, 4).tolist() == [2, 0, 3, 1]
 
 
 def test_bench_tsp_refuses_a_silly_random_size(capsys):

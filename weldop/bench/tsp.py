@@ -7,6 +7,8 @@ per run. The reference is the optimum where the file gives it (``--optimum``
 otherwise); for a generated random instance (``--random N``, whose optimum nobody
 knows) it is the Held-Karp lower bound, which lies at or below the optimum, so the
 gap printed is at least the true gap (on random uniform instances about 0.7 % more);
+where a best-known tour of it is bundled (``rand1000-s1``), the mean gap to that tour's
+length, at least the optimum, is printed too: at most the true gap, which lies between;
 ``--json`` keeps one record per run with its convergence curve, ``--plot`` draws the
 mean convergence curves (the paper's Fig. 2). Compilation of the kernels happens in a
 warm-up run before any timing.
@@ -25,7 +27,7 @@ from weldop.errors import InputError
 from weldop.sequence import ALGORITHMS, Problem, nearest_neighbour, solve
 from weldop.sequence.bound import held_karp_bound
 from weldop.sequence.gcpso import improve
-from weldop.sequence.tsplib import Instance, bundled, random_uniform, read_tsplib
+from weldop.sequence.tsplib import Instance, best_known_tour, bundled, random_uniform, read_tsplib
 
 
 def warm_up(algorithms: list[str]) -> None:
@@ -66,6 +68,8 @@ def run(instances: list[str], algorithms: list[str], runs: int, population: int,
     for inst in insts:
         opt, kind = reference(inst, optimum if inst.path is not None else None)
         problem = Problem(inst.cost)
+        tour = best_known_tour(inst)
+        known = None if tour is None else problem.length(tour)
         for alg in algorithms:
             for r in range(runs):
                 t0 = time.perf_counter()
@@ -74,7 +78,9 @@ def run(instances: list[str], algorithms: list[str], runs: int, population: int,
                 records.append({
                     "instance": inst.name, "algorithm": alg, "run": r, "seed": seed + r,
                     "length": res.cost, "gap_pct": 100.0 * (res.cost - opt) / opt, "seconds": dt,
-                    "reference": opt, "reference_kind": kind, "curve": [float(v) for v in res.curve],
+                    "reference": opt, "reference_kind": kind, "best_known": known,
+                    "best_known_gap_pct": None if known is None else 100.0 * (res.cost - known) / known,
+                    "curve": [float(v) for v in res.curve],
                 })
             progress(f"{inst.name} {alg}: {runs} runs")
     table = format_table(records, population, iterations, runs)
@@ -88,9 +94,10 @@ def run(instances: list[str], algorithms: list[str], runs: int, population: int,
 
 def format_table(records: list[dict], population: int, iterations: int, runs: int) -> str:
     lines = [f"TSP comparison: population {population}, {iterations} iterations, {runs} runs per cell; gaps to the "
-             "reference (the optimum, or the Held-Karp lower bound: at least the true gap)",
+             "reference (the optimum, or the Held-Karp lower bound: at least the true gap); known gap: the mean gap "
+             "to a bundled best-known tour (at most the true gap)",
              f"{'instance':<14} {'algorithm':<9} {'reference':>18} {'best gap %':>10} {'mean gap %':>10} "
-             f"{'std gap %':>9} {'mean s/run':>10} {'median s/run':>12}"]
+             f"{'std gap %':>9} {'known gap %':>11} {'mean s/run':>10} {'median s/run':>12}"]
     keys = []
     for r in records:
         k = (r["instance"], r["algorithm"])
@@ -102,8 +109,10 @@ def format_table(records: list[dict], population: int, iterations: int, runs: in
         secs = [r["seconds"] for r in rs]
         std = statistics.pstdev(gaps) if len(gaps) > 1 else 0.0
         ref = f"{rs[0]['reference_kind']} {rs[0]['reference']:.0f}"
+        known = "-" if rs[0].get("best_known") is None else \
+            f"{statistics.mean(r['best_known_gap_pct'] for r in rs):.2f}"
         lines.append(f"{inst:<14} {alg:<9} {ref:>18} {min(gaps):>10.2f} {statistics.mean(gaps):>10.2f} {std:>9.2f} "
-                     f"{statistics.mean(secs):>10.3f} {statistics.median(secs):>12.3f}")
+                     f"{known:>11} {statistics.mean(secs):>10.3f} {statistics.median(secs):>12.3f}")
     return "\n".join(lines)
 
 

@@ -104,6 +104,34 @@ def random_uniform(n: int, seed: int) -> Instance:
     return Instance(f"rand{n}-s{seed}", cost, None, None)
 
 
+def read_tour(path: str | Path, n: int) -> np.ndarray:
+    """A TSPLIB TOUR file's tour as 0-based node indices, checked to visit each of the n
+    nodes once."""
+    p = Path(path)
+    nodes, section = [], False
+    for raw in p.read_text(encoding="utf-8", errors="replace").splitlines():
+        line = raw.strip()
+        if line.upper() == "TOUR_SECTION":
+            section = True
+        elif section:
+            for v in line.split():
+                if v in ("-1", "EOF"):
+                    section = False
+                    break
+                nodes.append(int(v) - 1)
+    tour = np.array(nodes, dtype=np.int64)
+    if len(tour) != n or not np.array_equal(np.sort(tour), np.arange(n)):
+        raise InputError(str(p), "TOUR_SECTION", f"expected each of the {n} nodes once")
+    return tour
+
+
+def best_known_tour(inst: Instance) -> np.ndarray | None:
+    """The bundled best-known tour of a generated instance (``bench/tsplib/<name>.tour``),
+    or None: its length is at least the optimum, so the gap to it is at most the true gap."""
+    p = bundled(inst.name).with_suffix(".tour")
+    return read_tour(p, len(inst.cost)) if inst.path is None and p.is_file() else None
+
+
 def bundled(name: str) -> Path:
     """Path of a TSPLIB instance shipped with weldop (berlin52, eil51, eil76, kroA100,
     st70, pr1002)."""
