@@ -16,6 +16,7 @@ from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
 MAX_TCP_STEP = 0.005
+BOUNDS_FROM = 16  # samples from which check_motion bounds them all at once (fewer: the batch's fixed cost is more)
 PROVEN_SLACK = 1e-6  # m kept below a lower bound before its neighbours count as proven (distance rounding)
 
 
@@ -61,11 +62,14 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
     dense = densify(ac.robot, qs)
     if not dense:
         return MotionCheck(True, None, 0)
-    gaps = pair_bounds(ac, dense)  # (samples, pairs): which samples can come nearer than the worst so far
-    tip = _bounds_data(ac)[4]
-    inner = gaps[:, ~tip] if tip_contact_allowed else gaps
-    nearest = inner.min(axis=1) if inner.shape[1] else np.full(len(dense), np.inf)
-    tip_clear = gaps[:, tip].min(axis=1) > 0.0 if tip_contact_allowed and tip.any() else np.ones(len(dense), bool)
+    if len(dense) >= BOUNDS_FROM:  # (samples, pairs): which samples can come nearer than the worst so far
+        gaps = pair_bounds(ac, dense)
+        tip = _bounds_data(ac)[4]
+        inner = gaps[:, ~tip] if tip_contact_allowed else gaps
+        nearest = inner.min(axis=1) if inner.shape[1] else np.full(len(dense), np.inf)
+        tip_clear = gaps[:, tip].min(axis=1) > 0.0 if tip_contact_allowed and tip.any() else np.ones(len(dense), bool)
+    else:  # a short motion: each sample bounds its own pairs
+        gaps, nearest, tip_clear = [None] * len(dense), np.full(len(dense), -np.inf), np.ones(len(dense), bool)
     for q, gap, near, tip_ok in zip(dense, gaps, nearest, tip_clear):
         if worst is not None and near > max(worst.distance, 0.0) and tip_ok:
             continue  # no pair can be nearer than the worst so far, nor the tip touch: as clearance would find
