@@ -179,8 +179,8 @@ def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
     attract = np.where(free, np.maximum(d, 1e-3) ** -options.beta, 0.0)
     attract = np.pad(attract, 1)  # a blocked border: no bounds checks in the walk
     path, _, _ = _aco(attract, start + 1, goal + 1, OFFSETS, options.alpha, options.rho, options.q,
-                   options.iterations, options.ants, options.tau0, max_steps, int(seed),
-                   options.give_up_iterations)
+                      options.iterations, options.ants, options.tau0, max_steps, int(seed),
+                      options.give_up_iterations)
     return path - 1 if len(path) else path
 
 

@@ -178,6 +178,12 @@ def _part_lever(ac: ArmCollision) -> tuple[np.ndarray, np.ndarray]:
     return ac.extra["lever"]
 
 
+def tip_pairs(ac: ArmCollision) -> np.ndarray:
+    """Per collision pair, whether it is the tool tip against the workpiece (the pair a
+    weld may touch)."""
+    return _bounds_data(ac)[4]
+
+
 def pair_bounds(ac: ArmCollision, qs) -> np.ndarray:
     """``clearance_bound``'s lower bounds (m) of every collision pair's distance (part
     sphere to obstacle box) for many configurations at once, (k, pairs): the same numbers

@@ -10,8 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from weldop.collision.arm import (ArmCollision, Clearance, _bounds_data, clearance_bound, pair_bounds,
-                                  reach_per_axis)
+from weldop.collision.arm import ArmCollision, Clearance, clearance_bound, pair_bounds, reach_per_axis, tip_pairs
 from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
@@ -64,7 +63,7 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
         return MotionCheck(True, None, 0)
     if len(dense) >= BOUNDS_FROM:  # (samples, pairs): which samples can come nearer than the worst so far
         gaps = pair_bounds(ac, dense)
-        tip = _bounds_data(ac)[4]
+        tip = tip_pairs(ac)
         inner = gaps[:, ~tip] if tip_contact_allowed else gaps
         nearest = inner.min(axis=1) if inner.shape[1] else np.full(len(dense), np.inf)
         tip_clear = gaps[:, tip].min(axis=1) > 0.0 if tip_contact_allowed and tip.any() else np.ones(len(dense), bool)
