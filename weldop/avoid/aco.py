@@ -34,7 +34,7 @@ class ACOOptions:
     ants: int = 50
     tau0: float = 0.5
     max_steps_factor: float = 6.0  # an ant gives up after this many times the straight distance in steps
-    give_up_iterations: int = 25  # the colony stops when no ant has arrived in this many iterations
+    give_up_iterations: int = 10  # the colony stops when no ant has arrived in this many iterations
 
 
 @njit(cache=True)
