@@ -178,6 +178,9 @@ def test_a_tour_file_missing_a_node_is_refused(tmp_path):
         read_tour(p, 4)
     p.write_text("TOUR_SECTION\n3 1\n4 2\n-1\n")
     assert read_tour(p, 4).tolist() == [2, 0, 3, 1]
+    p.write_text("TOUR_SECTION\n3 1\nfour 2\n-1\n")
+    with pytest.raises(InputError, match="expected node numbers, got 'four'"):
+        read_tour(p, 4)
 
 
 def test_bench_tsp_refuses_a_silly_random_size(capsys):

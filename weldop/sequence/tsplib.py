@@ -118,6 +118,8 @@ def read_tour(path: str | Path, n: int) -> np.ndarray:
                 if v in ("-1", "EOF"):
                     section = False
                     break
+                if not v.isdigit():
+                    raise InputError(str(p), "TOUR_SECTION", f"expected node numbers, got {v!r}")
                 nodes.append(int(v) - 1)
     tour = np.array(nodes, dtype=np.int64)
     if len(tour) != n or not np.array_equal(np.sort(tour), np.arange(n)):
