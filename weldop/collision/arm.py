@@ -164,18 +164,24 @@ def _bounds_data(ac: ArmCollision):
     return ac.extra["bounds"]
 
 
-def _part_lever(ac: ArmCollision) -> tuple[np.ndarray, np.ndarray]:
-    """Per robot part the joint that carries it (index into ``joint_frames``) and its
-    bounding sphere's centre in that joint's frame (cached)."""
+def _part_lever(ac: ArmCollision) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per robot part the joint that carries it (index into ``joint_frames``), its
+    bounding sphere's centre in that joint's frame and its radius, m (cached)."""
     if "lever" not in ac.extra:
         centre = _bounds_data(ac)[0]
-        parent, local = [], []
+        parent, local, radius = [], [], []
         for k, c in enumerate(centre):
             obj = ac.gmodel.geometryObjects[k]
             parent.append(int(obj.parentJoint))
             local.append(np.array(obj.placement.act(c)))
-        ac.extra["lever"] = (np.array(parent, dtype=np.int64), np.array(local))
+            radius.append(float(obj.geometry.aabb_radius))  # its local AABB computed by _bounds_data
+        ac.extra["lever"] = (np.array(parent, dtype=np.int64), np.array(local), np.array(radius))
     return ac.extra["lever"]
+
+
+def _sphere_box_gap(c: np.ndarray, lo: np.ndarray, hi: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """Gap (m) between spheres (centres c, (..., 3)) and boxes (lo, hi): at most their distance."""
+    return np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=-1) - radius
 
 
 def tip_pairs(ac: ArmCollision) -> np.ndarray:
@@ -190,11 +196,10 @@ def pair_bounds(ac: ArmCollision, qs) -> np.ndarray:
     to rounding (1e-15 m), from the batch joint frames instead of a placement update
     per configuration."""
     _, radius, lo, hi, _ = _bounds_data(ac)
-    parent, local = _part_lever(ac)
+    parent, local, _ = _part_lever(ac)
     rot, pos = joint_frames(ac.robot, qs)
     c = np.einsum("kpij,pj->kpi", rot[:, parent], local) + pos[:, parent]  # (k, parts, 3)
-    c = c[:, ac.pair_robot]
-    return np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=2) - radius
+    return _sphere_box_gap(c[:, ac.pair_robot], lo, hi, radius)
 
 
 def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False,
@@ -218,7 +223,7 @@ def clearance_bound(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool =
     if gap is None:
         # the robot parts' placements come first in oMg: zip stops at the last part
         c = np.array([placement.act(local) for placement, local in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
-        gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=1) - radius
+        gap = _sphere_box_gap(c, lo, hi, radius)
     tip_d = float(gap[tip_mask].min()) if tip_mask.any() else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
         tip_d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(np.nonzero(tip_mask)[0][0])).min_distance)
@@ -251,13 +256,9 @@ def reach_per_axis(ac: ArmCollision) -> np.ndarray:
     if "reach" not in ac.extra:
         model = ac.robot.model
         reach = np.zeros(model.nq)
-        for k in range(len(ac.robot_names)):
-            obj = ac.gmodel.geometryObjects[k]
-            geom = obj.geometry
-            geom.computeLocalAABB()
-            dist = float(np.linalg.norm(obj.placement.translation + obj.placement.rotation @ np.array(geom.aabb_center))
-                         + geom.aabb_radius)  # from the origin of the joint that carries the part
-            joint = obj.parentJoint
+        for joint, lever, radius in zip(*_part_lever(ac)):
+            dist = float(np.linalg.norm(lever) + radius)  # from the origin of the joint that carries the part
+            joint = int(joint)
             while joint > 0:  # up the tree: each joint that moves the part
                 iq = model.joints[joint].idx_q
                 reach[iq] = max(reach[iq], dist)
