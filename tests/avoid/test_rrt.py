@@ -1,6 +1,7 @@
 """RRT-Connect against brute force on 2-D scenes: it finds a valid path whenever a fine
 grid search says start and goal are connected (easy scenes), returns None when a wall
-separates them, and is deterministic for a seed. Then on the arm: a move of the upright
+separates them, and is deterministic for a seed. ``tighten`` against the exact chord and
+the best via point of a grid search. Then on the arm: a move of the upright
 side-frame cell that no TCP route gives is found in joint space and passes the
 whole-arm check."""
 
@@ -9,7 +10,7 @@ from collections import deque
 import numpy as np
 import pytest
 
-from weldop.avoid.rrt import RRTOptions, quicken, rrt_connect, shortcut
+from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, shortcut, tighten
 
 
 def scene(rng, n):
@@ -127,6 +128,44 @@ def test_quicken_comes_near_the_best_via_point_of_a_grid_search():
     untouched = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2),
                         RRTOptions(quicken_trials=0))
     assert all(np.array_equal(a, b) for a, b in zip(untouched, path))
+
+
+def _length(path):
+    return sum(float(np.linalg.norm(b - a)) for a, b in zip(path[:-1], path[1:]))
+
+
+def test_tighten_pulls_a_free_zigzag_onto_its_chord():
+    """In free space every sweep leaves the path no longer, and the sweeps converge on the
+    straight chord (the exact shortest path); a point not ``movable`` stays where it is."""
+    rng = np.random.default_rng(5)
+    path = [np.zeros(3)] + [rng.uniform(-1, 1, 3) for _ in range(5)] + [np.ones(3)]
+    lengths, p = [_length(path)], path
+    for _ in range(40):
+        p, _ = tighten(p, lambda a, b: True, TightenOptions(passes=1))
+        lengths.append(_length(p))
+    assert all(b <= a + 1e-12 for a, b in zip(lengths[:-1], lengths[1:]))
+    out, moved = tighten(path, lambda a, b: True, TightenOptions(passes=400))
+    assert moved and abs(_length(out) - np.sqrt(3.0)) < 1e-9
+    assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+    held, _ = tighten(path, lambda a, b: True, movable=[True, True, True, False, True, True, True])
+    assert np.array_equal(held[3], path[3]) and _length(held) < _length(path)
+
+
+def test_tighten_comes_near_the_best_via_point_round_a_disc():
+    """A via point set far out over a disc comes down to within 2 % of the length through
+    the best via point (the two tangents' crossing, exact; 0.2 % with steps down to 1/128),
+    every piece still valid; with a piece cost that a move towards the midpoint never lowers, nothing moves."""
+    valid, segment = make_checks([(np.array([0.5, 0.5]), 0.2)])
+    start, goal = np.array([0.05, 0.5]), np.array([0.95, 0.5])
+    path = [start, np.array([0.5, 0.98]), goal]
+    out, moved = tighten(path, segment, TightenOptions(passes=100), valid=valid)
+    best = 2.0 * 0.45 / np.cos(np.arcsin(0.2 / 0.45))  # through (0.5, 0.5 + 0.45 tan(asin(0.2/0.45)))
+    assert moved and all(segment(a, b) for a, b in zip(out[:-1], out[1:])) and valid(out[1])
+    assert best <= _length(out) <= 1.02 * best  # the finest step: 1/8 of the way left to the midpoint
+    fine, _ = tighten(path, segment, TightenOptions(steps=tuple(0.5 ** k for k in range(8)), passes=100), valid=valid)
+    assert best <= _length(fine) <= 1.002 * best
+    same, moved = tighten(path, segment, valid=valid, piece_cost=lambda a, b: -float(np.linalg.norm(b - a)))
+    assert not moved and all(np.array_equal(a, b) for a, b in zip(same, path))
 
 
 @pytest.mark.slow

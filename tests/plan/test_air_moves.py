@@ -130,11 +130,12 @@ def test_relaxing_moves_a_detour_via_to_its_neighbours_midpoint(world, golden_st
 
 def test_the_joint_space_planner_keeps_the_tcp_above_the_floor_and_off_the_fixtures():
     """The side frame's T_ROB1 move 19 -> 23 (no TCP route works for the arm): with the
-    plan's seed, RRT-Connect checked whole-arm alone dips the TCP 39.7 mm below the floor
-    (the floor is no obstacle of the arm model); with the avoidance context every sample
-    of every piece keeps the floor and the fixtures' safety distance, as a TCP route does."""
+    plan's seed, RRT-Connect checked whole-arm alone (its path not tightened) dips the TCP
+    below the floor (the floor is no obstacle of the arm model); with the avoidance context
+    every sample of every piece, tightened or not, keeps the floor and the fixtures'
+    safety distance, as a TCP route does."""
     from conftest import ROOT
-    from weldop.avoid.rrt import RRTOptions
+    from weldop.avoid.rrt import RRTOptions, TightenOptions
     from weldop.cell import load_cell
     from weldop.collision.motion import densify
     from weldop.collision.points import min_fixture_distance
@@ -153,11 +154,11 @@ def test_the_joint_space_planner_keeps_the_tcp_above_the_floor_and_off_the_fixtu
         chain = [qa] + [v.q for v in vias] + [qb]
         return np.vstack([tcp_points(robot, [x] + densify(robot, [x, y])) for x, y in zip(chain[:-1], chain[1:])])
 
-    options, seed = RRTOptions(quicken_trials=0), seed_for(1, 19, 23)
-    unguarded = tcp_along(joint_space_move(cell, robot, ac, a, b, seed, options, 0.005))
+    options, seed, slack = RRTOptions(quicken_trials=0), seed_for(1, 19, 23), TightenOptions(passes=0)
+    unguarded = tcp_along(joint_space_move(cell, robot, ac, a, b, seed, options, 0.005, None, slack))
     assert unguarded[:, 2].min() < cell.process.floor_z
-    for trials in (0, 50):
-        vias = joint_space_move(cell, robot, ac, a, b, seed, RRTOptions(quicken_trials=trials), 0.005, ctx)
+    for trials, taut in ((0, slack), (50, slack), (50, TightenOptions())):
+        vias = joint_space_move(cell, robot, ac, a, b, seed, RRTOptions(quicken_trials=trials), 0.005, ctx, taut)
         world = tcp_along(vias)
         assert world[:, 2].min() >= ctx.floor_z  # the floor plus the safety distance
         assert min_fixture_distance(cell.fixtures, world).min() >= cell.process.safety_distance

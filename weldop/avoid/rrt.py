@@ -149,3 +149,43 @@ def quicken(path: list[np.ndarray], piece_cost: Callable[[np.ndarray, np.ndarray
                 and segment_valid(q, path[k + 1])):
             path[k], (costs[k - 1], costs[k]) = q, after
     return path
+
+
+@dataclass(frozen=True)
+class TightenOptions:
+    steps: tuple[float, ...] = (1.0, 0.5, 0.25, 0.125)  # fractions of the way to the neighbours' midpoint tried
+    passes: int = 6  # sweeps over the path at most (it stops at the first that moves nothing)
+
+
+def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOptions = TightenOptions(),
+            movable: list[bool] | None = None, valid: Callable[[np.ndarray], bool] | None = None,
+            piece_cost: Callable[[np.ndarray, np.ndarray], float] | None = None) -> tuple[list[np.ndarray], bool]:
+    """The path with its inner configurations (those ``movable``, default all) moved
+    towards the midpoint of their neighbours, the largest of ``options.steps`` that keeps
+    the point ``valid`` and both segments beside it valid (and, given ``piece_cost``,
+    makes the two pieces cheaper together); sweeps repeated until one moves nothing. Any
+    norm of the joint path is never longer after a move (the sum of the distances to two
+    points is convex and least at their midpoint): a taut string where the detours of a
+    TCP route or a sampling planner left slack. Returns (path, whether a point moved)."""
+    path = [np.array(q, dtype=float) for q in path]
+    movable = movable or [True] * len(path)
+    moved = False
+    for _ in range(options.passes):
+        moved_now = False
+        for i in range(1, len(path) - 1):
+            if not movable[i]:
+                continue
+            q, mid = path[i], 0.5 * (path[i - 1] + path[i + 1])
+            before = None if piece_cost is None else piece_cost(path[i - 1], q) + piece_cost(q, path[i + 1])
+            for f in options.steps:
+                qn = q + f * (mid - q)
+                if before is not None and piece_cost(path[i - 1], qn) + piece_cost(qn, path[i + 1]) >= before - 1e-9:
+                    continue
+                if ((valid is None or valid(qn)) and segment_valid(path[i - 1], qn)
+                        and segment_valid(qn, path[i + 1])):
+                    path[i] = qn
+                    moved = moved_now = True
+                    break
+        if not moved_now:
+            break
+    return path, moved

@@ -56,7 +56,7 @@ ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", 
                 "joint_space_pairs", "config_retries", "exact_up_to", "retries", "measured_rounds", "measured_slack",
                 "measured_within",
                 "alpha", "beta", "sync_cost",
-                "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials"}
+                "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials", "tighten_passes", "phase_shifts"}
 # held_karp: 2^n n; shortcut 0/1; measured_within a fraction
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "measured_within": 1.0}
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with

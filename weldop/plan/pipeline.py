@@ -512,10 +512,11 @@ def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
 
 
 def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list,
-                      options: list[tuple[list, Built]], trace: list[dict]) -> Coordinated:
+                      options: list[tuple[list, Built]], trace: list[dict], directions: bool = True) -> Coordinated:
     """The rendezvous of the robots for each option of the second robot's program
-    ((order, built): as sequenced, and the other way round when both were built), the
-    earlier plan end kept; the exact robot-robot clearance (every pair) on the clock of the result."""
+    ((order, built): as sequenced, and the other way round when both were built, or, not
+    ``directions``, other orders), the earliest plan end kept; the exact robot-robot
+    clearance (every pair) on the clock of the result."""
     jobs = []
     for _, b in options:
         raws = [p.raws for p in programs]
@@ -526,7 +527,7 @@ def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list
     best = min(range(len(options)), key=lambda k: (results[k].end, k))
     if results[best].at_steps is None:
         return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0].error)
-    if len(options) == 2:
+    if directions and len(options) == 2:
         ends = ", ".join(f"{results[k].end:.3f} s {('as chosen', 'the other way')[k]}" for k in range(2))
         trace.append({"rule": f"direction: both of {env.robots[1].task}'s directions "
                       f"coordinated: plan end {ends}", "kept": best == 1})
@@ -755,6 +756,42 @@ def solve_side_by_side(env: Stages, sets: list[tuple[str, list[int]]]) -> None:
             env.robot_time.remember(task, ids, result)
 
 
+def cyclic_shifts(problem: Problem, pos: dict[int, int], order: list[int], count: int) -> list[list[int]]:
+    """The ``count`` cyclic shifts of ``order`` (each robot's cycle leaves home and comes
+    back: starting at another joint changes only the moves out of home, back home and the
+    one that joins the old ends) that ``problem``'s estimate finds quickest, quickest
+    first (the order itself not among them). Shifting one robot's cycle shifts when it is
+    where the other robot works, which the rendezvous then need not wait for."""
+    if len(order) < 2 or count <= 0:
+        return []
+    x = [pos[j] for j in order]
+    base = problem.start_cost[x[0]] + problem.end_cost[x[-1]]
+    extra = [problem.start_cost[x[k]] + problem.end_cost[x[k - 1]] + problem.cost[x[-1], x[0]]
+             - problem.cost[x[k - 1], x[k]] - base for k in range(1, len(x))]
+    best = sorted(range(1, len(x)), key=lambda k: (extra[k - 1], k))[:count]
+    return [order[k:] + order[:k] for k in best]
+
+
+def _program_job(env: Stages, index: int, order: list[int]) -> Built:
+    return program_robot(env, index, order)
+
+
+def phase_shifted(env: Stages, run: Coordinated) -> Coordinated | None:
+    """The second robot's order started at other joints (``cyclic_shifts``,
+    ``interlocks.phase_shifts`` of them), each programmed and coordinated with the first
+    robot's program as it is; the earliest plan end, or None (none to try, or no shift
+    programmed)."""
+    pos, problem, _ = env.robot_time.matrix(env.robots[1].task)
+    shifts = cyclic_shifts(problem, pos, run.programs[1].order, env.options.interlocks.phase_shifts)
+    built = env.side_by_side(_program_job, [(1, order) for order in shifts])
+    options = [(order, b) for order, b in zip(shifts, built) if b.raws is not None]
+    if not options:
+        return None
+    timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
+    alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False)
+    return None if alt.error is not None else alt
+
+
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
     """The assignment coordinated; where the robots wait for each other, the second
     robot's order reversed as well (if not coordinated already), and (also where it has no
@@ -779,6 +816,18 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
         if keep:
             run = alt
             waits = sum(sum(t.waits) for t in run.timelines)
+    if run.error is None and len(env.robots) == 2 and waits > 0.01 * run.end:
+        env.progress("coordinate: the robots wait for each other; the second robot's order started elsewhere too")
+        alt = phase_shifted(env, run)
+        if alt is not None:
+            keep = alt.end < run.end - 1e-9
+            trace.append({"rule": f"coordinated: the robots wait {waits:.3f} s for each other, so "
+                          f"{env.robots[1].task}'s order was coordinated starting at another joint too: plan end "
+                          f"{run.end:.3f} s as chosen, {alt.end:.3f} s starting at joint {alt.programs[1].order[0]}",
+                          "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
+            if keep:
+                run = dataclasses.replace(alt, trace=run.trace + alt.trace)
+                waits = sum(sum(t.waits) for t in run.timelines)
     other = nearest_split(env.cell, env.robots, env.candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         env.progress("assign: the robots wait for each other; planning the nearest-robot split too")

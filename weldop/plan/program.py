@@ -21,7 +21,7 @@ import numpy as np
 
 from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
-from weldop.avoid.rrt import RRTOptions, quicken, rrt_connect
+from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, tighten
 from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import check_motion, densify_tcp, motion_clear
 from weldop.collision.points import min_fixture_distance
@@ -88,6 +88,7 @@ class ProgramOptions:
     joint_space: RRTOptions = RRTOptions()  # the whole-arm planner of the last attempt
     joint_shortcut: bool = True  # drop via points a straight joint move can pass (joint_shortcut), relax the others
     shortcut_keep: float = 0.005  # m beyond the margin the shortcut's and relaxation's moves keep (zone room)
+    tighten_passes: int = 6  # sweeps pulling via points towards their neighbours' midpoints (tighten; 0: off)
     config_retries: int = 12  # configuration choices tried after an infeasible air move
     leg_retries: int = 3  # configuration pairs tried for one air move before the plan is refused
     joint_space_pairs: int = 2  # of those, how many get the joint-space planner (a failing search costs seconds)
@@ -184,12 +185,14 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
                     if options.joint_shortcut:
                         room = options.shortcut_keep
                         checked = joint_shortcut(robot, ac, context, wobj, a, checked, b, margin, b_clearance, room)
-                        relaxed = relax_vias(robot, ac, context, wobj, a, checked, b, margin, room)
-                        if relaxed is not checked:
+                        taut = TightenOptions(passes=options.tighten_passes)
+                        while (relaxed := relax_vias(robot, ac, context, wobj, a, checked, b, margin, room, taut)) \
+                                is not checked:
                             checked = joint_shortcut(robot, ac, context, wobj, a, relaxed, b, margin, b_clearance,
                                                      room)
                             if checked is relaxed:  # nothing dropped: the moved points' clearances are not known yet
                                 _recheck(ac, a, checked, b, margin, b_clearance)
+                                break
                     return _named(checked, a, b), tried + [f"{label}: clear"]
                 tried.append(f"{label}: {_describe(ac, _worst(ac, a, vias, b))}")
         if name == "TCP route":
@@ -201,7 +204,8 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
-    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx)
+    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx,
+                            TightenOptions(passes=options.tighten_passes))
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
@@ -210,13 +214,15 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
 
 
 def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, seed: int,
-                     options: RRTOptions, room: float = 0.0, ctx: AvoidContext | None = None) -> list[Raw] | None:
+                     options: RRTOptions, room: float = 0.0, ctx: AvoidContext | None = None,
+                     taut: TightenOptions = TightenOptions()) -> list[Raw] | None:
     """Via targets of a whole-arm joint-space path a -> b (RRT-Connect over the arm's
     joint limits, every configuration and joint-interpolated segment checked whole-arm
     with the clearance margin and, given ``ctx``, the TCP kept above the floor and the
     safety distance from the fixtures as the TCP routes keep it: ``tcp_keeps``), its via
     points then moved where the rest-to-rest times at the air speed get shorter
-    (``quicken``; the moved ones keep ``room``, m, beyond the margin), or None."""
+    (``quicken``, then towards their neighbours' midpoints: ``tighten`` with ``taut``; the
+    moved ones keep ``room``, m, beyond the margin), or None."""
     margin = cell.process.clearance_margin
     wobj_inv = inverse(cell.workpiece.pose)
     tcp_ok = tcp_keeps(robot, ctx, a.q, b.q)
@@ -236,8 +242,12 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     if path is None:
         return None
     tcp_speed, keep = cell.process.tcp_speed, margin + room  # the moved points leave room for a corner zone
-    path = quicken(path, lambda qa, qb: time_segment(robot, qa, qb, tcp_speed).duration, valid_with(keep),
-                   segment_with(keep), rng, robot.lower, robot.upper, options, scale=1.0 / robot.velocity)
+    def piece_time(qa, qb):
+        return time_segment(robot, qa, qb, tcp_speed).duration
+
+    path = quicken(path, piece_time, valid_with(keep), segment_with(keep), rng, robot.lower, robot.upper, options,
+                   scale=1.0 / robot.velocity)
+    path, _ = tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)
     out = []
     for q in path[1:-1]:
         pose = wobj_inv @ fk_tcp(robot, q)
@@ -315,33 +325,22 @@ def joint_shortcut(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.n
     return new
 
 
-RELAX_STEPS = (1.0, 0.5)  # fractions of the way to the neighbours' midpoint a via point is tried at
-RELAX_PASSES = 2
-
-
 def relax_vias(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.ndarray, a: Raw, vias: list[Raw],
-               b: Raw, margin: float, room: float = 0.0) -> list[Raw]:
+               b: Raw, margin: float, room: float = 0.0, options: TightenOptions = TightenOptions()) -> list[Raw]:
     """The via points (never a transition point) moved in joint space towards the
     midpoint of their neighbours where both MoveJ into and out of the moved point stay
-    clear (``joint_move_clear``, with ``room`` beyond the margin as in ``joint_shortcut``):
-    a shorter joint path, so a quicker move. A moved point's target is where the TCP
-    then is (the orientation of an air move is free)."""
+    clear (``joint_move_clear``, with ``room`` beyond the margin as in ``joint_shortcut``;
+    ``tighten``): a shorter joint path, so a quicker move. A moved point's target is where
+    the TCP then is (the orientation of an air move is free)."""
     chain = [a] + list(vias) + [b]
+    path, moved = tighten([r.q for r in chain],
+                          lambda qa, qb: joint_move_clear(robot, ac, ctx, qa, qb, margin + room), options,
+                          movable=[r.kind == "via" for r in chain])
+    if not moved:
+        return vias
     wobj_inv = inverse(wobj)
-    moved = False
-    for _ in range(RELAX_PASSES):
-        for i in range(1, len(chain) - 1):
-            if chain[i].kind != "via":
-                continue
-            q, mid = chain[i].q, 0.5 * (chain[i - 1].q + chain[i + 1].q)
-            for f in RELAX_STEPS:
-                qn = q + f * (mid - q)
-                if (joint_move_clear(robot, ac, ctx, chain[i - 1].q, qn, margin + room)
-                        and joint_move_clear(robot, ac, ctx, qn, chain[i + 1].q, margin + room)):
-                    chain[i] = Raw("via", "", None, wobj_inv @ fk_tcp(robot, qn), qn, "joint", "air", "air")
-                    moved = True
-                    break
-    return chain[1:-1] if moved else vias
+    return [r if np.array_equal(q, r.q) else Raw("via", "", None, wobj_inv @ fk_tcp(robot, q), q, "joint", "air", "air")
+            for r, q in zip(vias, path[1:-1])]
 
 
 def _named(vias: list[Raw], a: Raw, b: Raw) -> list[Raw]:

@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 25.597 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 25.440 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -22,8 +22,7 @@ MODULE Weld_T_ROB1
     CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
-    CONST zonedata zAir8 := [FALSE,8,12,12,1.2,12,1.2];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir10 := [FALSE,10,15,15,1.5,15,1.5];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 31, tong pose 1
@@ -38,7 +37,7 @@ MODULE Weld_T_ROB1
     CONST robtarget pA029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW029 := [[-300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV029_019_1 := [[-430.498,-268.213,160.825],[0.000000,-1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV029_019_1 := [[-421.894,-264.586,149.086],[0.000000,-1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 19, tong pose 1
     CONST robtarget pA019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW019 := [[-500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -81,8 +80,8 @@ MODULE Weld_T_ROB1
     CONST robtarget pA028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW028 := [[400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_H_1 := [[350.000,-365.000,60.000],[0.511534,-0.506255,0.506343,0.475032],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_H_2 := [[175.000,-570.516,456.231],[0.435948,-0.563715,0.563759,0.417553],[-1,-2,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_1 := [[299.620,-367.016,113.187],[0.454474,-0.533076,0.498624,0.510547],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_2 := [[182.418,-542.133,489.097],[0.463724,-0.548918,0.549513,0.426245],[-1,-2,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -108,7 +107,7 @@ MODULE Weld_T_ROB1
         MoveL pW029, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR029, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV029_019_1, vAir, zAir10, tGun1 \WObj:=wobjPart;
+        MoveJ pV029_019_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
         ! joint 19
         MoveJ pA019, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW019, vApproach, fine, tGun1 \WObj:=wobjPart;
@@ -161,8 +160,8 @@ MODULE Weld_T_ROB1
         MoveL pW028, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR028, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV028_H_1, vAir, zAir8, tGun1 \WObj:=wobjPart;
-        MoveJ pV028_H_2, vAir, zAir8, tGun1 \WObj:=wobjPart;
+        MoveJ pV028_H_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
+        MoveJ pV028_H_2, vAir, zAir5, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;

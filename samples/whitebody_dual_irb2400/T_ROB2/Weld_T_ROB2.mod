@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.497 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 31.446 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -23,8 +23,7 @@ MODULE Weld_T_ROB2
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir4 := [FALSE,4,6,6,0.6,6,0.6];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir6 := [FALSE,6,9,9,0.9,9,0.9];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir7 := [FALSE,7,10.5,10.5,1.05,10.5,1.05];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
     CONST zonedata zAir15 := [FALSE,15,22.5,22.5,2.25,22.5,2.25];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -49,7 +48,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW001 := [[-500.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV001_006_1 := [[-486.694,258.427,146.654],[0.000000,0.000000,-1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV001_006_1 := [[-485.641,258.903,144.358],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 6, tong pose -1
     CONST robtarget pA006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW006 := [[-450.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -74,7 +73,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW018 := [[500.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR018 := [[500.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV018_015_1 := [[536.909,273.214,161.669],[0.000000,0.000000,-1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV018_015_1 := [[535.221,271.829,157.501],[0.000000,0.000000,-1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 15, tong pose -1
     CONST robtarget pA015 := [[540.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW015 := [[540.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -141,7 +140,7 @@ MODULE Weld_T_ROB2
         MoveL pW001, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV001_006_1, vAir, zAir7, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
         ! joint 6
         MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -172,7 +171,7 @@ MODULE Weld_T_ROB2
         MoveL pW018, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR018, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV018_015_1, vAir, zAir6, tGun2 \WObj:=wobjPart;
+        MoveJ pV018_015_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
         ! joint 15
         MoveJ pA015, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW015, vApproach, fine, tGun2 \WObj:=wobjPart;
