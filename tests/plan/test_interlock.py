@@ -11,8 +11,9 @@ import pytest
 from weldop.collision.arm import build_arm_collision
 from weldop.errors import InputError
 from weldop.collision.pair import PairDistance, any_timing_minimum, sweep
+from weldop.plan import interlock
 from weldop.plan.interlock import (Conflicts, find_conflicts, plan_syncs, schedule_syncs, side_by_side_blocks,
-                                   unit_bounds, unit_labels, unit_samples, write_interlocks)
+                                   unit_bounds, unit_keys, unit_labels, unit_samples, write_interlocks)
 from weldop.plan.jerk import Segment, time_segment
 from weldop.plan.schedule import Timeline, apply_syncs, clock_clearance
 
@@ -49,7 +50,7 @@ def test_unit_bounds_cut_after_every_approach_point_and_retract():
     assert unit_bounds(["home", "home"]) == [1, 2]
 
 
-def test_unit_conflicts_match_brute_force_distances(pair, sample_robots):
+def test_unit_conflicts_match_brute_force_distances(pair, sample_robots, monkeypatch):
     # small moves around the place where the two tools meet, some pairs just clear, some not
     ta = [NEAR + D([0, 4, 0, 0, 0, 0]), NEAR + D([0, 10, 0, 0, 0, 0]), NEAR + D([0, 14, 0, 0, 0, 0])]
     tb = [NEAR + D([0, -4, 0, 0, 0, 0]), NEAR + D([0, 6, 0, 0, 0, 0]), NEAR + D([0, 12, 0, 0, 0, 0])]
@@ -70,6 +71,16 @@ def test_unit_conflicts_match_brute_force_distances(pair, sample_robots):
     np.testing.assert_array_equal(conf.units, brute)
     for d, part_a, part_b in conf.example.values():
         assert d < MARGIN and part_a and part_b
+    # with a memo: the same answers; asked again, none is looked for again
+    keys, memo = (unit_keys(samples[0]), unit_keys(samples[1])), {}
+    first = find_conflicts(pair, sweeps[0], sweeps[1], MARGIN, keys, memo)
+    calls = []
+    monkeypatch.setattr(interlock, "first_close_pair", lambda *a: calls.append(a))
+    again = find_conflicts(pair, sweeps[0], sweeps[1], MARGIN, keys, memo)
+    assert memo and not calls
+    for c in (first, again):
+        for name in ("units", "stand_a", "stand_b"):
+            np.testing.assert_array_equal(getattr(c, name), getattr(conf, name))
 
 
 def test_side_by_side_blocks_between_rendezvous():
@@ -252,7 +263,6 @@ def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept
 
 
 def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots):
-    from weldop.plan import interlock
 
     # robot a swings across where robot b stands welding; the crossing lies between
     # the samples of a sweep sampled only at the start, middle and end of each motion

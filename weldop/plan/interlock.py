@@ -20,6 +20,7 @@ each other in a circle (``weldop.plan.rendezvous``).
 from __future__ import annotations
 
 import copy
+import hashlib
 import math
 from dataclasses import dataclass
 
@@ -92,10 +93,41 @@ class Conflicts:
     example: dict  # (i, j) -> (distance m, part of a, part of b) of a conflicting unit pair
 
 
-def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Conflicts:
+@dataclass(frozen=True)
+class UnitKeys:
+    """What a robot's units and standing poses are, as digests of their sampled
+    configurations: a unit pair met before (the other order of a robot programmed with the
+    same moves, e.g. started at another joint) has its answer in a ``find_conflicts`` memo."""
+
+    units: tuple[bytes, ...]
+    stands: tuple[bytes, ...]  # standing at the start of each unit, then at the end of the last
+
+
+def unit_keys(samples: list[np.ndarray]) -> UnitKeys:
+    def digest(x: np.ndarray) -> bytes:
+        return hashlib.blake2b(np.ascontiguousarray(x).tobytes(), digest_size=16).digest()
+
+    return UnitKeys(tuple(digest(qs) for qs in samples),
+                    tuple(digest(qs[:1]) for qs in samples) + (digest(samples[-1][-1:]),))
+
+
+def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float,
+                   keys: tuple[UnitKeys, UnitKeys] | None = None, memo: dict | None = None) -> Conflicts:
     """Every unit pair whose sweeps come closer than ``margin`` (m), and the standing poses
-    that do (only unit pairs whose boxes come that close are looked at)."""
+    that do (only unit pairs whose boxes come that close are looked at). With ``keys`` (of
+    a's and b's units) and a ``memo`` (of this pair of robots), a unit pair or standing
+    pose whose samples were looked at before on this margin is not looked at again."""
     ua, ub = len(a.unit), len(b.unit)
+
+    def close(key, *args):  # first_close_pair(pair, *args, margin), from the memo where it is there
+        if keys is None or memo is None:
+            return first_close_pair(pair, *args)
+        key = key + (margin,)
+        if key not in memo:
+            memo[key] = first_close_pair(pair, *args)
+        return memo[key]
+
+    ka, kb = keys if keys is not None else (None, None)
     # the boxes of whole units first (each holds its parts' boxes, so its gap is at most
     # theirs); the parts' boxes only for the unit pairs those leave
     whole = box_gap(a.unit_lo.min(axis=1)[:, None], a.unit_hi.max(axis=1)[:, None],
@@ -109,7 +141,7 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
         near = np.argwhere(gaps < margin)  # only these parts' chunks can come that close
         if len(near) == 0:
             continue
-        hit = first_close_pair(pair, a, a.chunks[i], b, b.chunks[j], margin, near)
+        hit = close(keys and ("units", ka.units[i], kb.units[j]), a, a.chunks[i], b, b.chunks[j], margin, near)
         if hit is not None:
             units[i, j] = True
             example[(int(i), int(j))] = hit
@@ -120,13 +152,15 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float) -> Con
         sample = a.unit[s][:1] if s < ua else a.unit[ua - 1][-1:]
         one = chunk_boxes(a, sample)
         for j in np.nonzero(units[min(s, ua - 1)])[0]:
-            stand_a[s, j] = first_close_pair(pair, a, one, b, b.chunks[j], margin) is not None
+            stand_a[s, j] = close(keys and ("stand a", ka.stands[s], kb.units[j]), a, one, b, b.chunks[j],
+                                  margin) is not None
     stand_b = np.zeros((ua, ub + 1), dtype=bool)
     for s in range(ub + 1):
         sample = b.unit[s][:1] if s < ub else b.unit[ub - 1][-1:]
         one = chunk_boxes(b, sample)
         for i in np.nonzero(units[:, min(s, ub - 1)])[0]:
-            stand_b[i, s] = first_close_pair(pair, a, a.chunks[i], b, one, margin) is not None
+            stand_b[i, s] = close(keys and ("stand b", ka.units[i], kb.stands[s]), a, a.chunks[i], b, one,
+                                  margin) is not None
     return Conflicts(units, stand_a, stand_b, example)
 
 
@@ -231,7 +265,7 @@ class StationSyncs:
 
 def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None]]], arms: list,
                margin: float, tasks: list[str], cell_path: str,
-               options: InterlockOptions = InterlockOptions()) -> StationSyncs:
+               options: InterlockOptions = InterlockOptions(), memo: dict | None = None) -> StationSyncs:
     """The rendezvous of every pair of robots whose units conflict (``rendezvous``), as meets
     of two robots' steps (a sync before the move into those steps; the number of steps:
     after the last), the plan's end with them, the smallest robot-robot distance on the
@@ -240,22 +274,27 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     its collision model. The timelines are left as they are (``write_interlocks`` sets
     the chosen rendezvous on them). The clock is checked exactly (``clock_clearance``);
     should it find two robots closer than the margin between the samples of the sweeps,
-    their units are compared again on a margin widened by the shortfall."""
+    their units are compared again on a margin widened by the shortfall. ``memo`` (kept
+    by the caller between calls, per pair of tasks) holds the unit pairs looked at: the
+    same answers, not found again."""
     n = len(timelines)
     work = [copy.copy(t) for t in timelines]  # the waits are tried on copies
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
     pairs = {(x, y): PairDistance(arms[x], arms[y]) for x in range(n) for y in range(x + 1, n)}
     # a robot's sweep needs only its own arm: that side of any pair holding it
-    sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1,
-                    unit_samples(arms[x].robot, tl, bd, options))
-              for x, (tl, bd) in enumerate(zip(timelines, bounds))]
+    samples = [unit_samples(arms[x].robot, tl, bd, options) for x, (tl, bd) in enumerate(zip(timelines, bounds))]
+    sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1, qs)
+              for x, qs in enumerate(samples)]
+    keys = [unit_keys(qs) for qs in samples] if memo is not None else None
     wide = dict.fromkeys(pairs, margin)
     found: dict = {}  # (pair, margin) -> Conflicts
 
     def conflicts(p):
         if (p, wide[p]) not in found:
-            found[(p, wide[p])] = find_conflicts(pairs[p], sweeps[p[0]], sweeps[p[1]], wide[p])
+            found[(p, wide[p])] = find_conflicts(
+                pairs[p], sweeps[p[0]], sweeps[p[1]], wide[p], None if keys is None else (keys[p[0]], keys[p[1]]),
+                None if memo is None else memo.setdefault((tasks[p[0]], tasks[p[1]]), {}))
         return found[(p, wide[p])]
 
     def unit_times(meets):

@@ -280,6 +280,7 @@ class Stages:
     helper: Helper | None = None  # the plan's helper process (this process's copy only)
     air_moves: dict = dataclasses.field(default_factory=dict)  # task -> the air moves built (build_program's legs)
     sequenced: dict = dataclasses.field(default_factory=dict)  # _sequence_job's results (this process's)
+    conflicts: dict = dataclasses.field(default_factory=dict)  # plan_syncs' unit pairs looked at (this process's)
 
     def side_by_side(self, fn, argsets: list[tuple]) -> list:
         """fn(stages, *args) per argset, the first in the helper process (or all here)."""
@@ -505,7 +506,7 @@ def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
     tasks = [r.task for r in env.robots]
     try:
         found = plan_syncs(timelines, steps, env.arms, env.cell.process.clearance_margin, tasks,
-                           str(env.cell.path), env.options.interlocks)
+                           str(env.cell.path), env.options.interlocks, env.conflicts)
         return Syncs(found.meets, found.end, found.clock_clearance, found.any_timing_clearance)
     except InputError as exc:
         return Syncs(None, math.inf, math.inf, math.inf, exc)
