@@ -263,7 +263,6 @@ def test_both_directions_of_the_second_robot_are_coordinated_and_the_better_kept
 
 
 def test_the_clock_check_catches_what_too_coarse_sweeps_miss(pair, sample_robots):
-
     # robot a swings across where robot b stands welding; the crossing lies between
     # the samples of a sweep sampled only at the start, middle and end of each motion
     qa, qb, stand = D([60, 30, -20, 0, 40, 0]), D([-25, 30, -20, 0, 40, 0]), D([0, 25, -20, 0, 40, 0])
