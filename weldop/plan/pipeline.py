@@ -513,16 +513,17 @@ def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
 
 
 def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list,
-                      options: list[tuple[list, Built]], trace: list[dict], directions: bool = True) -> Coordinated:
-    """The rendezvous of the robots for each option of the second robot's program
-    ((order, built): as sequenced, and the other way round when both were built, or, not
-    ``directions``, other orders), the earliest plan end kept; the exact robot-robot
-    clearance (every pair) on the clock of the result."""
+                      options: list[tuple[list, Built]], trace: list[dict], directions: bool = True,
+                      index: int = 1) -> Coordinated:
+    """The rendezvous of the robots for each option of robot ``index``'s program ((order,
+    built): the second robot's as sequenced, and the other way round when both were built,
+    or, not ``directions``, other orders), the earliest plan end kept; the exact
+    robot-robot clearance (every pair) on the clock of the result."""
     jobs = []
     for _, b in options:
         raws = [p.raws for p in programs]
         tls = list(timelines)
-        raws[1], tls[1] = b.raws, b.timeline
+        raws[index], tls[index] = b.raws, b.timeline
         jobs.append((raws, tls))
     results: list[Syncs] = env.side_by_side(_coordinate_job, jobs)
     best = min(range(len(options)), key=lambda k: (results[k].end, k))
@@ -533,8 +534,8 @@ def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list
         trace.append({"rule": f"direction: both of {env.robots[1].task}'s directions "
                       f"coordinated: plan end {ends}", "kept": best == 1})
     order, chosen = options[best]
-    programs[1] = dataclasses.replace(programs[1], order=order, raws=chosen.raws)
-    timelines[1] = chosen.timeline
+    programs[index] = dataclasses.replace(programs[index], order=order, raws=chosen.raws)
+    timelines[index] = chosen.timeline
     interlocks = write_interlocks(timelines, results[best].at_steps)
     robot_clear = min(clock_minimum(timelines[x], timelines[y], PairDistance(programs[x].arm, programs[y].arm))
                       for x in range(len(programs)) for y in range(x + 1, len(programs)))
@@ -777,26 +778,31 @@ def _program_job(env: Stages, index: int, order: list[int]) -> Built:
     return program_robot(env, index, order)
 
 
-def phase_shifted(env: Stages, run: Coordinated) -> Coordinated | None:
-    """The second robot's order started at other joints (``cyclic_shifts``,
-    ``interlocks.phase_shifts`` of them), each programmed and coordinated with the first
-    robot's program as it is; the earliest plan end, or None (none to try, or no shift
-    programmed)."""
-    pos, problem, _ = env.robot_time.matrix(env.robots[1].task)
-    shifts = cyclic_shifts(problem, pos, run.programs[1].order, env.options.interlocks.phase_shifts)
-    built = env.side_by_side(_program_job, [(1, order) for order in shifts])
+def phase_shifted(env: Stages, run: Coordinated, index: int = 1) -> Coordinated | None:
+    """Robot ``index``'s order started at other joints (``cyclic_shifts``,
+    ``interlocks.phase_shifts`` of them), each programmed and coordinated with the other
+    robots' programs as they are; the earliest plan end, or None (none to try, or no
+    shift programmed). The planner shifts the second robot, then the first where they
+    still wait: on the bundled cells the second's shifts gave the roof's and the rocker's
+    gains (the first's alone none), the first's the four-robot station's (its own
+    quicker cycle); the third's and fourth's shifts found nothing more."""
+    pos, problem, _ = env.robot_time.matrix(env.robots[index].task)
+    shifts = cyclic_shifts(problem, pos, run.programs[index].order, env.options.interlocks.phase_shifts)
+    built = env.side_by_side(_program_job, [(index, order) for order in shifts])
     options = [(order, b) for order, b in zip(shifts, built) if b.raws is not None]
     if not options:
         return None
     timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
-    alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False)
+    alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False, index=index)
     return None if alt.error is not None else alt
 
 
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
     """The assignment coordinated; where the robots wait for each other, the second
-    robot's order reversed as well (if not coordinated already), and (also where it has no
-    plan) the nearest-robot split; the earliest end kept (recorded in ``trace``). The
+    robot's order reversed as well (if not coordinated already; two robots), then the
+    second's and the first's orders started at other joints (``phase_shifted``), and
+    (also where it has no plan) the nearest-robot split; the earliest end kept (recorded
+    in ``trace``). The
     orders and programs found once are not found again (``Stages.sequenced``)."""
     def attempt(split: dict[str, list[int]], both: bool = False) -> Coordinated:  # a failure is kept, not raised
         try:
@@ -817,15 +823,19 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
         if keep:
             run = alt
             waits = sum(sum(t.waits) for t in run.timelines)
-    if run.error is None and len(env.robots) == 2 and waits > 0.01 * run.end:
-        env.progress("coordinate: the robots wait for each other; the second robot's order started elsewhere too")
-        alt = phase_shifted(env, run)
+    for index in (1, 0):  # the second robot's order started elsewhere, then the first's
+        if run.error is not None or len(env.robots) < 2 or waits <= 0.01 * run.end:
+            break
+        task = env.robots[index].task
+        env.progress(f"coordinate: the robots wait for each other; {task}'s order started elsewhere too")
+        alt = phase_shifted(env, run, index)
         if alt is not None:
             keep = alt.end < run.end - 1e-9
             trace.append({"rule": f"coordinated: the robots wait {waits:.3f} s for each other, so "
-                          f"{env.robots[1].task}'s order was coordinated starting at another joint too: plan end "
-                          f"{run.end:.3f} s as chosen, {alt.end:.3f} s starting at joint {alt.programs[1].order[0]}",
-                          "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
+                          f"{task}'s order was coordinated starting at another joint too: plan end "
+                          f"{run.end:.3f} s as chosen, {alt.end:.3f} s starting at joint "
+                          f"{alt.programs[index].order[0]}", "makespan_s": round(min(run.end, alt.end), 3),
+                          "kept": keep})
             if keep:
                 run = dataclasses.replace(alt, trace=run.trace + alt.trace)
                 waits = sum(sum(t.waits) for t in run.timelines)
