@@ -44,7 +44,7 @@ class InterlockOptions:
     sweep_tcp_step: float = 0.005  # m, ... and the TCP (as the whole-arm checks of each robot)
     sync_cost: float = 1e-6  # s, the tie-break that prefers fewer rendezvous
     rechecks: int = 3  # times the rendezvous are chosen again, on a wider margin, if the clock finds them too close
-    phase_shifts: int = 2  # cyclic shifts of the second robot's order coordinated too where the robots wait
+    phase_shifts: int = 2  # cyclic shifts of a robot's order (the second's, then the first's) tried where they wait
 
 
 def unit_bounds(kinds: list[str]) -> list[int]:

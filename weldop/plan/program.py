@@ -326,15 +326,15 @@ def joint_shortcut(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.n
 
 
 def relax_vias(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.ndarray, a: Raw, vias: list[Raw],
-               b: Raw, margin: float, room: float = 0.0, options: TightenOptions = TightenOptions()) -> list[Raw]:
+               b: Raw, margin: float, room: float = 0.0, taut: TightenOptions = TightenOptions()) -> list[Raw]:
     """The via points (never a transition point) moved in joint space towards the
     midpoint of their neighbours where both MoveJ into and out of the moved point stay
     clear (``joint_move_clear``, with ``room`` beyond the margin as in ``joint_shortcut``;
-    ``tighten``): a shorter joint path, so a quicker move. A moved point's target is where
+    ``tighten`` with ``taut``): a shorter joint path, so a quicker move. A moved point's target is where
     the TCP then is (the orientation of an air move is free)."""
     chain = [a] + list(vias) + [b]
     path, moved = tighten([r.q for r in chain],
-                          lambda qa, qb: joint_move_clear(robot, ac, ctx, qa, qb, margin + room), options,
+                          lambda qa, qb: joint_move_clear(robot, ac, ctx, qa, qb, margin + room), taut,
                           movable=[r.kind == "via" for r in chain])
     if not moved:
         return vias
