@@ -62,3 +62,22 @@ def test_the_movej_reference_is_the_direct_move_timed_as_the_plan_times_it(sampl
         want = time_segment(robot, np.radians(home), np.radians(app), speed).duration
         assert robot_bound(steps, robot, speed, movej=True)[2] == pytest.approx(want, abs=1e-12)
     assert robot_bound(steps, robot, 0.3, movej=True)[2] > robot_bound(steps, robot, 5.0, movej=True)[2]
+
+
+@pytest.mark.slow
+def test_bench_cycle_rows_of_a_three_robot_station():
+    """``weldop bench cycle`` on the three-robot underbody: a row per robot whose planned
+    time is at least its bound (a lower bound of any plan with that order) and at least
+    its waits, the ratios being planned / bound and planned / movej."""
+    from conftest import ROOT
+    from weldop.bench.cycle import run
+
+    lines = run([str(ROOT / "cells" / "underbody_triple_irb2400" / "cell.yaml")]).splitlines()
+    assert "waits s" in lines[1]
+    rows = [line.split() for line in lines[2:-1]]
+    assert [r[1] for r in rows] == ["T_ROB1", "T_ROB2", "T_ROB3"]
+    for r in rows:
+        planned, bound, ratio, movej, ratio_movej, waits = map(float, (r[2], r[3], r[4], r[7], r[8], r[9]))
+        assert planned >= bound - 1e-9 and planned >= waits >= 0.0
+        assert ratio == pytest.approx(planned / bound, abs=6e-4)
+        assert ratio_movej == pytest.approx(planned / movej, abs=6e-4)

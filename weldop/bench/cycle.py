@@ -60,7 +60,7 @@ def run(cells: list[str]) -> str:
     lines = ["planned cycle against the bound of the same weld order (air moves: the direct jerk-limited "
              "rest-to-rest joint move, or the straight TCP distance at the TCP speed if longer)",
              f"{'cell':<32} {'robot':<7} {'planned s':>9} {'bound s':>8} {'ratio':>6} {'air planned s':>13} "
-             f"{'air bound s':>11} {'movej s':>8} {'ratio':>6} {'plan s':>7}"]
+             f"{'air bound s':>11} {'movej s':>8} {'ratio':>6} {'waits s':>7} {'plan s':>7}"]
     for path in cells:
         cell = load_cell(Path(path))
         robots = [load_robot(r) for r in cell.robots]
@@ -72,8 +72,9 @@ def run(cells: list[str]) -> str:
             movej = robot_bound(rp.steps, robot, cell.process.tcp_speed, movej=True)[0]
             lines.append(f"{cell.name[:32]:<32} {rp.task:<7} {rp.end_time:>9.3f} {bound:>8.3f} "
                          f"{rp.end_time / bound:>6.3f} {air_plan:>13.3f} {air_bound:>11.3f} {movej:>8.3f} "
-                         f"{rp.end_time / movej:>6.3f} {wall:>7.1f}")
+                         f"{rp.end_time / movej:>6.3f} {rp.waits:>7.3f} {wall:>7.1f}")
     lines.append("(all include the plan's interlock waits, which count to the step a robot waits at; goal: "
                  "ratio <= 1.05; movej s: every air move the direct MoveJ at the air speeddata, as the plan "
-                 "times one, obstacles ignored: a reference, not a bound)")
+                 "times one, obstacles ignored: a reference, not a bound; waits s: the robot's rendezvous waits, "
+                 "in both the planned time and the bound)")
     return "\n".join(lines)
