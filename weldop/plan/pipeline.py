@@ -824,7 +824,8 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
             run = alt
             waits = sum(sum(t.waits) for t in run.timelines)
     for index in (1, 0):  # the second robot's order started elsewhere, then the first's
-        if run.error is not None or len(env.robots) < 2 or waits <= 0.01 * run.end:
+        if (run.error is not None or len(env.robots) < 2 or waits <= 0.01 * run.end
+                or env.options.interlocks.phase_shifts <= 0):
             break
         task = env.robots[index].task
         env.progress(f"coordinate: the robots wait for each other; {task}'s order started elsewhere too")
