@@ -1,7 +1,7 @@
 """RRT-Connect against brute force on 2-D scenes: it finds a valid path whenever a fine
 grid search says start and goal are connected (easy scenes), returns None when a wall
 separates them, and is deterministic for a seed. ``tighten`` against the exact chord and
-the best via point of a grid search. Then on the arm: a move of the upright
+the exact best via point round a disc. Then on the arm: a move of the upright
 side-frame cell that no TCP route gives is found in joint space and passes the
 whole-arm check."""
 

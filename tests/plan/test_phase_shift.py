@@ -38,7 +38,7 @@ def test_a_kept_shift_is_what_the_plan_runs_and_none_is_tried_when_off(tmp_path)
     makespan, the shifted robot's written order starts at the joint the trace names and
     is a cyclic rotation of the order it was shifted from (the same joints, the same
     cyclic succession); with ``phase_shifts: 0`` nothing is shifted and the plan ends
-    where the trace's "as chosen" end says."""
+    where the first try's "as chosen" end says."""
     import re
 
     import yaml
@@ -52,11 +52,13 @@ def test_a_kept_shift_is_what_the_plan_runs_and_none_is_tried_when_off(tmp_path)
     cell = load_cell(path)
     robots = [load_robot(r) for r in cell.robots]
     plan = plan_cell(cell, robots)
-    kept = [t for t in plan.assignment_trace if "starting at another joint" in t["rule"] and t["kept"]]
+    tries = [t for t in plan.assignment_trace if "starting at another joint" in t["rule"]]
+    kept = [t for t in tries if t["kept"]]
     assert kept
+    unshifted = float(re.search(r"([0-9.]+) s as chosen", tries[0]["rule"])[1])
     rule = kept[-1]["rule"]
     chosen, shifted = (float(x) for x in re.findall(r"([0-9.]+) s (?:as chosen|starting at joint)", rule))
-    assert shifted < chosen and plan.makespan == pytest.approx(shifted, abs=1e-3)
+    assert shifted < chosen <= unshifted and plan.makespan == pytest.approx(shifted, abs=1e-3)
     task, first = re.search(r"so (\S+)'s order", rule).group(1), int(re.search(r"starting at joint (\d+)", rule)[1])
     robot_plan = next(r for r in plan.robots if r.task == task)
     assert robot_plan.joints[0] == first
@@ -67,7 +69,7 @@ def test_a_kept_shift_is_what_the_plan_runs_and_none_is_tried_when_off(tmp_path)
     off_path.write_text(yaml.safe_dump(doc))
     off = plan_cell(load_cell(off_path), robots)
     assert not [t for t in off.assignment_trace if "starting at another joint" in t["rule"]]
-    assert off.makespan == pytest.approx(chosen, abs=1e-3)
+    assert off.makespan == pytest.approx(unshifted, abs=1e-3)
     order = {r.task: r.joints for r in off.robots}[task]
     assert sorted(order) == sorted(robot_plan.joints)
     k = order.index(first)
