@@ -774,10 +774,6 @@ def cyclic_shifts(problem: Problem, pos: dict[int, int], order: list[int], count
     return [order[k:] + order[:k] for k in best]
 
 
-def _program_job(env: Stages, index: int, order: list[int]) -> Built:
-    return program_robot(env, index, order)
-
-
 def phase_shifted(env: Stages, run: Coordinated, index: int = 1) -> Coordinated | None:
     """Robot ``index``'s order started at other joints (``cyclic_shifts``,
     ``interlocks.phase_shifts`` of them), each programmed and coordinated with the other
@@ -788,13 +784,18 @@ def phase_shifted(env: Stages, run: Coordinated, index: int = 1) -> Coordinated 
     quicker cycle); the third's and fourth's shifts found nothing more."""
     pos, problem, _ = env.robot_time.matrix(env.robots[index].task)
     shifts = cyclic_shifts(problem, pos, run.programs[index].order, env.options.interlocks.phase_shifts)
-    built = env.side_by_side(_program_job, [(index, order) for order in shifts])
+    built = [b[0] for b in env.side_by_side(_programs_job, [(index, order, None) for order in shifts])]
     options = [(order, b) for order, b in zip(shifts, built) if b.raws is not None]
     if not options:
         return None
     timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
     alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False, index=index)
     return None if alt.error is not None else alt
+
+
+def total_waits(run: Coordinated) -> float:
+    """Seconds all robots of the coordinated plan wait at rendezvous, together."""
+    return sum(sum(t.waits) for t in run.timelines)
 
 
 def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[dict]) -> Coordinated:
@@ -811,7 +812,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
             return Coordinated([], [], math.inf, [], [], math.inf, exc)
 
     run = attempt(assignment)
-    waits = sum(sum(t.waits) for t in run.timelines)
+    waits = total_waits(run)
     if run.error is None and run.directions == 1 and len(env.robots) == 2 and waits > 0.01 * run.end:
         env.progress("coordinate: the robots wait for each other; the second robot's order reversed too")
         alt = attempt(assignment, True)
@@ -822,7 +823,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
                       f"chosen, {second}", "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
         if keep:
             run = alt
-            waits = sum(sum(t.waits) for t in run.timelines)
+            waits = total_waits(run)
     for index in (1, 0):  # the second robot's order started elsewhere, then the first's
         if (run.error is not None or len(env.robots) < 2 or waits <= 0.01 * run.end
                 or env.options.interlocks.phase_shifts <= 0):
@@ -839,7 +840,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
                           "kept": keep})
             if keep:
                 run = dataclasses.replace(alt, trace=run.trace + alt.trace)
-                waits = sum(sum(t.waits) for t in run.timelines)
+                waits = total_waits(run)
     other = nearest_split(env.cell, env.robots, env.candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         env.progress("assign: the robots wait for each other; planning the nearest-robot split too")

@@ -158,6 +158,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
     body's clearance; the whole-arm joint-space planner (RRT-Connect), if ``joint_space``."""
     margin = cell.process.clearance_margin
     wobj = cell.workpiece.pose
+    taut = TightenOptions(passes=options.tighten_passes)
     tried: list[str] = []
     b_clearance = b.clearance  # each attempt measures b's motion afresh (a failed one leaves partial minima)
 
@@ -185,7 +186,6 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
                     if options.joint_shortcut:
                         room = options.shortcut_keep
                         checked = joint_shortcut(robot, ac, context, wobj, a, checked, b, margin, b_clearance, room)
-                        taut = TightenOptions(passes=options.tighten_passes)
                         while (relaxed := relax_vias(robot, ac, context, wobj, a, checked, b, margin, room, taut)) \
                                 is not checked:
                             checked = joint_shortcut(robot, ac, context, wobj, a, relaxed, b, margin, b_clearance,
@@ -204,8 +204,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         tried.append(f"whole-arm joint-space planner: failed for the first {options.joint_space_pairs} configuration "
                      "pairs of this move, not tried again")
         return None, tried
-    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx,
-                            TightenOptions(passes=options.tighten_passes))
+    vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx, taut)
     if vias is not None:
         return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
@@ -330,8 +329,8 @@ def relax_vias(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.ndarr
     """The via points (never a transition point) moved in joint space towards the
     midpoint of their neighbours where both MoveJ into and out of the moved point stay
     clear (``joint_move_clear``, with ``room`` beyond the margin as in ``joint_shortcut``;
-    ``tighten`` with ``taut``): a shorter joint path, so a quicker move. A moved point's target is where
-    the TCP then is (the orientation of an air move is free)."""
+    ``tighten`` with ``taut``): a shorter joint path, so a quicker move. A moved point's
+    target is where the TCP then is (the orientation of an air move is free)."""
     chain = [a] + list(vias) + [b]
     path, moved = tighten([r.q for r in chain],
                           lambda qa, qb: joint_move_clear(robot, ac, ctx, qa, qb, margin + room), taut,
