@@ -37,44 +37,51 @@ class ACOOptions:
     give_up_iterations: int = 10  # the colony stops when no ant has arrived in this many iterations
 
 
-@njit(cache=True)
 def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up):
     """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide.
     The colony stops after ``give_up`` iterations in which no ant arrived. Returns the
     best path, the best length after each iteration (1e300: none yet, also for the
-    iterations not run) and the number of iterations run.
-    Cubes are addressed by their index in the C-ordered array (a neighbour is the index
-    plus a constant per direction): the same walks as 3-D indexing, with one addition
-    per neighbour instead of three index products."""
-    np.random.seed(seed)
-    nx, ny, nz = attract.shape
-    cells = nx * ny * nz
-    flat = attract.reshape(cells)
+    iterations not run) and the number of iterations run. The kernel's arrays are made
+    here: numba compiles every numpy allocation a kernel makes (each array kind anew),
+    1.0 of the kernel's 2.7 s on a fresh machine."""
+    cells = attract.size
+    rows = min(cells, iterations * ants * max_steps + 1)
     # pheromone per direction of the cubes an ant stood on, a row each in the order they
     # were first stood on (filled with tau0 then): the rows an ant reads lie together in
     # memory, not one per page of a table of every cube (hundreds of MB at a fine pitch)
     slot = np.zeros(cells, dtype=np.int32)  # row of a cube's pheromone in tau + 1 (0: none yet)
-    rows = min(cells, iterations * ants * max_steps + 1)
     tau = np.empty((rows, 26), dtype=np.float32)
-    used = 0
     stamp = np.zeros(cells, dtype=np.int32)  # the ant that last stood on a cube (its walk avoids them)
-    step_len = np.empty(26)
-    step_id = np.empty(26, dtype=np.int64)
-    for k in range(26):
-        step_len[k] = np.sqrt(offsets[k, 0] ** 2 + offsets[k, 1] ** 2 + offsets[k, 2] ** 2)
-        step_id[k] = (offsets[k, 0] * ny + offsets[k, 1]) * nz + offsets[k, 2]
+    walk = np.empty((3, max_steps + 1), dtype=np.int64)  # the ant's cubes, its moves, the best path
+    ant_moves = np.empty((ants, max_steps), dtype=np.int64)  # every ant's moves, its count (-1: not arrived), length
+    ant_n, ant_len = np.zeros(ants, dtype=np.int64), np.zeros(ants)
+    curve = np.full(iterations, 1e300)
+    _, ny, nz = attract.shape
+    step_len = np.sqrt((offsets * offsets).sum(axis=1).astype(float))
+    step_id = ((offsets[:, 0] * ny + offsets[:, 1]) * nz + offsets[:, 2]).astype(np.int64)
+    best_n, ran = _colony(attract.reshape(-1), ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps,
+                          seed, give_up, step_len, step_id, slot, tau, stamp, walk, ant_moves, ant_n, ant_len,
+                          np.zeros(26), curve)
+    best = walk[2, :best_n + 1]
+    return np.stack([best // (ny * nz), (best // nz) % ny, best % nz], axis=1), curve, ran
+
+
+@njit(cache=True)
+def _colony(flat, ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up, step_len,
+            step_id, slot, tau, stamp, walk, all_moves, all_n, all_len, weights, curve):
+    """The colony of ``_aco`` in the arrays it made (``flat``: its ``attract`` flattened,
+    of shape (., ny, nz)): (moves of the best path, whose cubes
+    are ``walk[2]``, -1 if no ant arrived; iterations run). Cubes are addressed by their index in the
+    C-ordered array (a neighbour is the index plus a constant per direction): the same
+    walks as 3-D indexing, with one addition per neighbour instead of three index
+    products."""
+    np.random.seed(seed)
+    used = 0
+    path, moves, best = walk[0], walk[1], walk[2]
     start_id = (start[0] * ny + start[1]) * nz + start[2]
     goal_id = (goal[0] * ny + goal[1]) * nz + goal[2]
-    path = np.empty(max_steps + 1, dtype=np.int64)
-    moves = np.empty(max_steps, dtype=np.int64)
-    all_moves = np.empty((ants, max_steps), dtype=np.int64)
-    all_len = np.zeros(ants)
-    all_n = np.zeros(ants, dtype=np.int64)
-    best = np.empty(max_steps + 1, dtype=np.int64)
     best_n = -1
     best_len = 1e300
-    weights = np.empty(26)
-    curve = np.full(iterations, 1e300)
     tick = 0
     ran = 0
     scale = 1.0  # tau = scale * stored tau (evaporation applied lazily)
@@ -153,12 +160,7 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
         ran = it + 1
         if best_n < 0 and it + 1 >= give_up:
             break
-    out = np.empty((max(best_n + 1, 0), 3), dtype=np.int64)
-    for s in range(best_n + 1):
-        out[s, 0] = best[s] // (ny * nz)
-        out[s, 1] = (best[s] // nz) % ny
-        out[s, 2] = best[s] % nz
-    return out, curve, ran
+    return best_n, ran
 
 
 def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
