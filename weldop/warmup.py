@@ -34,7 +34,7 @@ def _early_kernels() -> list:
     from weldop.plan import costs
     from weldop.sequence import ils, kernels
 
-    return [aco.segment_mask_check, aco._astar, aco._colony, costs.quickest_pairs,
+    return [aco.segment_mask_check, aco._astar_search, aco._colony, costs.quickest_pairs,
             kernels.population_cost, kernels.random_velocities, kernels.move_particles,
             ils.iterated_local_search]
 

@@ -186,21 +186,32 @@ def aco_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray, seed: int,
     return path - 1 if len(path) else path
 
 
-@njit(cache=True)
 def _astar(free, start, goal, offsets):
-    """Weighted A* (heuristic x 3) over 26-neighbour moves with Euclidean step costs (binary heap)."""
-    nx, ny, nz = free.shape
-    size = nx * ny * nz
+    """Weighted A* (heuristic x 3) over 26-neighbour moves with Euclidean step costs
+    (binary heap): the cube indices (k, 3) of the path, empty if none. The kernel's
+    arrays are made here (numba would compile each numpy allocation in it)."""
+    size = free.size
     # per cube 0 unseen (g infinite, no parent), 1 open (g and parent set), 2 closed: one
     # byte cleared per cube instead of three full tables
     state = np.zeros(size, dtype=np.uint8)
-    g = np.empty(size)
-    parent = np.empty(size, dtype=np.int64)
-    heap_f = np.empty(size + 16)
-    heap_i = np.empty(size + 16, dtype=np.int64)
-    steps = np.empty(26)
-    for k in range(26):
-        steps[k] = np.sqrt(offsets[k, 0] ** 2 + offsets[k, 1] ** 2 + offsets[k, 2] ** 2)
+    g, parent = np.empty(size), np.empty(size, dtype=np.int64)
+    heap_f, heap_i = np.empty(size + 16), np.empty(size + 16, dtype=np.int64)
+    steps = np.sqrt((offsets * offsets).sum(axis=1).astype(float))
+    count = _astar_search(free, start, goal, offsets, state, g, parent, heap_f, heap_i, steps)
+    out = np.empty((count, 3), dtype=np.int64)
+    ny, nz = free.shape[1], free.shape[2]
+    c = (goal[0] * ny + goal[1]) * nz + goal[2]
+    for k in range(count - 1, -1, -1):
+        out[k] = (c // (ny * nz), (c // nz) % ny, c % nz)
+        c = parent[c]
+    return out
+
+
+@njit(cache=True)
+def _astar_search(free, start, goal, offsets, state, g, parent, heap_f, heap_i, steps):
+    """The search of ``_astar`` in the arrays it made: the path's cube count (0: none),
+    its cubes the goal's chain in ``parent``."""
+    nx, ny, nz = free.shape
     s_id = (start[0] * ny + start[1]) * nz + start[2]
     goal_id = (goal[0] * ny + goal[1]) * nz + goal[2]
     g[s_id] = 0.0
@@ -267,20 +278,13 @@ def _astar(free, start, goal, offsets):
                 heap_f[pos] = fval
                 heap_i[pos] = nid
     if state[goal_id] != 2:
-        return np.empty((0, 3), dtype=np.int64)
+        return 0
     count = 0
     c = goal_id
     while c != -1:
         count += 1
         c = parent[c]
-    out = np.empty((count, 3), dtype=np.int64)
-    c = goal_id
-    for k in range(count - 1, -1, -1):
-        out[k, 0] = c // (ny * nz)
-        out[k, 1] = (c // nz) % ny
-        out[k, 2] = c % nz
-        c = parent[c]
-    return out
+    return count
 
 
 def shortest_grid_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:

@@ -172,16 +172,15 @@ def _first_true(row: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed):
-    """f[i, j]: the shortest rest of the plan from the rendezvous (i, j) (inf where
+def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt):
+    """Fills f (inf) and nxt (-1), made by the caller (numba would compile each numpy
+    allocation in the kernel). f[i, j]: the shortest rest of the plan from the rendezvous (i, j) (inf where
     ``allowed`` is False: a rendezvous that would close a cycle with other robots'); nxt: the next one.
     Blocks from (i, j) to (i2, j2): both run (every unit pair in the block conflict-free:
     j2 <= the first conflict of each of a's rows i..i2-1 from j), or one stands while the
     other runs (its standing pose conflict-free with the other's units). Ties: the first
     in the order both-run (rows, then columns), a stands, b stands."""
     ua, ub = first_in_row.shape
-    f = np.full((ua + 1, ub + 1), np.inf)
-    nxt = np.full((ua + 1, ub + 1, 2), -1, dtype=np.int64)
     f[ua, ub] = 0.0
     for i in range(ua, -1, -1):
         for j in range(ub, -1, -1):
@@ -212,7 +211,6 @@ def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed):
             f[i, j] = best if allowed[i, j] or (i == 0 and j == 0) else np.inf
             nxt[i, j, 0] = bi
             nxt[i, j, 1] = bj
-    return f, nxt
 
 
 def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
@@ -229,7 +227,8 @@ def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
     first_in_row = np.array([_first_true(r) for r in conf.units], dtype=np.int64).reshape(ua, ub)
     first_a = np.array([_first_true(r) for r in conf.stand_a], dtype=np.int64).reshape(ua + 1, ub)
     first_b = np.array([_first_true(c) for c in conf.stand_b.T], dtype=np.int64).reshape(ub + 1, ua)
-    f, nxt = _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed)
+    f, nxt = np.full((ua + 1, ub + 1), np.inf), np.full((ua + 1, ub + 1, 2), -1, dtype=np.int64)
+    _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt)
     if not math.isfinite(f[0, 0]):
         return None
     out, state = [], (0, 0)
