@@ -53,8 +53,8 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     tau = np.empty((rows, 26), dtype=np.float32)
     stamp = np.zeros(cells, dtype=np.int32)  # the ant that last stood on a cube (its walk avoids them)
     walk = np.empty((3, max_steps + 1), dtype=np.int64)  # the ant's cubes, its moves, the best path
-    ant_moves = np.empty((ants, max_steps), dtype=np.int64)  # every ant's moves, its count (-1: not arrived), length
-    ant_n, ant_len = np.zeros(ants, dtype=np.int64), np.zeros(ants)
+    ant_moves = np.empty((ants, max_steps), dtype=np.int64)  # each ant's moves,
+    ant_n, ant_len = np.zeros(ants, dtype=np.int64), np.zeros(ants)  # their count (-1: not arrived), length
     curve = np.full(iterations, 1e300)
     _, ny, nz = attract.shape
     step_len = np.sqrt((offsets * offsets).sum(axis=1).astype(float))
@@ -70,11 +70,10 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
 def _colony(flat, ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up, step_len,
             step_id, slot, tau, stamp, walk, all_moves, all_n, all_len, weights, curve):
     """The colony of ``_aco`` in the arrays it made (``flat``: its ``attract`` flattened,
-    of shape (., ny, nz)): (moves of the best path, whose cubes
-    are ``walk[2]``, -1 if no ant arrived; iterations run). Cubes are addressed by their index in the
-    C-ordered array (a neighbour is the index plus a constant per direction): the same
-    walks as 3-D indexing, with one addition per neighbour instead of three index
-    products."""
+    of shape (., ny, nz)): (moves of the best path, whose cubes are ``walk[2]``, -1 if
+    no ant arrived; iterations run). Cubes are addressed by their index in the C-ordered
+    array (a neighbour is the index plus a constant per direction): the same walks as
+    3-D indexing, with one addition per neighbour instead of three index products."""
     np.random.seed(seed)
     used = 0
     path, moves, best = walk[0], walk[1], walk[2]
