@@ -123,6 +123,27 @@ def test_blocked_segment_gets_an_ant_path_shortened_by_the_second_optimisation(t
     assert res.method == "aco" and res.length == pytest.approx(path_length(short))
 
 
+def test_a_walled_in_end_is_refused_as_the_searches_would_refuse_it():
+    """``_opens`` says whether a free cube neighbours a cube (brute force over the 26
+    offsets, at the box's faces too); wherever an end does not open, A* finds no path
+    (so the grid route refuses it at once), and where both open the test does not
+    refuse what A* finds, on random grids."""
+    from weldop.avoid.aco import OFFSETS, shortest_grid_path
+    from weldop.avoid.route import _opens
+
+    rng = np.random.default_rng(8)
+    shape = np.array([7, 6, 5])
+    for _ in range(40):
+        free = rng.random(tuple(shape)) > rng.choice([0.5, 0.8, 0.95])
+        s, e = (rng.integers(0, shape) for _ in range(2))
+        free[tuple(s)] = free[tuple(e)] = True
+        for c in (s, e):
+            brute = any(np.all(c + o >= 0) and np.all(c + o < shape) and free[tuple(c + o)] for o in OFFSETS)
+            assert _opens(free, c) == brute
+        if not np.array_equal(s, e) and not (_opens(free, s) and _opens(free, e)):
+            assert len(shortest_grid_path(free, s, e)) == 0
+
+
 def test_aco_is_seeded():
     free = np.ones((30, 20, 20), dtype=bool)
     free[15, :, :12] = False

@@ -234,6 +234,16 @@ def shortcut(ctx: AvoidContext, pts: list[np.ndarray]) -> list[np.ndarray]:
     return out
 
 
+def _opens(free: np.ndarray, c: np.ndarray) -> bool:
+    """Whether a free cube neighbours cube ``c`` (26-neighbourhood) in the box ``free``.
+    Where none does, the A* search would take every cube it reaches from the other end
+    before it fails (0.07-0.7 s a move in a cell whose gun clearance walls the approach
+    points in), and no ant could arrive."""
+    lo = np.maximum(c - 1, 0)
+    near = free[lo[0]:c[0] + 2, lo[1]:c[1] + 2, lo[2]:c[2] + 2]
+    return int(near.sum()) > int(free[tuple(c)])
+
+
 def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None) -> list[np.ndarray] | None:
     """Path in a box around s and e on the free grid, before shortcutting: the ant colony
     (``seed`` given) or an A* search (``seed`` None, the quick estimate).
@@ -255,6 +265,8 @@ def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None
     free = ctx.free[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1, lo[2]:hi[2] + 1].copy()
     si, ei = si - lo, ei - lo
     free[tuple(si)] = free[tuple(ei)] = True
+    if not np.array_equal(si, ei) and not (_opens(free, si) and _opens(free, ei)):
+        return None  # an end walled in by the grown obstacles: no search can leave or reach it
     path = shortest_grid_path(free, si, ei) if seed is None else aco_path(free, si, ei, seed, ctx.aco)
     if len(path) == 0 and seed is not None:  # no ant arrived (trapped greedy walks): the A* path
         path = shortest_grid_path(free, si, ei)
