@@ -23,7 +23,8 @@ def load(name):
 def test_the_library_covers_the_cell_classes():
     assert len(PLANNED) >= 5
     assert {"sideframe_upright_irb2400", "floorpan_rotated_riser_irb2400", "rocker_same_side_irb2400",
-            "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400", "underbody_triple_irb2400"} <= set(PLANNED)
+            "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400", "underbody_triple_irb2400",
+            "rearfloor_irb6700"} <= set(PLANNED)
 
 
 @pytest.fixture(scope="module")
@@ -154,9 +155,10 @@ def test_bundled_cell_krl_passes_the_checks_and_kuka_kinematics(planned, name, t
 
     cell, robots, plan, _ = planned(name)
     kuka_krl.write(plan, tmp_path)
-    g = arm_lengths()
     meets = []
-    for rp in plan.robots:
+    for rp, robot in zip(plan.robots, robots):
+        assert rp.task == robot.task
+        g = arm_lengths(robot.spec.urdf)
         prog = check_program(tmp_path / rp.task / f"{kuka_krl.program_name(rp.task)}.src")
         base, tool = pose_of(prog.points["BASE_W"][1]), pose_of(prog.points["TOOL_W"][1])
         for step in rp.steps[1:-1]:

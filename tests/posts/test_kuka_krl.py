@@ -53,11 +53,11 @@ def pose_of(fields) -> np.ndarray:
     return t
 
 
-def arm_lengths():
+def arm_lengths(path=IRB2400_URDF):
     """Shoulder, elbow, wrist and flange of the URDF at its zero (m, yourdfpy)."""
     import yourdfpy
 
-    urdf = yourdfpy.URDF.load(str(IRB2400_URDF))
+    urdf = yourdfpy.URDF.load(str(path))
     p = {f: urdf.get_transform(f, "base_link")[:3, 3] for f in ("link_2", "link_3", "link_5", "tool0")}
     return dict(a1=p["link_2"][0], c1=p["link_2"][2], c2=p["link_3"][2] - p["link_2"][2],
                 d4=p["link_5"][0] - p["link_3"][0], c3=p["link_5"][2] - p["link_3"][2],
