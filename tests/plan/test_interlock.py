@@ -288,3 +288,25 @@ def test_robot_clearance_is_the_exact_minimum_on_the_clock(pair, sample_robots):
     brute = min(pair.distance(a.state(k * DT)[0], b.state(k * DT)[0], math.inf)[0]
                 for k in range(int(horizon / DT) + 2))  # every pair exact at every 10 ms
     assert got == pytest.approx(brute, abs=1e-5)
+
+
+def test_a_refusal_names_what_blocks_each_robot_running_while_the_other_stands_at_home():
+    """Where neither robot can run its whole programme while the other stands at home,
+    the message names, for each order, the first unit that comes too near the standing
+    robot: b at home against a's units first (b's start), then a at home (its end)
+    against b's; and the other way round."""
+    from weldop.plan.interlock import Conflicts, sequential_blocks
+
+    units = np.zeros((3, 2), dtype=bool)
+    stand_a = np.zeros((4, 2), dtype=bool)  # a standing at the start of its unit i (3: at its end) vs b's unit j
+    stand_b = np.zeros((3, 3), dtype=bool)  # a's unit i vs b standing at the start of its unit j (2: its end)
+    stand_b[1, 0] = True  # a's second unit comes near b at home (b's start)
+    stand_a[0, 1] = True  # b's second unit comes near a at home (a's start)
+    labels_a, labels_b = ["move to joint 1", "weld at joint 1", "move home"], ["move to joint 7", "move home"]
+    text = sequential_blocks(Conflicts(units, stand_a, stand_b, {}), "T_ROB1", "T_ROB2", labels_a, labels_b)
+    assert text == ("T_ROB1 first: T_ROB2 standing at home and T_ROB1's weld at joint 1; "
+                    "T_ROB2 first: T_ROB1 standing at home and T_ROB2's move home")
+    stand_b[1, 0] = False
+    stand_a[3, 0] = True  # a back home (its end) is in the way of b's first unit
+    text = sequential_blocks(Conflicts(units, stand_a, stand_b, {}), "T_ROB1", "T_ROB2", labels_a, labels_b)
+    assert text.startswith("T_ROB1 first: T_ROB1 standing at home and T_ROB2's move to joint 7; T_ROB2 first: ")

@@ -252,6 +252,27 @@ def unit_labels(kinds: list[str], joint_ids: list[int | None]) -> list[str]:
 
 
 
+def sequential_blocks(conf: Conflicts, task_a: str, task_b: str, labels_a: list[str], labels_b: list[str]) -> str:
+    """Why neither robot can run its whole programme while the other stands at home
+    (where programmes start and end), for messages: for each order, the first unit of
+    the running robot that comes too near the standing one."""
+    ua, ub = conf.units.shape
+
+    def first(flags, standing, running, labels):
+        k = np.flatnonzero(flags)
+        return f"{standing} standing at home and {running}'s {labels[int(k[0])]}" if len(k) else None
+
+    out = []
+    for name, tries in ((task_a, ((conf.stand_b[:, 0], task_b, task_a, labels_a),
+                                  (conf.stand_a[ua, :], task_a, task_b, labels_b))),
+                        (task_b, ((conf.stand_a[0, :], task_a, task_b, labels_b),
+                                  (conf.stand_b[:, ub], task_b, task_a, labels_a)))):
+        found = next((text for text in (first(*t) for t in tries) if text), None)
+        if found:
+            out.append(f"{name} first: {found}")
+    return "; ".join(out)
+
+
 @dataclass(frozen=True)
 class StationSyncs:
     """The station's rendezvous (``plan_syncs``) and what they give on the clock."""
@@ -322,8 +343,11 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         if meets is None:
             x, y = failed
             if schedule(x, y, None, unit_times([])) is None:
-                raise refusal(x, y, "cannot be kept apart by interlocks: even one robot's whole program run after "
-                              "the other's comes closer than the margin")
+                labels = [unit_labels(kinds[r], [j for _, j in steps[r]]) for r in (x, y)]
+                why = sequential_blocks(conflicts((x, y)), tasks[x], tasks[y], *labels)
+                raise PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} cannot be kept apart by "
+                                    "interlocks: even one robot's whole program run after the other's comes closer "
+                                    f"than the margin ({why}); check the home poses and the assignment")
             raise refusal(x, y, "cannot be kept apart by interlocks without the robots of the station waiting "
                           "for each other in a circle")
         apply_meets(work, meets)
