@@ -309,6 +309,25 @@ def test_no_route_into_the_part(tmp_path):
     assert grid_route(ctx, s, e, seed=3) is None
 
 
+def test_an_end_inside_the_grown_clearance_only_gets_the_direct_move(tmp_path, monkeypatch):
+    """With a 30 mm tool clearance grown round the wall, an end 15 mm from its face is
+    walled in on the grid but outside the part: the route is "direct" (the straight
+    length, the arm's check decides), for the estimate and the ants alike; an end inside
+    the wall is still "none"."""
+    from weldop.avoid import route
+
+    monkeypatch.setattr(route, "tool_clearance", lambda cell: 0.03)
+    ctx = make_context(wall_cell(tmp_path))
+    s, e = np.array([-0.1, 0.0, 0.1]), np.array([-0.02, 0.0, 0.1])  # e: 15 mm from the face at x = -5 mm
+    assert not route._inside(ctx, e[None]) and not segment_clear(ctx, s, e)
+    for seed in (None, 3):
+        res = air_path(ctx, s, e, seed=seed)
+        assert res.method == "direct" and res.points == () and res.length == pytest.approx(0.08, rel=1e-12)
+    assert grid_route(ctx, s, e, seed=3) == ()
+    inside = np.array([0.0, 0.0, 0.1])
+    assert route._inside(ctx, inside[None]) and air_path(ctx, s, inside, seed=3).method == "none"
+
+
 def test_the_gun_body_context_is_made_once_and_keeps_the_wider_clearance(sample_cell):
     """wide_context: the free space with the fixtures kept at the gun body's clearance, a
     subset of the normal one, made once per context."""

@@ -32,7 +32,7 @@ class AirPath:
     points: tuple[np.ndarray, ...]  # intermediate points between start and end, workpiece frame
     kinds: tuple[str, ...]  # "via" or "transition" per point
     length: float  # m, start -> points -> end
-    method: str  # "straight" | "transition" | "aco"
+    method: str  # "straight" | "transition" | "aco" | "grid" | "direct" (an end walled in on the grid) | "none"
 
 
 REGION_MARGIN = 0.3  # m around the part where the free-space mask is precomputed
@@ -244,10 +244,19 @@ def _opens(free: np.ndarray, c: np.ndarray) -> bool:
     return int(near.sum()) > int(free[tuple(c)])
 
 
+def _inside(ctx: AvoidContext, pts: np.ndarray) -> bool:
+    """Whether a point (workpiece frame, m) lies in one of the part's obstacle cubes (the
+    grid's own, not grown) or inside a fixture."""
+    if ctx.grid.blocked(pts).any():
+        return True
+    return bool(ctx.cell.fixtures) and float(min_fixture_distance(ctx.cell.fixtures, _to_world(ctx, pts)).min()) <= 0.0
+
+
 def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None) -> list[np.ndarray] | None:
     """Path in a box around s and e on the free grid, before shortcutting: the ant colony
     (``seed`` given) or an A* search (``seed`` None, the quick estimate).
-    None if nothing arrived."""
+    None if nothing arrived (or an end walled in lies in an obstacle); () if an end is
+    walled in by the clearance grown round the obstacles only (``_opens``)."""
     pitch = ctx.grid.pitch
     shape = np.array(ctx.free.shape)
     lo_pt = ctx.grid.centre(ctx.free_lo[None])[0] + pitch
@@ -266,7 +275,9 @@ def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None
     si, ei = si - lo, ei - lo
     free[tuple(si)] = free[tuple(ei)] = True
     if not np.array_equal(si, ei) and not (_opens(free, si) and _opens(free, ei)):
-        return None  # an end walled in by the grown obstacles: no search can leave or reach it
+        # an end walled in: no search can leave or reach it. Inside an obstacle it has no
+        # route; inside the clearance grown round one only, the grid cannot tell
+        return None if _inside(ctx, np.array([s_in, e_in])) else ()
     path = shortest_grid_path(free, si, ei) if seed is None else aco_path(free, si, ei, seed, ctx.aco)
     if len(path) == 0 and seed is not None:  # no ant arrived (trapped greedy walks): the A* path
         path = shortest_grid_path(free, si, ei)
@@ -310,7 +321,9 @@ def air_path(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None =
             res = AirPath((t,), ("transition",), path_length([s, t, e]), "transition")
         else:
             pts = grid_route(ctx, s, e, seed)
-            if pts is None:  # a prohibitive cost for the estimate; the program stage tries the arm's planner
+            if pts == ():  # the grid cannot tell (an end inside the tool clearance grown round the part):
+                res = AirPath((), (), direct, "direct")  # the direct move, which the arm's check then decides
+            elif pts is None:  # a prohibitive cost for the estimate; the program stage tries the arm's planner
                 res = AirPath((), (), 100.0 * max(direct, 1.0), "none")
             else:
                 pts = shortcut(ctx, pts)

@@ -176,7 +176,7 @@ def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: l
                 continue
             air = air_path(ctx, p[i], p[k], None, keys=(point_keys[i], point_keys[k]))
             key = ("ruckig", ja, jb, air.method, round(air.length, 9))
-            if air.method == "straight" and key not in memo:
+            if air.method in ("straight", "direct") and key not in memo:
                 ks.append(k)
                 keys.append(key)
         if not ks:
