@@ -252,7 +252,7 @@ def _inside(ctx: AvoidContext, pts: np.ndarray) -> bool:
     return bool(ctx.cell.fixtures) and float(min_fixture_distance(ctx.cell.fixtures, _to_world(ctx, pts)).min()) <= 0.0
 
 
-def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None) -> list[np.ndarray] | None:
+def grid_route(ctx: AvoidContext, s: np.ndarray, e: np.ndarray, seed: int | None) -> list[np.ndarray] | tuple | None:
     """Path in a box around s and e on the free grid, before shortcutting: the ant colony
     (``seed`` given) or an A* search (``seed`` None, the quick estimate).
     None if nothing arrived (or an end walled in lies in an obstacle); () if an end is
