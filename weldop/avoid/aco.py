@@ -37,6 +37,11 @@ class ACOOptions:
     give_up_iterations: int = 10  # the colony stops when no ant has arrived in this many iterations
 
 
+def step_lengths(offsets: np.ndarray) -> np.ndarray:
+    """Length of each neighbour move (cube pitches): 1, sqrt(2) or sqrt(3)."""
+    return np.sqrt((offsets * offsets).sum(axis=1).astype(float))
+
+
 def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up):
     """``attract``: eta^beta per cube (0 where blocked), with a blocked border one cube wide.
     The colony stops after ``give_up`` iterations in which no ant arrived. Returns the
@@ -57,7 +62,7 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     ant_n, ant_len = np.zeros(ants, dtype=np.int64), np.zeros(ants)  # their count (-1: not arrived), length
     curve = np.full(iterations, 1e300)
     _, ny, nz = attract.shape
-    step_len = np.sqrt((offsets * offsets).sum(axis=1).astype(float))
+    step_len = step_lengths(offsets)
     step_id = ((offsets[:, 0] * ny + offsets[:, 1]) * nz + offsets[:, 2]).astype(np.int64)
     best_n, ran = _colony(attract.reshape(-1), ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps,
                           seed, give_up, step_len, step_id, slot, tau, stamp, walk, ant_moves, ant_n, ant_len,
@@ -195,7 +200,7 @@ def _astar(free, start, goal, offsets):
     state = np.zeros(size, dtype=np.uint8)
     g, parent = np.empty(size), np.empty(size, dtype=np.int64)
     heap_f, heap_i = np.empty(size + 16), np.empty(size + 16, dtype=np.int64)
-    steps = np.sqrt((offsets * offsets).sum(axis=1).astype(float))
+    steps = step_lengths(offsets)
     count = _astar_search(free, start, goal, offsets, state, g, parent, heap_f, heap_i, steps)
     out = np.empty((count, 3), dtype=np.int64)
     ny, nz = free.shape[1], free.shape[2]

@@ -173,9 +173,10 @@ def _first_true(row: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt):
-    """Fills f (inf) and nxt (-1), made by the caller (numba would compile each numpy
-    allocation in the kernel). f[i, j]: the shortest rest of the plan from the rendezvous (i, j) (inf where
-    ``allowed`` is False: a rendezvous that would close a cycle with other robots'); nxt: the next one.
+    """Fills f (inf) and nxt (-1), which the caller makes (numba would compile each
+    numpy allocation in the kernel). f[i, j]: the shortest rest of the plan from the
+    rendezvous (i, j) (inf where ``allowed`` is False: a rendezvous that would close a
+    cycle with other robots'); nxt: the next one.
     Blocks from (i, j) to (i2, j2): both run (every unit pair in the block conflict-free:
     j2 <= the first conflict of each of a's rows i..i2-1 from j), or one stands while the
     other runs (its standing pose conflict-free with the other's units). Ties: the first
@@ -328,13 +329,19 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     def schedule(x, y, allowed, times):
         return schedule_syncs(conflicts((x, y)), times[x], times[y], options.sync_cost, allowed)
 
-    def refusal(x, y, text):
+    def refusal(x, y, text, sequential=False):
+        """The refusal of robots x and y: what blocks each running while the other stands
+        at home (``sequential``), else an example pair of conflicting units."""
         conf = conflicts((x, y))
         labels = [unit_labels(kinds[r], [j for _, j in steps[r]]) for r in (x, y)]
-        (i, j), (d, part_a, part_b) = min(conf.example.items())
-        return PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} {text} (they conflict e.g. in "
-                             f"{tasks[x]}'s {labels[0][i]} and {tasks[y]}'s {labels[1][j]}: {part_a} / {part_b} "
-                             f"{d * 1000:.2f} mm); check the home poses and the assignment")
+        if sequential:
+            why = sequential_blocks(conf, tasks[x], tasks[y], *labels)
+        else:
+            (i, j), (d, part_a, part_b) = min(conf.example.items())
+            why = (f"they conflict e.g. in {tasks[x]}'s {labels[0][i]} and {tasks[y]}'s {labels[1][j]}: "
+                   f"{part_a} / {part_b} {d * 1000:.2f} mm")
+        return PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} {text} ({why}); check the home poses "
+                             "and the assignment")
 
     for _ in range(options.rechecks + 1):
         coupled = [p for p in pairs if conflicts(p).units.any()]
@@ -343,11 +350,8 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
         if meets is None:
             x, y = failed
             if schedule(x, y, None, unit_times([])) is None:
-                labels = [unit_labels(kinds[r], [j for _, j in steps[r]]) for r in (x, y)]
-                why = sequential_blocks(conflicts((x, y)), tasks[x], tasks[y], *labels)
-                raise PlanningError(cell_path, "robots", f"{tasks[x]} and {tasks[y]} cannot be kept apart by "
-                                    "interlocks: even one robot's whole program run after the other's comes closer "
-                                    f"than the margin ({why}); check the home poses and the assignment")
+                raise refusal(x, y, "cannot be kept apart by interlocks: even one robot's whole program run after "
+                              "the other's comes closer than the margin", sequential=True)
             raise refusal(x, y, "cannot be kept apart by interlocks without the robots of the station waiting "
                           "for each other in a circle")
         apply_meets(work, meets)
