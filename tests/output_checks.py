@@ -169,6 +169,10 @@ class LinearMove:
             return self.qb
         return self.qa + (self.qb - self.qa) * max(t, 0.0) / self.duration
 
+    @property
+    def peak_velocity(self):
+        return np.abs(self.qb - self.qa) / self.duration if self.duration > 0.0 else np.zeros(len(self.qa))
+
 
 def controller_meets(plan):
     """The written rendezvous as the controllers run them, found independently of the

@@ -187,6 +187,10 @@ class Slower:
     def at(self, t):
         return self.seg.at(t / self.factor)
 
+    @property
+    def peak_velocity(self):
+        return self.seg.peak_velocity / self.factor
+
 
 def test_interlocks_keep_the_margin_at_any_speed(pair, sample_robots):
     # both robots go to the middle first: on the nominal clock they would collide
@@ -310,3 +314,70 @@ def test_a_refusal_names_what_blocks_each_robot_running_while_the_other_stands_a
     stand_a[3, 0] = True  # a back home (its end) is in the way of b's first unit
     text = sequential_blocks(Conflicts(units, stand_a, stand_b, {}), "T_ROB1", "T_ROB2", labels_a, labels_b)
     assert text.startswith("T_ROB1 first: T_ROB1 standing at home and T_ROB2's move to joint 7; T_ROB2 first: ")
+
+
+def test_peak_joint_velocity_is_the_largest_sampled_one(sample_robots):
+    """Rest-to-rest, stretched (minimum duration) and fly-by moves: the exact peak from
+    Ruckig's profiles is never below the velocity at 20 001 samples, and at most 1e-6
+    rad/s above it."""
+    robot = sample_robots[0]
+    rng = np.random.default_rng(5)
+    for k in range(24):
+        qa, qb = HOME + rng.uniform(-1.0, 1.0, 6), HOME + rng.uniform(-1.0, 1.0, 6)
+        va = rng.uniform(-0.5, 0.5, 6) * robot.velocity if k % 3 == 1 else np.zeros(6)
+        seg = time_segment(robot, qa, qb, 0.4 if k % 3 == 2 else 10.0, va)
+        if seg is None:
+            continue
+        vel = np.array([seg.trajectory.at_time(t)[1] for t in np.linspace(0.0, seg.duration, 20001)])
+        peak = np.abs(vel).max(axis=0)
+        assert np.all(seg.peak_velocity >= peak - 1e-12) and np.all(seg.peak_velocity <= peak + 1e-6), k
+    assert not Segment(HOME, HOME, 0.0, None).peak_velocity.any()
+
+
+def test_no_arm_point_outruns_the_clock_walks_speed_bound(pair, sample_robots):
+    """The walk skips time on the bound peak joint velocity @ reach (m/s): no corner of
+    a collision part's box (points of the arm, tool included, as far out as the reach
+    counts) moves faster between 2 ms samples of a move."""
+    from weldop.collision.arm import reach_per_axis
+    from weldop.plan.schedule import _arm_speeds
+
+    (tl, _), arm = program(sample_robots[0], [MID, AWAY]), pair.arms[0]
+    speeds = _arm_speeds(tl, reach_per_axis(arm))[1][0::2]
+    corners = []
+    for k in range(len(arm.robot_names)):
+        box = arm.gmodel.geometryObjects[k].geometry.aabb_local
+        lo, hi = np.array(box.min_), np.array(box.max_)
+        corners.append(np.array(list(itertools.product(*zip(lo, hi)))))
+    moved = 0
+    for seg, bound in zip(tl.segments, speeds):
+        if seg.duration <= 0.0:
+            continue
+        placed = [pair.placements(0, seg.at(t)) for t in np.arange(0.0, seg.duration, 0.002)]
+        pts = np.array([np.vstack([c @ p.rotation.T + p.translation for p, c in zip(ps, corners)]) for ps in placed])
+        fastest = np.max(np.linalg.norm(np.diff(pts, axis=0), axis=2)) / 0.002
+        assert fastest <= bound, (fastest, bound)
+        moved += fastest > 0.5
+    assert moved >= 2  # real moves, not standing ones
+
+
+def test_closing_time_against_a_brute_force_integral():
+    """The first time two robots' piecewise-constant speed bounds may have closed a gap,
+    against integrating them on a 0.1 ms grid."""
+    from weldop.plan.schedule import _closing_time
+
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        speeds = []
+        for _ in range(2):
+            cuts = np.cumsum(rng.choice([0.0, 0.05, 0.3], size=8)).tolist()
+            speeds.append((cuts, [float(rng.uniform(0.0, 5.0)) if i % 2 == 0 else 0.0 for i in range(len(cuts))]))
+        t, gap = float(rng.uniform(0.0, 1.0)), float(rng.uniform(0.01, 1.0))
+        grid = np.arange(t, 3.0, 1e-4)
+        rate = sum(np.array([sp[i] if i >= 0 else 0.0 for i in np.searchsorted(cuts, grid, side="right") - 1])
+                   for cuts, sp in speeds)
+        closed = np.cumsum(rate) * 1e-4
+        got = _closing_time(speeds, t, gap)
+        if closed[-1] < gap:
+            assert got == math.inf
+        else:
+            assert got == pytest.approx(grid[np.argmax(closed >= gap)], abs=2e-4)

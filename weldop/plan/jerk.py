@@ -15,6 +15,7 @@ zone blending is not modelled (it cuts corners within the zone and is faster).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
@@ -44,6 +45,31 @@ class Segment:
             return self.qa
         pos, _, _ = self.trajectory.at_time(t)
         return np.asarray(pos)
+
+    @cached_property  # frozen: cached_property writes the instance dict, not through __setattr__
+    def peak_velocity(self) -> np.ndarray:
+        """Per axis the largest |joint velocity| (rad/s) over the move, exactly: from
+        Ruckig's profiles (constant-jerk phases, the braking ones first), at the
+        phases' ends and where a phase's acceleration passes zero."""
+        if self.trajectory is None:
+            return np.zeros(len(self.qa))
+        return np.array([max(_phases_peak(dof.brake.t, dof.brake.j, dof.brake.a, dof.brake.v),
+                             _phases_peak(dof.t, dof.j, dof.a, dof.v))
+                         for section in self.trajectory.profiles for dof in section]).reshape(-1, len(self.qa)).max(0)
+
+
+def _phases_peak(durations, jerks, accels, velocities) -> float:
+    """Largest |velocity| over constant-jerk phases, given each phase's duration (s), jerk,
+    and its starting acceleration and velocity (the ends follow from them)."""
+    peak = 0.0
+    for t, j, a, v in zip(durations, jerks, accels, velocities):
+        if t <= 0.0:
+            continue
+        end = v + a * t + 0.5 * j * t * t
+        peak = max(peak, abs(v), abs(end))
+        if j != 0.0 and 0.0 < -a / j < t:  # the acceleration passes zero inside: the velocity's extremum
+            peak = max(peak, abs(v - 0.5 * a * a / j))
+    return peak
 
 
 ZERO = np.zeros(6)

@@ -5,18 +5,19 @@ as the controller runs them (``apply_syncs``); ``weldop.plan.interlock`` chooses
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field
 from collections.abc import Callable
 
 import numpy as np
 
+from weldop.collision.arm import reach_per_axis
 from weldop.collision.pair import PairDistance
 from weldop.plan.jerk import (VIA_RULES, Segment, ruckig_duration, sample_positions, time_segment, via_velocities,
                               within_limits)
 
 DT = 0.01  # s, finest sampling of the common clock
-RELATIVE_SPEED = 12.0  # m/s, bound on how fast any point of one robot closes on the other (2 x 6 m/s)
 
 
 @dataclass
@@ -260,11 +261,6 @@ def _search_velocities(robot, chain, lims, vel, total):
     return found
 
 
-def _advance(lower_bound: float, margin: float) -> float:
-    """Time step (s) that cannot skip a conflict: the gap above the margin over RELATIVE_SPEED."""
-    return max(DT, DT * math.floor((lower_bound - margin) / RELATIVE_SPEED / DT))
-
-
 def apply_syncs(a: Timeline, b: Timeline, syncs: list[tuple[int, int]]) -> None:
     """Set both robots' waits from rendezvous points, as the controller runs WaitSyncTask:
     for a sync (ka, kb), robot a starts its segment ka and robot b its segment kb at the
@@ -298,30 +294,70 @@ def apply_meets(timelines: list[Timeline], meets: list[tuple[int, int, int, int]
 
 
 def clock_clearance(a: Timeline, b: Timeline, pair: PairDistance, margin: float) -> float:
-    """Smallest robot-robot distance (m) along the common clock, sampled with conservative
-    advancement (no point closes the gap faster than RELATIVE_SPEED); exact below ``margin``."""
+    """Smallest robot-robot distance (m) over the common clock's DT grid, sampled with
+    conservative advancement (``_clock_walk``); exact below ``margin``."""
     return _clock_walk(a, b, pair, margin)
 
 
 def clock_minimum(a: Timeline, b: Timeline, pair: PairDistance) -> float:
-    """The robots' smallest distance (m) on the common clock, from exact distance
-    queries: every sample's pairs that may be nearer than the smallest distance found so
-    far are computed with coal, the rest bounded by their spheres; samples advance no
-    faster than the gap above that smallest distance allows (RELATIVE_SPEED), at most
-    DT apart near it. The figure is the distance of an actual sampled configuration pair."""
+    """The robots' smallest distance (m) over the common clock's DT grid, from exact
+    distance queries: every sample's pairs that may be nearer than the smallest distance
+    found so far are computed with coal, the rest bounded by their spheres; the grid
+    times skipped are those at which the robots cannot have closed the gap above that
+    distance (``_clock_walk``). The figure is the distance of an actual configuration pair."""
     return _clock_walk(a, b, pair, None)
 
 
 def _clock_walk(a: Timeline, b: Timeline, pair: PairDistance, margin: float | None) -> float:
-    """Conservative advancement along the common clock towards ``margin``, or (None)
-    towards the smallest distance found so far; the smallest sampled distance (m)."""
-    worst, t, horizon = math.inf, 0.0, max(a.end(), b.end())
-    while t <= horizon + DT:
+    """Conservative advancement over the DT grid towards ``margin``, or (None) towards the
+    smallest distance found so far; the smallest sampled distance (m). From a sample
+    whose distance (or its spheres' lower bound) is a gap g above that floor, the walk
+    skips every grid time before the robots may have closed g: no point of a moving arm
+    is faster than its move's peak joint velocities times each axis's reach
+    (``reach_per_axis``), and a standing arm does not move."""
+    speeds = [_arm_speeds(tl, reach_per_axis(arm)) for tl, arm in zip((a, b), pair.arms)]
+    worst, k, horizon = math.inf, 0, max(a.end(), b.end())
+    while k * DT <= horizon + DT:
+        t = k * DT
         floor = worst if margin is None else margin
         d, _, _, bound = pair.distance_and_bound(a.state(t)[0], b.state(t)[0], floor)
         worst = min(worst, d)
-        t += _advance(min(d, bound), worst if margin is None else margin)
+        gap = min(d, bound) - (worst if margin is None else margin)
+        closing = _closing_time(speeds, t, gap) if gap > 0.0 else t
+        if closing == math.inf:  # neither moves again: the distance stays
+            break
+        k += max(1, math.floor((closing - t) / DT))
     return worst
+
+
+def _arm_speeds(tl: Timeline, reach: np.ndarray) -> tuple[list[float], list[float]]:
+    """The robot's clock cut where it starts and ends its moves (s), and per piece a bound
+    (m/s) of how fast any point of the arm moves in it: its move's peak joint velocities
+    (rad/s) times the axes' reach (m/rad), summed; 0 where it stands (dwells, waits)."""
+    starts, arrivals, _ = tl._table()
+    cuts, speed = [], []
+    for seg, start, arrival in zip(tl.segments, starts.tolist(), arrivals.tolist()):
+        cuts += [start, arrival]
+        speed += [float(np.abs(seg.peak_velocity) @ reach), 0.0]
+    return cuts, speed
+
+
+def _closing_time(speeds: list, t: float, gap: float) -> float:
+    """The first time (s) after t at which the two robots may have closed ``gap`` (m)
+    between them, both moving at their pieces' speed bounds (``_arm_speeds``); inf if
+    neither moves again."""
+    at = [bisect.bisect_right(cuts, t) - 1 for cuts, _ in speeds]  # -1: before the first cut, standing
+    left, now = gap, t
+    while True:
+        rate = sum(sp[i] if i >= 0 else 0.0 for (_, sp), i in zip(speeds, at))
+        nxt = min(cuts[i + 1] if i + 1 < len(cuts) else math.inf for (cuts, _), i in zip(speeds, at))
+        if rate > 0.0 and rate * (nxt - now) >= left:
+            return now + left / rate
+        if nxt == math.inf:
+            return math.inf
+        left -= rate * (nxt - now)
+        now = nxt
+        at = [i + 1 if i + 1 < len(cuts) and cuts[i + 1] == nxt else i for (cuts, _), i in zip(speeds, at)]
 
 
 def tool_reach(tool) -> float:
