@@ -125,16 +125,25 @@ def chunk_boxes(sw: Sweep, idx: np.ndarray) -> tuple:
             np.array([sw.lo[g].min(axis=0) for g in groups]), np.array([sw.hi[g].max(axis=0) for g in groups]))
 
 
-def sweep(pair: PairDistance, side: int, samples: list[np.ndarray]) -> Sweep:
-    rots, poss, unit = [], [], []
-    for qs in samples:
-        start = len(rots)
-        for q in qs:
-            placed = list(zip(pair._placed(side, q), pair.parts[side]))  # live: copied into arrays at once
-            rots.append(np.array([tf.rotation for tf, _ in placed]))
-            poss.append(np.array([tf.translation for tf, _ in placed]))
-        unit.append(np.arange(start, len(rots)))
-    rot, pos = np.array(rots), np.array(poss)
+def sweep(pair: PairDistance, side: int, samples: list[np.ndarray], cache: dict | None = None,
+          keys: tuple | None = None) -> Sweep:
+    """The Sweep of robot ``side`` of the pair over its units' sampled configurations.
+    With ``cache`` (of this robot, kept by the caller) and a key per unit (a digest of
+    its samples), a unit's part placements are computed once."""
+    rots, poss, unit, count = [], [], [], 0
+    for u, qs in enumerate(samples):
+        key = None if cache is None or keys is None else ("placements", keys[u])
+        if key is None or key not in cache:
+            placed = _unit_placements(pair, side, qs)
+            if key is not None:
+                cache[key] = placed
+        else:
+            placed = cache[key]
+        rots.append(placed[0])
+        poss.append(placed[1])
+        unit.append(np.arange(count, count + len(qs)))
+        count += len(qs)
+    rot, pos = np.concatenate(rots), np.concatenate(poss)
     local = []
     for _, geom, _, _ in pair.parts[side]:
         lo_, hi_ = np.array(geom.aabb_local.min_), np.array(geom.aabb_local.max_)
@@ -148,6 +157,18 @@ def sweep(pair: PairDistance, side: int, samples: list[np.ndarray]) -> Sweep:
     sw.unit_lo = np.array([sw.lo[idx].min(axis=0) for idx in unit])
     sw.unit_hi = np.array([sw.hi[idx].max(axis=0) for idx in unit])
     return sw
+
+
+def _unit_placements(pair: PairDistance, side: int, qs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Rotations (S, P, 3, 3) and positions (S, P, 3) of robot ``side``'s parts at the
+    configurations ``qs``."""
+    n = len(pair.parts[side])
+    rot, pos = np.empty((len(qs), n, 3, 3)), np.empty((len(qs), n, 3))
+    for s, q in enumerate(qs):
+        for k, tf in zip(range(n), pair._placed(side, q)):  # live: copied at once
+            rot[s, k] = tf.rotation
+            pos[s, k] = tf.translation
+    return rot, pos
 
 
 def box_gap(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:

@@ -56,31 +56,44 @@ def unit_bounds(kinds: list[str]) -> list[int]:
 
 
 def unit_samples(robot, timeline: Timeline, bounds: list[int],
-                 options: InterlockOptions = InterlockOptions()) -> list[np.ndarray]:
+                 options: InterlockOptions = InterlockOptions(), cache: dict | None = None) -> list[np.ndarray]:
     """Configurations along each unit's programmed motions (rad): the straight joint path
     of every move (what the controller interpolates for a MoveJ; for the short MoveL of an
     approach or retract, the joint line between its ends), its start and end included,
     at most ``options.sweep_joint_step`` of any joint and ``sweep_tcp_step`` of the TCP apart (as the
     whole-arm checks of each robot). The timed (Ruckig) path through via points bends
-    away from these lines; the clock check walks that one."""
+    away from these lines; the clock check walks that one. ``cache`` (of this robot, kept
+    by the caller) holds each move's samples: the same arrays."""
     out = []
     for u in range(len(bounds) - 1):
         qs = [timeline.segments[bounds[u]].qa]
         for seg in timeline.segments[bounds[u]:bounds[u + 1]]:
-            delta = np.asarray(seg.qb, dtype=float) - np.asarray(seg.qa, dtype=float)
-            if not np.any(delta):
-                continue
-            n = max(1, math.ceil(float(np.max(np.abs(delta))) / options.sweep_joint_step))
-            while True:
-                dense = seg.qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
-                tcp = tcp_points(robot, dense)
-                step = np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1))
-                if step <= options.sweep_tcp_step + 1e-12 or n > 1 << 14:
-                    break
-                n = 2 * n
-            qs += list(dense[1:])
+            qa, qb = np.asarray(seg.qa, dtype=float), np.asarray(seg.qb, dtype=float)
+            key = ("move", options.sweep_joint_step, options.sweep_tcp_step, qa.tobytes(), qb.tobytes())
+            if cache is None or key not in cache:
+                dense = _move_samples(robot, qa, qb, options)
+                if cache is None:
+                    qs += list(dense)
+                    continue
+                cache[key] = dense
+            qs += list(cache[key])
         out.append(np.array(qs))
     return out
+
+
+def _move_samples(robot, qa: np.ndarray, qb: np.ndarray, options: InterlockOptions) -> np.ndarray:
+    """``unit_samples`` of one move, its start left out (none for a move that stays)."""
+    delta = qb - qa
+    if not np.any(delta):
+        return np.zeros((0, len(qa)))
+    n = max(1, math.ceil(float(np.max(np.abs(delta))) / options.sweep_joint_step))
+    while True:
+        dense = qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
+        tcp = tcp_points(robot, dense)
+        step = np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1))
+        if step <= options.sweep_tcp_step + 1e-12 or n > 1 << 14:
+            return dense[1:]
+        n = 2 * n
 
 
 @dataclass
@@ -304,10 +317,12 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     bounds = [unit_bounds(k) for k in kinds]
     pairs = {(x, y): PairDistance(arms[x], arms[y]) for x in range(n) for y in range(x + 1, n)}
     # a robot's sweep needs only its own arm: that side of any pair holding it
-    samples = [unit_samples(arms[x].robot, tl, bd, options) for x, (tl, bd) in enumerate(zip(timelines, bounds))]
-    sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1, qs)
-              for x, qs in enumerate(samples)]
+    caches = [None if memo is None else memo.setdefault(("robot", task), {}) for task in tasks]
+    samples = [unit_samples(arms[x].robot, tl, bd, options, caches[x])
+               for x, (tl, bd) in enumerate(zip(timelines, bounds))]
     keys = [unit_keys(qs) for qs in samples] if memo is not None else None
+    sweeps = [sweep(pairs[(0, 1)] if x == 0 else pairs[(0, x)], 0 if x == 0 else 1, qs, caches[x],
+                    None if keys is None else keys[x].units) for x, qs in enumerate(samples)]
     wide = dict.fromkeys(pairs, margin)
     found: dict = {}  # (pair, margin) -> Conflicts
 
