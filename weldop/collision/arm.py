@@ -7,6 +7,8 @@ Everything is expressed in the robot's base frame, the Pinocchio model's univers
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import coal
@@ -132,8 +134,11 @@ class Clearance:
     tip_distance: float  # m, tool tip to workpiece (a lower bound where it is known to exceed ``below``)
 
     def text(self) -> str:
-        """"link_4_0 comes 6.0 mm from workpiece", as refusals say it."""
-        return f"{self.robot_part} comes {round(self.distance * 1000, 1) + 0.0:.1f} mm from {self.obstacle}"  # no -0.0
+        """"link_4_0 comes 6.0 mm from workpiece", as refusals say it: rounded down to 0.1 mm,
+        so that a distance short of the margin never reads as the margin (14.98 mm against
+        15 mm is "14.9 mm")."""
+        mm = math.floor(self.distance * 10000.0 + 1e-9) / 10.0 + 0.0  # + 0.0: no -0.0
+        return f"{self.robot_part} comes {mm:.1f} mm from {self.obstacle}"
 
 
 def _bounds_data(ac: ArmCollision):
