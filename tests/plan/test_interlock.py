@@ -177,6 +177,66 @@ def test_rendezvous_programme_is_optimal_and_is_what_the_controller_runs():
         assert max(a.end(), b.end()) == pytest.approx(best, abs=1e-4)
 
 
+def _plain_programme(conf: Conflicts, ta, tb, sync_cost, allowed):
+    """The rendezvous programme as first written: every block from every rendezvous
+    looked at (numpy over the blocks of each rendezvous), ties to the first in the order
+    both-run (rows, then columns), a stands, b stands; the chain of rendezvous from (0, 0)."""
+    ua, ub = conf.units.shape
+    pa, pb = np.concatenate([[0.0], np.cumsum(ta)]), np.concatenate([[0.0], np.cumsum(tb)])
+    f = np.full((ua + 1, ub + 1), np.inf)
+    nxt = {}
+    f[ua, ub] = 0.0
+    for i in range(ua, -1, -1):
+        for j in range(ub, -1, -1):
+            if (i, j) == (ua, ub):
+                continue
+            best, at = math.inf, (-1, -1)
+            if i < ua and j < ub:  # block (i..i2-1, j..j2-1) free: no conflict in its rectangle
+                hit = np.cumsum(np.cumsum(conf.units[i:, j:], axis=0), axis=1) > 0
+                c = (np.maximum((pa[i + 1:] - pa[i])[:, None], (pb[j + 1:] - pb[j])[None, :])
+                     + f[i + 1:, j + 1:] + sync_cost)
+                c = np.where(hit, np.inf, c)
+                k = int(np.argmin(c))  # the first least in row-major order
+                if c.flat[k] < best:
+                    best, at = float(c.flat[k]), (i + 1 + k // c.shape[1], j + 1 + k % c.shape[1])
+            for j2 in range(j + 1, ub + 1):
+                if conf.stand_a[i, j2 - 1]:
+                    break
+                if (c := pb[j2] - pb[j] + f[i, j2] + sync_cost) < best:
+                    best, at = c, (i, j2)
+            for i2 in range(i + 1, ua + 1):
+                if conf.stand_b[i2 - 1, j]:
+                    break
+                if (c := pa[i2] - pa[i] + f[i2, j] + sync_cost) < best:
+                    best, at = c, (i2, j)
+            f[i, j] = best if allowed[i, j] or (i, j) == (0, 0) else math.inf
+            nxt[(i, j)] = at
+    if not math.isfinite(f[0, 0]):
+        return None
+    out, state = [], (0, 0)
+    while state != (ua, ub):
+        state = nxt[state]
+        if state != (ua, ub):
+            out.append(state)
+    return out
+
+
+def test_rendezvous_programme_skips_only_blocks_that_cannot_win():
+    """The programme's pruned search (bounds from the finished rows' minima, largest
+    blocks first) chooses the same rendezvous as looking at every block, ties included
+    (times on a 0.1 s grid), on larger instances than the exhaustive search can take."""
+    rng = np.random.default_rng(11)
+    for k in range(9):
+        ua, ub = rng.integers(20, 60, size=2)
+        dense = (0.02, 0.06, 0.2)[k % 3]
+        conf = Conflicts(rng.random((ua, ub)) < dense, rng.random((ua + 1, ub)) < 2 * dense,
+                         rng.random((ua, ub + 1)) < 2 * dense, {})
+        ta, tb = rng.integers(1, 20, ua) * 0.1, rng.integers(1, 20, ub) * 0.1
+        allowed = rng.random((ua + 1, ub + 1)) > 0.05
+        sync = (0.0, 0.05, 0.5)[k % 3]
+        assert schedule_syncs(conf, ta, tb, sync, allowed) == _plain_programme(conf, ta, tb, sync, allowed), k
+
+
 class Slower:
     """A segment run ``factor`` times slower (a speed override on one robot)."""
 
