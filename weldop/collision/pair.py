@@ -133,12 +133,11 @@ def sweep(pair: PairDistance, side: int, samples: list[np.ndarray], cache: dict 
     rots, poss, unit, count = [], [], [], 0
     for u, qs in enumerate(samples):
         key = None if cache is None or keys is None else ("placements", keys[u])
-        if key is None or key not in cache:
+        placed = None if key is None else cache.get(key)
+        if placed is None:
             placed = _unit_placements(pair, side, qs)
             if key is not None:
                 cache[key] = placed
-        else:
-            placed = cache[key]
         rots.append(placed[0])
         poss.append(placed[1])
         unit.append(np.arange(count, count + len(qs)))

@@ -69,14 +69,14 @@ def unit_samples(robot, timeline: Timeline, bounds: list[int],
         qs = [timeline.segments[bounds[u]].qa]
         for seg in timeline.segments[bounds[u]:bounds[u + 1]]:
             qa, qb = np.asarray(seg.qa, dtype=float), np.asarray(seg.qb, dtype=float)
-            key = ("move", options.sweep_joint_step, options.sweep_tcp_step, qa.tobytes(), qb.tobytes())
-            if cache is None or key not in cache:
+            key = None if cache is None else ("move", options.sweep_joint_step, options.sweep_tcp_step,
+                                              qa.tobytes(), qb.tobytes())
+            dense = None if key is None else cache.get(key)
+            if dense is None:
                 dense = _move_samples(robot, qa, qb, options)
-                if cache is None:
-                    qs += list(dense)
-                    continue
-                cache[key] = dense
-            qs += list(cache[key])
+                if key is not None:
+                    cache[key] = dense
+            qs += list(dense)
         out.append(np.array(qs))
     return out
 
@@ -362,15 +362,16 @@ def plan_syncs(timelines: list[Timeline], steps: list[list[tuple[str, int | None
     the chosen rendezvous on them). The clock is checked exactly (``clock_clearance``);
     should it find two robots closer than the margin between the samples of the sweeps,
     their units are compared again on a margin widened by the shortfall. ``memo`` (kept
-    by the caller between calls, per pair of tasks) holds the unit pairs looked at: the
-    same answers, not found again."""
+    by the caller between calls) holds, per pair of tasks, the unit pairs looked at and,
+    per task, its moves' samples and its units' part placements: the same answers, not
+    found again."""
     n = len(timelines)
     work = [copy.copy(t) for t in timelines]  # the waits are tried on copies
     kinds = [[k for k, _ in st] for st in steps]
     bounds = [unit_bounds(k) for k in kinds]
     pairs = {(x, y): PairDistance(arms[x], arms[y]) for x in range(n) for y in range(x + 1, n)}
     # a robot's sweep needs only its own arm: that side of any pair holding it
-    caches = [None if memo is None else memo.setdefault(("robot", task), {}) for task in tasks]
+    caches = [None if memo is None else memo.setdefault(("samples", task, "placements"), {}) for task in tasks]
     samples = [unit_samples(arms[x].robot, tl, bd, options, caches[x])
                for x, (tl, bd) in enumerate(zip(timelines, bounds))]
     keys = [unit_keys(qs) for qs in samples] if memo is not None else None
