@@ -58,11 +58,21 @@ def test_vias_turned_with_the_joints_travel_less_than_turned_between_the_ends(wo
             assert np.allclose((inverse(cell.workpiece.pose) @ fk_tcp(robot, v.q))[:3, 3], v.pose[:3, 3], atol=1e-6)
     direct = travel([a.q, b.q])
     assert by_mode["joint"] <= by_mode["slerp"] and by_mode["joint"] <= 1.05 * direct
-    # the golden plan's move: the tong turned with the joints, and the arm's travel is the direct move's
+    # the golden plan's move: its vias' joints as written, and no slower on the robot's clock than
+    # the TCP route's (a joint-space path replaces a route only where it is quicker)
+    from weldop.plan.schedule import time_program
+
     order = list(golden_steps["T_ROB2"])
     inner = order[order.index("pR013") + 1:order.index("pA009")]
     qs = [a.q] + [np.radians(steps[t]["q_deg"]) for t in inner] + [b.q]
-    assert travel(qs) <= 1.01 * direct
+    vias, _ = via_targets(robot, cell.workpiece.pose, a, b, list(route.points), list(route.kinds), False, "joint")
+
+    def timed(chain):
+        n = len(chain)
+        return time_program(robot, chain, [cell.process.tcp_speed] * n, [0.0] * n,
+                            [False] + [True] * (n - 2) + [False]).end()
+
+    assert travel(qs) <= 1.01 * direct or timed(qs) < timed([a.q] + [v.q for v in vias] + [b.q])
 
 
 def test_the_shortcut_drops_a_via_a_clear_joint_move_passes_and_keeps_transitions(world, golden_steps):

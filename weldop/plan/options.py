@@ -53,7 +53,8 @@ FILE_UNITS = {
     ("sequencing", "measured_slack"): ("measured_slack_s", 1.0),
 }
 ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", "shortcut_passes",
-                "joint_space_pairs", "config_retries", "exact_up_to", "retries", "measured_rounds", "measured_slack",
+                "joint_space_pairs", "alternative_seeds", "config_retries", "exact_up_to", "retries", "measured_rounds",
+                "measured_slack",
                 "measured_within",
                 "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials", "tighten_passes", "phase_shifts"}

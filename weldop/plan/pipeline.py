@@ -34,7 +34,9 @@ from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.options import PlannerOptions, SequencingOptions, planner_options
-from weldop.plan.program import AirMoveFailure, home_pose, plan_program, seed_for, to_steps
+from weldop.avoid.rrt import TightenOptions
+from weldop.plan.program import (AirMoveFailure, home_pose, joint_space_move, name_vias, plan_program, seed_for,
+                                 to_steps)
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.collision.pair import PairDistance
 from weldop.plan.schedule import Timeline, clock_minimum, crowding, joint_windows, time_program, tool_reach
@@ -326,12 +328,20 @@ class Syncs:
 def program_robot(env: Stages, index: int, order: list[int]) -> Built:
     """One robot's checked program and its timeline for ``order``, or the air move that
     has no collision-free attempt."""
-    cell, robot, proc = env.cell, env.robots[index], env.cell.process
+    cell, robot = env.cell, env.robots[index]
     raws, failure, message = plan_program(cell, robot, env.arms[index], env.ctx, order,
                                           [env.candidates[(robot.task, j)] for j in order], env.seed,
                                           env.options.program, env.air_moves.setdefault(robot.task, {}))
     if raws is None:
         return Built(None, None, failure, message)
+    return Built(raws, timed_program(env, index, raws))  # the rows keep the programmed path's clearance
+
+
+def timed_program(env: Stages, index: int, raws: list) -> Timeline:
+    """The timeline of robot ``index``'s targets (their corner zones set first): Ruckig
+    segments, fly-by through via and transition points whose timed motion passes the
+    whole-arm check."""
+    robot, proc = env.robots[index], env.cell.process
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
     limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
     flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
@@ -340,8 +350,7 @@ def program_robot(env: Stages, index: int, order: list[int]) -> Built:
         res = check_motion(env.arms[index], qs, proc.clearance_margin)
         return res.worst.distance if res.ok else None
 
-    timeline = time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
-    return Built(raws, timeline)  # the rows keep the programmed (joint-interpolated) path's clearance
+    return time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
 
 
 def unused_copy(built: Built | None) -> Built | None:
@@ -793,6 +802,111 @@ def phase_shifted(env: Stages, run: Coordinated, index: int = 1) -> Coordinated 
     return None if alt.error is not None else alt
 
 
+def via_legs(raws: list) -> list[tuple[int, int]]:
+    """(index of the move's start, index of its end) of every air move of the program
+    through via or transition points, none of them a tong reversal."""
+    out, k = [], 1
+    while k < len(raws):
+        if raws[k].kind in ("via", "transition"):
+            end = k
+            while raws[end].kind in ("via", "transition"):
+                end += 1
+            if not any(r.reversal for r in raws[k:end]):
+                out.append((k - 1, end))
+            k = end
+        k += 1
+    return out
+
+
+def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple | None]:
+    """Per air move (start target, end target, seeds): the quickest of the whole-arm
+    joint-space planner's paths, one per seed, timed as the program times them, as
+    (s, via targets, the end target with its new clearance); None where none was found."""
+    robot, cell, arm = env.robots[index], env.cell, env.arms[index]
+    options = env.options.program
+    taut = TightenOptions(passes=options.tighten_passes)
+    out = []
+    for a, b, seeds in legs:
+        best = None
+        for seed in seeds:
+            end = copy.copy(b)
+            end.clearance = math.inf  # measured afresh on the new path's last motion
+            vias = joint_space_move(cell, robot, arm, a, end, seed, options.joint_space, options.shortcut_keep,
+                                    env.ctx, taut)
+            if vias is None:
+                continue
+            chain = [copy.copy(a)] + name_vias(vias, a, end) + [end]
+            t = timed_program(env, index, chain).end()
+            if best is None or t < best[0]:
+                best = (t, chain[1:-1], end)
+        out.append(best)
+    return out
+
+
+def _next_to_quicken(run: Coordinated, tried: set[int]) -> int | None:
+    """The robot whose air moves ``quicker_air_moves`` tries next: the one that ends last
+    (the lowest index of equals); if it waits at rendezvous, the others too, latest end
+    first (quicker moves of theirs may shorten its waits); a robot that ends last without
+    waiting ends when its own moves and welds do, so only its own moves can shorten the
+    plan. Each robot once; None when none is left."""
+    ends = [tl.end() for tl in run.timelines]
+    by_end = sorted(range(len(ends)), key=lambda r: (-ends[r], r))
+    last = by_end[0]
+    waits = sum(run.timelines[last].waits) > 1e-9
+    return next((r for r in (by_end if waits else [last]) if r not in tried), None)
+
+
+def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coordinated:
+    """Each robot's air moves through via points against the whole-arm joint-space
+    planner's paths (``program.alternative_seeds`` seeds a move, half of the moves in the
+    helper), robot by robot (``_next_to_quicken``): where one is quicker on the robot's
+    own clock, the robot's program with those moves is coordinated with the others'
+    again and kept if the plan ends earlier (recorded in ``trace``). The TCP routes go
+    round the part and the fixtures as a tool-point path; a joint-space path may take
+    the arm another way round."""
+    count = env.options.program.alternative_seeds
+    if count <= 0 or run.error is not None:
+        return run
+    tried: set[int] = set()
+    while (index := _next_to_quicken(run, tried)) is not None:
+        tried.add(index)
+        program, timeline = run.programs[index], run.timelines[index]
+        legs = via_legs(program.raws)
+        if not legs:
+            continue
+        jobs = [(program.raws[i], program.raws[e], [seed_for(env.seed, program.raws[i].joint_id,
+                                                             program.raws[e].joint_id) + 1 + k for k in range(count)])
+                for i, e in legs]
+        found: list = [None] * len(jobs)
+        found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
+        raws, quicker = list(program.raws), 0
+        for (i, e), alt in reversed(list(zip(legs, found))):  # from the last: the indices before stay
+            now = sum(sg.duration for sg in timeline.segments[i + 1:e + 1])
+            if alt is not None and alt[0] < now - 1e-3:
+                raws[i + 1:e + 1] = alt[1] + [alt[2]]
+                quicker += 1
+        if not quicker:
+            continue
+        raws = [copy.copy(r) for r in raws]
+        built = Built(raws, timed_program(env, index, raws))
+        task = env.robots[index].task
+        if len(run.programs) == 1:
+            alt_run = dataclasses.replace(run, programs=[dataclasses.replace(program, raws=raws)],
+                                          timelines=[built.timeline], end=built.timeline.end())
+        else:
+            timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
+            alt_run = coordinate_robots(env, list(run.programs), timelines, [(program.order, built)], [],
+                                        directions=False, index=index)
+        keep = alt_run.error is None and alt_run.end < run.end - 1e-9
+        after = f"{alt_run.end:.3f} s" if alt_run.error is None else "no plan"
+        trace.append({"rule": f"air moves: {quicker} of {task}'s {len(legs)} moves through via points are quicker "
+                      f"on a whole-arm joint-space path: plan end {run.end:.3f} s as routed, {after} with them",
+                      "makespan_s": round(min(run.end, alt_run.end), 3), "kept": keep})
+        if keep:
+            run = dataclasses.replace(alt_run, trace=run.trace + alt_run.trace)
+    return run
+
+
 def total_waits(run: Coordinated) -> float:
     """Seconds all robots of the coordinated plan wait at rendezvous, together."""
     return sum(sum(t.waits) for t in run.timelines)
@@ -855,6 +969,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
             run = alt
     if run.error is not None:
         raise run.error
+    run = quicker_air_moves(env, run, trace)
     trace += run.trace
     return run
 

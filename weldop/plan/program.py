@@ -92,6 +92,7 @@ class ProgramOptions:
     config_retries: int = 12  # configuration choices tried after an infeasible air move
     leg_retries: int = 3  # configuration pairs tried for one air move before the plan is refused
     joint_space_pairs: int = 2  # of those, how many get the joint-space planner (a failing search costs seconds)
+    alternative_seeds: int = 2  # joint-space paths tried for each air move through via points once coordinated (0: off)
 
 
 @dataclass(frozen=True)
@@ -193,7 +194,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
                             if checked is relaxed:  # nothing dropped: the moved points' clearances are not known yet
                                 _recheck(ac, a, checked, b, margin, b_clearance)
                                 break
-                    return _named(checked, a, b), tried + [f"{label}: clear"]
+                    return name_vias(checked, a, b), tried + [f"{label}: clear"]
                 tried.append(f"{label}: {_describe(ac, _worst(ac, a, vias, b))}")
         if name == "TCP route":
             if air.method == "transition":  # the arm cannot follow it: the ants' route over the fixture
@@ -206,7 +207,7 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
         return None, tried
     vias = joint_space_move(cell, robot, ac, a, b, seed, options.joint_space, options.shortcut_keep, ctx, taut)
     if vias is not None:
-        return _named(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
+        return name_vias(vias, a, b), tried + ["whole-arm joint-space planner: clear"]
     tried.append(f"whole-arm joint-space planner (RRT-Connect, {options.joint_space.max_iterations} extensions): "
                  "no collision-free path")
     return None, tried
@@ -342,7 +343,8 @@ def relax_vias(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.ndarr
             for r, q in zip(vias, path[1:-1])]
 
 
-def _named(vias: list[Raw], a: Raw, b: Raw) -> list[Raw]:
+def name_vias(vias: list[Raw], a: Raw, b: Raw) -> list[Raw]:
+    """The move a -> b's via (and transition) targets named in place, in order: pV<a>_<b>_<k>."""
     for k, r in enumerate(vias):
         r.target = f"p{'T' if r.kind == 'transition' else 'V'}{_tag(a.joint_id)}_{_tag(b.joint_id)}_{k + 1}"
     return vias

@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.446 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 31.307 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -22,10 +22,9 @@ MODULE Weld_T_ROB2
     CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
-    CONST zonedata zAir4 := [FALSE,4,6,6,0.6,6,0.6];  ! air zone cut: clearance less the margin
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir15 := [FALSE,15,22.5,22.5,2.25,22.5,2.25];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir16 := [FALSE,16,24,24,2.4,24,2.4];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 5, tong pose -1
@@ -48,7 +47,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW001 := [[-500.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV001_006_1 := [[-485.641,258.903,144.358],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV001_006_1 := [[-515.696,264.019,159.518],[0.021774,-0.024995,-0.999050,0.028293],[-1,-1,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 6, tong pose -1
     CONST robtarget pA006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW006 := [[-450.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -86,7 +85,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pT013_009_1 := [[167.458,493.640,173.640],[0.078939,0.335090,-0.871100,0.350241],[0,-1,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_1 := [[-173.982,467.965,126.043],[0.103348,0.241655,-0.913048,0.311874],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 9, tong pose -1
     CONST robtarget pA009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW009 := [[0.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -104,7 +103,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV011_H_1 := [[240.000,400.000,125.000],[0.399942,0.440508,-0.571193,0.565454],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV011_H_1 := [[402.745,401.040,143.155],[0.399701,0.523376,-0.456687,0.598125],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -140,7 +139,7 @@ MODULE Weld_T_ROB2
         MoveL pW001, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV001_006_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
         ! joint 6
         MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -187,7 +186,7 @@ MODULE Weld_T_ROB2
         MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pT013_009_1, vAir, zAir4, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
         ! joint 9
         MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -209,7 +208,7 @@ MODULE Weld_T_ROB2
         MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV011_H_1, vAir, zAir15, tGun2 \WObj:=wobjPart;
+        MoveJ pV011_H_1, vAir, zAir16, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;

@@ -1,0 +1,73 @@
+"""Air moves through via points against the whole-arm joint-space planner's paths, once
+the plan is coordinated: which moves are looked at, which robot is tried, and on the
+sample a kept change is what the plan runs."""
+
+import json
+import math
+import re
+
+import numpy as np
+
+from weldop.plan.pipeline import Coordinated, _next_to_quicken, via_legs
+from weldop.plan.program import Raw
+from weldop.plan.schedule import Timeline
+
+
+def raws(kinds, reversal=()):
+    return [Raw(k, "", None, np.eye(4), np.zeros(6), "joint", "air", "air", reversal=i in reversal)
+            for i, k in enumerate(kinds)]
+
+
+def test_via_legs_are_the_moves_through_via_points_without_a_reversal():
+    kinds = ["home", "via", "approach", "weld", "retract", "approach", "weld", "retract", "via", "transition",
+             "approach", "weld", "retract", "transition", "approach", "weld", "retract", "via", "home"]
+    assert via_legs(raws(kinds)) == [(0, 2), (7, 10), (12, 14), (16, 18)]
+    assert via_legs(raws(kinds, reversal={13})) == [(0, 2), (7, 10), (16, 18)]
+    assert via_legs(raws(["home", "approach", "weld", "retract", "home"])) == []
+
+
+def run_of(ends, waits):
+    """A coordinated run whose robots end at ``ends`` (s), each with one still step and
+    ``waits`` (s) of rendezvous waits."""
+    from weldop.plan.jerk import Segment
+
+    q = np.zeros(6)
+    tls = [Timeline([Segment(q, q, 0.0, None), Segment(q, q, e - w, None)], [0.0, 0.0], [0.0, w])
+           for e, w in zip(ends, waits)]
+    return Coordinated([None] * len(ends), tls, math.inf, [], [], max(ends))
+
+
+def test_the_robot_that_ends_last_is_tried_and_the_others_only_where_it_waits():
+    tried: set = set()
+    alone = run_of([30.0, 31.0, 29.0], [0.0, 0.0, 0.5])
+    assert _next_to_quicken(alone, tried) == 1
+    tried.add(1)
+    assert _next_to_quicken(alone, tried) is None  # it does not wait: only its own moves count
+    waiting = run_of([30.0, 31.0, 29.0], [0.0, 0.4, 0.0])
+    order = []
+    tried = set()
+    while (r := _next_to_quicken(waiting, tried)) is not None:
+        tried.add(r)
+        order.append(r)
+    assert order == [1, 0, 2]  # the last first, then the others, latest end first
+    assert _next_to_quicken(run_of([31.0, 31.0], [0.0, 0.0]), set()) == 0  # equals: the lower index
+
+
+def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
+    """The sample's trace: each try names the plan end as routed and with the quicker
+    moves; a kept one is the makespan, and the robot's program holds the planner's
+    via targets between the joints the moves join."""
+    data = json.loads((sample_plan_dir / "plan.json").read_text())
+    plan = data["plan"]
+    tries = [t for t in plan["assignment_trace"] if t["rule"].startswith("air moves: ")]
+    assert tries
+    for t in tries:
+        routed, quicker = (float(x) for x in re.findall(r"([0-9.]+) s (?:as routed|with them)", t["rule"]))
+        assert t["kept"] == (quicker < routed - 1e-9)
+        assert t["makespan_s"] == round(min(routed, quicker), 3)
+    kept = [t for t in tries if t["kept"]]
+    assert kept and abs(data["makespan_s"] - float(re.findall(r"([0-9.]+) s with them", kept[-1]["rule"])[0])) < 1e-3
+    task = re.search(r"of (\S+)'s", kept[-1]["rule"])[1]
+    steps = next(r for r in plan["robots"] if r["task"] == task)["steps"]
+    vias = [s["target"] for s in steps if s["kind"] == "via"]
+    assert vias and all(re.fullmatch(r"pV(H|\d{3})_(H|\d{3})_\d+", v) for v in vias)
