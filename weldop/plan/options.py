@@ -50,11 +50,12 @@ FILE_UNITS = {
     ("interlocks", "sweep_tcp_step"): ("sweep_tcp_step_mm", 0.001),
     ("interlocks", "sync_cost"): ("sync_cost_s", 1.0),
     ("program", "shortcut_keep"): ("shortcut_keep_mm", 0.001),
+    ("program", "alternative_from"): ("alternative_from_s", 1.0),
     ("sequencing", "measured_slack"): ("measured_slack_s", 1.0),
 }
 ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", "shortcut_passes",
-                "joint_space_pairs", "alternative_seeds", "config_retries", "exact_up_to", "retries", "measured_rounds",
-                "measured_slack",
+                "joint_space_pairs", "alternative_seeds", "alternative_from", "config_retries", "exact_up_to",
+                "retries", "measured_rounds", "measured_slack",
                 "measured_within",
                 "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials", "tighten_passes", "phase_shifts"}

@@ -38,6 +38,7 @@ from weldop.avoid.rrt import TightenOptions
 from weldop.plan.program import (AirMoveFailure, home_pose, joint_space_move, name_vias, plan_program, seed_for,
                                  to_steps)
 from weldop.plan.interlock import plan_syncs, write_interlocks
+from weldop.plan.jerk import rest_to_rest_time
 from weldop.collision.pair import PairDistance
 from weldop.plan.schedule import Timeline, clock_minimum, crowding, joint_windows, time_program, tool_reach
 from weldop.plan.timing import tcp_lengths
@@ -818,6 +819,19 @@ def via_legs(raws: list) -> list[tuple[int, int]]:
     return out
 
 
+def move_time(timeline: Timeline, start: int, end: int) -> float:
+    """Seconds the program's move from target ``start`` to target ``end`` takes on its own clock."""
+    return sum(sg.duration for sg in timeline.segments[start + 1:end + 1])
+
+
+def move_slack(robot: Robot, raws: list, timeline: Timeline, start: int, end: int) -> float:
+    """Seconds the move takes beyond the direct jerk-limited rest-to-rest move between its
+    ends (a lower bound of any path's time): the most another path could gain."""
+    bound = rest_to_rest_time(raws[end].q - raws[start].q, robot.velocity, robot.spec.accel_limits,
+                              robot.spec.jerk_limits)
+    return move_time(timeline, start, end) - float(bound)
+
+
 def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple | None]:
     """Per air move (start target, end target, seeds): the quickest of the whole-arm
     joint-space planner's paths, one per seed, timed as the program times them, as
@@ -859,11 +873,12 @@ def _next_to_quicken(run: Coordinated, tried: set[int]) -> int | None:
 def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coordinated:
     """Each robot's air moves through via points against the whole-arm joint-space
     planner's paths (``program.alternative_seeds`` seeds a move, half of the moves in the
-    helper), robot by robot (``_next_to_quicken``): where one is quicker on the robot's
-    own clock, the robot's program with those moves is coordinated with the others'
-    again and kept if the plan ends earlier (recorded in ``trace``). The TCP routes go
-    round the part and the fixtures as a tool-point path; a joint-space path may take
-    the arm another way round."""
+    helper; the moves with more than ``program.alternative_from`` of ``move_slack``),
+    robot by robot (``_next_to_quicken``): where one is quicker on the robot's own clock,
+    the robot's program with those moves is coordinated with the others' again and kept
+    if the plan ends earlier (recorded in ``trace``). The TCP routes go round the part
+    and the fixtures as a tool-point path; a joint-space path may take the arm another
+    way round."""
     count = env.options.program.alternative_seeds
     if count <= 0 or run.error is not None:
         return run
@@ -871,7 +886,9 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
     while (index := _next_to_quicken(run, tried)) is not None:
         tried.add(index)
         program, timeline = run.programs[index], run.timelines[index]
-        legs = via_legs(program.raws)
+        robot = env.robots[index]
+        legs = [(i, e) for i, e in via_legs(program.raws)
+                if move_slack(robot, program.raws, timeline, i, e) > env.options.program.alternative_from]
         if not legs:
             continue
         jobs = [(program.raws[i], program.raws[e], [seed_for(env.seed, program.raws[i].joint_id,
@@ -881,15 +898,14 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
         found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
         raws, quicker = list(program.raws), 0
         for (i, e), alt in reversed(list(zip(legs, found))):  # from the last: the indices before stay
-            now = sum(sg.duration for sg in timeline.segments[i + 1:e + 1])
-            if alt is not None and alt[0] < now - 1e-3:
+            if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3:
                 raws[i + 1:e + 1] = alt[1] + [alt[2]]
                 quicker += 1
         if not quicker:
             continue
         raws = [copy.copy(r) for r in raws]
         built = Built(raws, timed_program(env, index, raws))
-        task = env.robots[index].task
+        task = robot.task
         if len(run.programs) == 1:
             alt_run = dataclasses.replace(run, programs=[dataclasses.replace(program, raws=raws)],
                                           timelines=[built.timeline], end=built.timeline.end())
@@ -899,8 +915,9 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
                                         directions=False, index=index)
         keep = alt_run.error is None and alt_run.end < run.end - 1e-9
         after = f"{alt_run.end:.3f} s" if alt_run.error is None else "no plan"
-        trace.append({"rule": f"air moves: {quicker} of {task}'s {len(legs)} moves through via points are quicker "
-                      f"on a whole-arm joint-space path: plan end {run.end:.3f} s as routed, {after} with them",
+        trace.append({"rule": f"air moves: {quicker} of the {len(legs)} of {task}'s moves through via points "
+                      "looked at are quicker on a whole-arm joint-space path: plan end "
+                      f"{run.end:.3f} s as routed, {after} with them",
                       "makespan_s": round(min(run.end, alt_run.end), 3), "kept": keep})
         if keep:
             run = dataclasses.replace(alt_run, trace=run.trace + alt_run.trace)

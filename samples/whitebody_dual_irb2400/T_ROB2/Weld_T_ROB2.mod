@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.307 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 31.314 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -47,7 +47,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW001 := [[-500.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR001 := [[-500.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV001_006_1 := [[-515.696,264.019,159.518],[0.021774,-0.024995,-0.999050,0.028293],[-1,-1,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV001_006_1 := [[-485.641,258.903,144.358],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 6, tong pose -1
     CONST robtarget pA006 := [[-450.000,200.000,52.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW006 := [[-450.000,200.000,2.000],[0.000000,0.000000,1.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -139,7 +139,7 @@ MODULE Weld_T_ROB2
         MoveL pW001, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR001, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV001_006_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
+        MoveJ pV001_006_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
         ! joint 6
         MoveJ pA006, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW006, vApproach, fine, tGun2 \WObj:=wobjPart;
