@@ -71,3 +71,27 @@ def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
     steps = next(r for r in plan["robots"] if r["task"] == task)["steps"]
     vias = [s["target"] for s in steps if s["kind"] == "via"]
     assert vias and all(re.fullmatch(r"pV(H|\d{3})_(H|\d{3})_\d+", v) for v in vias)
+
+
+def test_move_slack_is_zero_for_the_direct_move_and_what_a_detour_costs(sample_robots):
+    """The direct rest-to-rest move takes its bound (Ruckig's duration is the closed
+    form's): no slack; a stop at a point off the line costs what the two moves take
+    beyond it."""
+    from weldop.plan.jerk import Segment, rest_to_rest_time, time_segment
+    from weldop.plan.pipeline import move_slack, move_time
+
+    robot = sample_robots[0]
+    qa = robot.spec.home
+    qb = qa + np.radians([50, 15, -10, 60, 20, 90])
+    mid = qa + np.radians([5, 30, 20, 10, -10, 45])
+    direct = Timeline([Segment(qa, qa, 0.0, None), time_segment(robot, qa, qb, 10.0)], [0.0, 0.0], [0.0, 0.0])
+    ends = raws(["retract", "approach"])
+    ends[0].q, ends[1].q = qa, qb
+    assert abs(move_slack(robot, ends, direct, 0, 1)) < 1e-9
+    segs = [Segment(qa, qa, 0.0, None), time_segment(robot, qa, mid, 10.0), time_segment(robot, mid, qb, 10.0)]
+    detour = Timeline(segs, [0.0] * 3, [0.0] * 3)
+    three = raws(["retract", "via", "approach"])
+    three[0].q, three[1].q, three[2].q = qa, mid, qb
+    bound = float(rest_to_rest_time(qb - qa, robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
+    assert move_time(detour, 0, 2) == segs[1].duration + segs[2].duration
+    assert move_slack(robot, three, detour, 0, 2) == move_time(detour, 0, 2) - bound > 0.1
