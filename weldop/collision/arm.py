@@ -8,7 +8,6 @@ Everything is expressed in the robot's base frame, the Pinocchio model's univers
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
 
 import coal
