@@ -93,7 +93,7 @@ class ProgramOptions:
     leg_retries: int = 3  # configuration pairs tried for one air move before the plan is refused
     joint_space_pairs: int = 2  # of those, how many get the joint-space planner (a failing search costs seconds)
     alternative_seeds: int = 2  # joint-space paths tried for each air move through via points once coordinated (0: off)
-    alternative_from: float = 0.1  # s over the direct rest-to-rest move a move takes to be planned so again
+    alternative_from: float = 0.1  # s a move must take over the direct rest-to-rest move to get those paths
 
 
 @dataclass(frozen=True)
