@@ -62,12 +62,13 @@ def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
     tries = [t for t in plan["assignment_trace"] if t["rule"].startswith("air moves: ")]
     assert tries
     for t in tries:
-        routed, quicker = (float(x) for x in re.findall(r"([0-9.]+) s (?:as routed|with them)", t["rule"]))
+        routed, quicker = (float(x) for x in re.findall(r"([0-9.]+) s (?:as routed|without it|with them|with it)",
+                                                        t["rule"]))
         assert t["kept"] == (quicker < routed - 1e-9)
         assert t["makespan_s"] == round(min(routed, quicker), 3)
     kept = [t for t in tries if t["kept"]]
-    assert kept and abs(data["makespan_s"] - float(re.findall(r"([0-9.]+) s with them", kept[-1]["rule"])[0])) < 1e-3
-    task = re.search(r"of (\S+)'s moves", kept[-1]["rule"])[1]
+    assert kept and abs(data["makespan_s"] - float(re.findall(r"([0-9.]+) s with (?:them|it)", kept[-1]["rule"])[0])) < 1e-3
+    task = re.search(r"(T_\w+)'s", kept[-1]["rule"])[1]
     steps = next(r for r in plan["robots"] if r["task"] == task)["steps"]
     vias = [s["target"] for s in steps if s["kind"] == "via"]
     assert vias and all(re.fullmatch(r"pV(H|\d{3})_(H|\d{3})_\d+", v) for v in vias)
@@ -95,3 +96,32 @@ def test_move_slack_is_zero_for_the_direct_move_and_what_a_detour_costs(sample_r
     bound = float(rest_to_rest_time(qb - qa, robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
     assert move_time(detour, 0, 2) == segs[1].duration + segs[2].duration
     assert move_slack(robot, three, detour, 0, 2) == move_time(detour, 0, 2) - bound > 0.1
+
+
+def test_quicker_moves_are_kept_together_or_one_at_a_time_where_the_plan_ends_earlier():
+    """All quicker moves together first; where that plan ends later, each move alone, the
+    largest gain first, on top of the ones kept before it, kept only where the plan ends
+    earlier: the oracle is every plan end the greedy walk asks for, from a table."""
+    from weldop.plan.pipeline import keep_quicker_moves
+
+    a, b, c = (0.5, 3, 7, "A"), (0.3, 9, 12, "B"), (0.2, 14, 18, "C")
+    ends = {frozenset("ABC"): 22.5, frozenset("A"): 21.0, frozenset("AB"): 21.2, frozenset("AC"): 20.9}
+    asked = []
+
+    def attempt(moves):
+        asked.append([m[3] for m in moves])
+        return Coordinated([], [], math.inf, [], [f"run {''.join(m[3] for m in moves)}"],
+                           ends[frozenset(m[3] for m in moves)])
+
+    start = Coordinated([], [], math.inf, [], ["start"], 21.57)
+    run, tries = keep_quicker_moves(start, [c, a, b], attempt)
+    assert asked == [["C", "A", "B"], ["A"], ["A", "B"], ["A", "C"]]
+    assert run.end == 20.9 and run.trace == ["start", "run AC"]
+    assert [(t[0] and t[0][3], t[1], t[3]) for t in tries] == [
+        (None, None, False), ("A", (0, 21.57), True), ("B", (1, 21.0), False), ("C", (1, 21.0), True)]
+    # together quicker: kept at once; one quicker move: tried once; none: the plan as it was
+    asked.clear()
+    ends[frozenset("ABC")] = 20.0
+    assert keep_quicker_moves(start, [a, b, c], attempt)[0].end == 20.0 and len(asked) == 1
+    assert len(keep_quicker_moves(start, [b], lambda m: Coordinated([], [], 0, [], [], 30.0))[1]) == 1
+    assert keep_quicker_moves(start, [], attempt) == (start, [])

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import hashlib
 import math
 from dataclasses import dataclass
@@ -896,32 +897,75 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
                 for i, e in legs]
         found: list = [None] * len(jobs)
         found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
-        raws, quicker = list(program.raws), 0
-        for (i, e), alt in reversed(list(zip(legs, found))):  # from the last: the indices before stay
-            if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3:
-                raws[i + 1:e + 1] = alt[1] + [alt[2]]
-                quicker += 1
-        if not quicker:
-            continue
-        raws = [copy.copy(r) for r in raws]
-        built = Built(raws, timed_program(env, index, raws))
-        task = robot.task
-        if len(run.programs) == 1:
-            alt_run = dataclasses.replace(run, programs=[dataclasses.replace(program, raws=raws)],
-                                          timelines=[built.timeline], end=built.timeline.end())
-        else:
-            timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
-            alt_run = coordinate_robots(env, list(run.programs), timelines, [(program.order, built)], [],
-                                        directions=False, index=index)
-        keep = alt_run.error is None and alt_run.end < run.end - 1e-9
-        after = f"{alt_run.end:.3f} s" if alt_run.error is None else "no plan"
-        trace.append({"rule": f"air moves: {quicker} of the {len(legs)} of {task}'s moves through via points "
-                      "looked at are quicker on a whole-arm joint-space path: plan end "
-                      f"{run.end:.3f} s as routed, {after} with them",
-                      "makespan_s": round(min(run.end, alt_run.end), 3), "kept": keep})
-        if keep:
-            run = dataclasses.replace(alt_run, trace=run.trace + alt_run.trace)
+        quicker = [(move_time(timeline, i, e) - alt[0], i, e, alt) for (i, e), alt in zip(legs, found)
+                   if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3]
+        base = run
+        run, tries = keep_quicker_moves(run, quicker, functools.partial(_with_moves, env, base, index))
+        for move, before, alt_run, keep in tries:
+            after = f"{alt_run.end:.3f} s" if alt_run.error is None else "no plan"
+            if move is None:
+                what = (f"{len(quicker)} of the {len(legs)} of {robot.task}'s moves through via points looked at "
+                        f"are quicker on a whole-arm joint-space path: plan end {base.end:.3f} s as routed, "
+                        f"{after} with them")
+                end = min(base.end, alt_run.end)
+            else:
+                what = (f"{robot.task}'s quicker move {_move_name(program.raws, move[1], move[2])} "
+                        + (f"with the {before[0]} kept before it" if before[0] else "alone")
+                        + f": plan end {before[1]:.3f} s without it, {after} with it")
+                end = min(before[1], alt_run.end)
+            trace.append({"rule": f"air moves: {what}", "makespan_s": round(end, 3), "kept": keep})
     return run
+
+
+def keep_quicker_moves(run: Coordinated, quicker: list, attempt: Callable[[list], Coordinated]
+                       ) -> tuple[Coordinated, list[tuple]]:
+    """The plan with the quicker air moves ``quicker`` ((gain s, start, end, path) each)
+    that make it end earlier: all of them together (``attempt(moves)`` is the plan with
+    them); where that plan does not end earlier (a quicker move may meet the other robots
+    elsewhere), one at a time, the largest gain first, each kept where it makes the plan
+    end earlier with the ones kept before it. Returns (the plan, the tries as (move or
+    None for all, None or (moves kept before it, the plan end s without it), the plan
+    with it, kept))."""
+    tries: list[tuple] = []
+    if not quicker:
+        return run, tries
+    base, kept = run, []
+    singles = sorted(quicker, key=lambda q: (-q[0], q[1])) if len(quicker) > 1 else []
+    for move in [None] + singles:
+        alt = attempt(quicker if move is None else kept + [move])
+        keep = alt.error is None and alt.end < run.end - 1e-9
+        tries.append((move, None if move is None else (len(kept), run.end), alt, keep))
+        if keep:
+            run = dataclasses.replace(alt, trace=base.trace + alt.trace)
+            if move is None:
+                break
+            kept.append(move)
+    return run, tries
+
+
+def _move_name(raws: list, start: int, end: int) -> str:
+    """'from joint 12 to joint 15' (home for a home target)."""
+    def name(r):
+        return "home" if r.joint_id is None else f"joint {r.joint_id}"
+    return f"from {name(raws[start])} to {name(raws[end])}"
+
+
+def _with_moves(env: Stages, run: Coordinated, index: int, moves: list[tuple]) -> Coordinated:
+    """``run`` with robot ``index``'s air moves ``moves`` ((gain s, start target, end
+    target, (s, via targets, end target)) each) on their joint-space paths: its program
+    timed again and coordinated with the others' programs."""
+    program = run.programs[index]
+    raws = list(program.raws)
+    for _, i, e, alt in sorted(moves, key=lambda m: -m[1]):  # from the last: the indices before stay
+        raws[i + 1:e + 1] = alt[1] + [alt[2]]
+    raws = [copy.copy(r) for r in raws]
+    built = Built(raws, timed_program(env, index, raws))
+    if len(run.programs) == 1:
+        return dataclasses.replace(run, programs=[dataclasses.replace(program, raws=raws)],
+                                   timelines=[built.timeline], end=built.timeline.end())
+    timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
+    return coordinate_robots(env, list(run.programs), timelines, [(program.order, built)], [], directions=False,
+                             index=index)
 
 
 def total_waits(run: Coordinated) -> float:
