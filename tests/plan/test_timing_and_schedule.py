@@ -197,3 +197,32 @@ def test_ruckig_failures_stop_at_the_point_or_are_named(sample_robots):
     assert _ruckig(qa, qb, None, ZERO, too_fast, v, a, j) is None
     with pytest.raises(RuntimeError, match="Ruckig could not time a segment"):
         _ruckig(qa, qb, None, ZERO, ZERO, tuple(-x for x in v), a, j)
+
+
+def test_a_stretch_timed_once_is_the_same_in_every_program_that_runs_it(sample_robots):
+    """``time_program``'s memo: a second program sharing a fly-by stretch (at another
+    place in the program) gets that stretch's segments as timed the first time, and its
+    whole timeline (durations, clearances by step) equals timing it without the memo."""
+    from weldop.plan.schedule import time_program
+
+    robot = sample_robots[0]
+    home = robot.spec.home
+    p0, p1, via, p2, p3 = (home + np.radians(d) for d in ([10, 5, 0, 0, 10, 0], [30, 10, 5, 0, 20, 0],
+                                                            [45, 15, 10, 5, 25, 10], [60, 10, 5, 10, 30, 20],
+                                                            [70, 0, 0, 0, 20, 0]))
+
+    def check(qs):  # a clearance (m) that depends on the motion, to see it land on the right step
+        return 0.1 + float(np.min([q[0] for q in qs]))
+
+    def timed(qs, flyby, memo=None):
+        return time_program(robot, qs, [2.0] * len(qs), [0.0] * len(qs), flyby, check, memo)
+
+    memo: dict = {}
+    a = timed([home, p1, via, p2, p3], [False, False, True, False, False], memo)
+    b_qs, b_fly = [home, p0, p1, via, p2, home], [False, False, False, True, False, False]
+    b = timed(b_qs, b_fly, memo)
+    fresh = timed(b_qs, b_fly)
+    assert b.segments[3] is a.segments[2] and b.segments[4] is a.segments[3]  # the stretch p1 -> via -> p2
+    assert [s.duration for s in b.segments] == [s.duration for s in fresh.segments]
+    assert b.clearance == fresh.clearance and set(b.clearance) == {3, 4}
+    assert np.any(b.segments[3].inputs[4])  # flown by, not stopped at

@@ -352,7 +352,8 @@ def timed_program(env: Stages, index: int, raws: list) -> Timeline:
         res = check_motion(env.arms[index], qs, proc.clearance_margin)
         return res.worst.distance if res.ok else None
 
-    return time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check)
+    return time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check,
+                        env.memos.setdefault(("stretches", robot.task), {}))
 
 
 def unused_copy(built: Built | None) -> Built | None:

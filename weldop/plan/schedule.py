@@ -86,15 +86,20 @@ FLYBY_PASSES = 2  # via velocities from the rest-to-rest pieces, then from the f
 
 def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[float],
                  flyby: list[bool] | None = None,
-                 check: Callable[[list[np.ndarray]], float | None] | None = None) -> Timeline:
+                 check: Callable[[list[np.ndarray]], float | None] | None = None,
+                 memo: dict | None = None) -> Timeline:
     """Ruckig segments into every step (the first step is the start: an empty segment).
 
     Steps marked ``flyby`` (via and transition points) are passed without stopping when
     that is faster and the timed motion passes ``check`` (whole-arm, on the sampled
     trajectory, which leaves the straight joint line checked when the program was built:
     returns the clearance in m, or None if it comes too close); otherwise the robot stops
-    there. The clearance of every fly-by motion is kept in ``Timeline.clearance``."""
+    there. The clearance of every fly-by motion is kept in ``Timeline.clearance``.
+    ``memo`` (one per robot and ``check``) keeps each stretch between two stops as timed:
+    the planner times many programs that share most of their moves, and a stretch's
+    timing depends on its own joint positions and speed limits alone."""
     flyby = flyby or [False] * len(qs)
+    memo = {} if memo is None else memo
     segs = [Segment(qs[0], qs[0], 0.0, None)]
     clear: dict[int, float] = {}
     k = 1
@@ -104,20 +109,30 @@ def time_program(robot, qs: list[np.ndarray], limits: list[float], dwell: list[f
             end += 1
         chain = qs[k - 1:end + 1]
         lims = limits[k:end + 1]
-        rest = [time_segment(robot, qa, qb, lim) for qa, qb, lim in zip(chain[:-1], chain[1:], lims)]
-        best, best_clear = rest, {}
-        if end > k:
-            durations = [sg.duration for sg in rest]
-            for _ in range(FLYBY_PASSES):
-                found = _quickest_flyby(robot, chain, durations, lims, sum(sg.duration for sg in best), k, check)
-                if found is None:
-                    break
-                best, best_clear = found
-                durations = [sg.duration for sg in best]
+        key = (np.stack(chain).tobytes(), tuple(lims))
+        if key not in memo:
+            memo[key] = _timed_stretch(robot, chain, lims, check)
+        best, best_clear = memo[key]
         segs += best
-        clear.update(best_clear)
+        clear.update({k + i: d for i, d in best_clear.items()})
         k = end + 1
     return Timeline(segs, list(dwell), [0.0] * len(qs), clearance=clear)
+
+
+def _timed_stretch(robot, chain: list[np.ndarray], lims: list[float], check) -> tuple[list, dict]:
+    """The segments of ``chain`` (rest at its ends, fly-by through its inner points where
+    quicker and clear) and the clearance (m) of its fly-by pieces by piece index."""
+    rest = [time_segment(robot, qa, qb, lim) for qa, qb, lim in zip(chain[:-1], chain[1:], lims)]
+    best, best_clear = rest, {}
+    if len(chain) > 2:
+        durations = [sg.duration for sg in rest]
+        for _ in range(FLYBY_PASSES):
+            found = _quickest_flyby(robot, chain, durations, lims, sum(sg.duration for sg in best), 0, check)
+            if found is None:
+                break
+            best, best_clear = found
+            durations = [sg.duration for sg in best]
+    return best, best_clear
 
 
 FLYBY_SCALES = (1.0, 1.5, 2.0, 3.0)  # via velocities tried, times the rule's
