@@ -67,7 +67,8 @@ def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
         assert t["kept"] == (quicker < routed - 1e-9)
         assert t["makespan_s"] == round(min(routed, quicker), 3)
     kept = [t for t in tries if t["kept"]]
-    assert kept and abs(data["makespan_s"] - float(re.findall(r"([0-9.]+) s with (?:them|it)", kept[-1]["rule"])[0])) < 1e-3
+    last = float(re.findall(r"([0-9.]+) s with (?:them|it)", kept[-1]["rule"])[0]) if kept else math.nan
+    assert abs(data["makespan_s"] - last) < 1e-3
     task = re.search(r"(T_\w+)'s", kept[-1]["rule"])[1]
     steps = next(r for r in plan["robots"] if r["task"] == task)["steps"]
     vias = [s["target"] for s in steps if s["kind"] == "via"]

@@ -16,6 +16,7 @@ from weldop.kinematics import tcp_points
 MAX_JOINT_STEP = math.radians(1.0)
 MAX_TCP_STEP = 0.005
 BOUNDS_FROM = 16  # samples from which check_motion bounds them all at once (fewer: the batch's fixed cost is more)
+BATCH_AFTER = 3  # distance queries motion_clear makes before it bounds all its samples at once
 PROVEN_SLACK = 1e-6  # m kept below a lower bound before its neighbours count as proven (distance rounding)
 
 
@@ -103,13 +104,23 @@ def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float, dense: l
     if n == 0:
         return True
     samples, reach = np.array(dense), reach_per_axis(ac)
+    # once a few queries have not found the motion blocked (most blocked ones are found
+    # by the first two), the (samples, pairs) bounds at once: a sample whose every pair's
+    # bound is beyond the margin needs no query (``clearance_bound`` would compute no
+    # pair and give that bound)
+    gaps, queried = None, 0
     proven = np.zeros(n, dtype=bool)  # samples known to keep the margin without a distance query
     for k in order:
         if proven[k]:
             continue
-        found, lower = clearance_bound(ac, dense[k], below=margin)
-        if found.distance < margin:  # exact under ``below``: the same answer as querying every sample
-            return False
+        if gaps is None and queried == BATCH_AFTER and n >= BOUNDS_FROM:
+            gaps = pair_bounds(ac, samples)
+        lower = -np.inf if gaps is None else float(gaps[k].min())
+        if lower <= margin:
+            found, lower = clearance_bound(ac, dense[k], below=margin, gap=None if gaps is None else gaps[k])
+            queried += 1
+            if found.distance < margin:  # exact under ``below``: the same answer as querying every sample
+                return False
         # no arm point of a sample within ``room`` (joint lever bound) of this one is nearer than the margin
         room = lower - margin - PROVEN_SLACK
         if room > 0.0:
