@@ -2,6 +2,7 @@
 the plan is coordinated: which moves are looked at, which robot is tried, and on the
 sample a kept change is what the plan runs."""
 
+import dataclasses
 import json
 import math
 import re
@@ -38,19 +39,33 @@ def run_of(ends, waits):
 
 
 def test_the_robot_that_ends_last_is_tried_and_the_others_only_where_it_waits():
-    tried: set = set()
-    alone = run_of([30.0, 31.0, 29.0], [0.0, 0.0, 0.5])
-    assert _next_to_quicken(alone, tried) == 1
-    tried.add(1)
-    assert _next_to_quicken(alone, tried) is None  # it does not wait: only its own moves count
-    waiting = run_of([30.0, 31.0, 29.0], [0.0, 0.4, 0.0])
-    order = []
-    tried = set()
-    while (r := _next_to_quicken(waiting, tried)) is not None:
-        tried.add(r)
-        order.append(r)
-    assert order == [1, 0, 2]  # the last first, then the others, latest end first
-    assert _next_to_quicken(run_of([31.0, 31.0], [0.0, 0.0]), set()) == 0  # equals: the lower index
+    """First the robots whose moves can shorten the plan (True): the last, and the others
+    only where it waits; then the rest, latest end first, for their own cycles (False)."""
+    def walk(run):
+        tried, order = set(), []
+        while (pick := _next_to_quicken(run, tried)) is not None:
+            tried.add(pick[0])
+            order.append(pick)
+        return order
+
+    # it does not wait: only its own moves can shorten the plan
+    assert walk(run_of([30.0, 31.0, 29.0], [0.0, 0.0, 0.5])) == [(1, True), (0, False), (2, False)]
+    # it waits: the others' moves may shorten its waits, latest end first
+    assert walk(run_of([30.0, 31.0, 29.0], [0.0, 0.4, 0.0])) == [(1, True), (0, True), (2, True)]
+    assert _next_to_quicken(run_of([31.0, 31.0], [0.0, 0.0]), set()) == (0, True)  # equals: the lower index
+
+
+def test_a_robot_that_cannot_shorten_the_plan_keeps_moves_that_end_it_earlier_and_the_plan_no_later():
+    from weldop.plan.pipeline import plan_ends_earlier, robot_ends_earlier
+
+    base = run_of([25.0, 31.0], [0.0, 0.0])
+    assert robot_ends_earlier(0, run_of([24.0, 31.0], [0.0, 0.0]), base)
+    assert not robot_ends_earlier(0, run_of([24.0, 31.0 + 1e-6], [0.0, 0.0]), base)  # the plan later
+    assert not robot_ends_earlier(0, run_of([25.0, 30.0], [0.0, 0.0]), base)  # the robot no earlier
+    assert not plan_ends_earlier(run_of([24.0, 31.0], [0.0, 0.0]), base)
+    assert plan_ends_earlier(run_of([25.0, 30.5], [0.0, 0.0]), base)
+    failed = dataclasses.replace(run_of([20.0, 25.0], [0.0, 0.0]), error=ValueError("no plan"))
+    assert not robot_ends_earlier(0, failed, base) and not plan_ends_earlier(failed, base)
 
 
 def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
@@ -61,12 +76,25 @@ def test_a_kept_joint_space_path_is_what_the_sample_runs(sample_plan_dir):
     plan = data["plan"]
     tries = [t for t in plan["assignment_trace"] if t["rule"].startswith("air moves: ")]
     assert tries
-    for t in tries:
+    ends = {r["task"]: r["end_time_s"] for r in plan["robots"]}
+    shortening = []
+    for k, t in enumerate(tries):
+        own = re.search(r"for (T_\w+)'s own cycle", t["rule"])
+        if own:  # a robot that cannot shorten the plan: its end and the plan's, without and with
+            (routed, plan_routed), (quicker, plan_quicker) = (
+                (float(a), float(b)) for a, b in re.findall(
+                    r"([0-9.]+) s (?:as routed|without it|with them|with it) \(plan end ([0-9.]+) s\)", t["rule"]))
+            assert t["kept"] == (quicker < routed - 1e-9 and plan_quicker <= plan_routed)
+            assert t["makespan_s"] == round(plan_quicker if t["kept"] else plan_routed, 3)
+            if t["kept"] and not any(u["kept"] for u in tries[k + 1:]):  # the plan as written
+                assert abs(ends[own[1]] - quicker) < 1e-3
+            continue
+        shortening.append(t)
         routed, quicker = (float(x) for x in re.findall(r"([0-9.]+) s (?:as routed|without it|with them|with it)",
                                                         t["rule"]))
         assert t["kept"] == (quicker < routed - 1e-9)
         assert t["makespan_s"] == round(min(routed, quicker), 3)
-    kept = [t for t in tries if t["kept"]]
+    kept = [t for t in shortening if t["kept"]]
     last = float(re.findall(r"([0-9.]+) s with (?:them|it)", kept[-1]["rule"])[0]) if kept else math.nan
     assert abs(data["makespan_s"] - last) < 1e-3
     task = re.search(r"(T_\w+)'s", kept[-1]["rule"])[1]
@@ -118,7 +146,7 @@ def test_quicker_moves_are_kept_together_or_one_at_a_time_where_the_plan_ends_ea
     run, tries = keep_quicker_moves(start, [c, a, b], attempt)
     assert asked == [["C", "A", "B"], ["A"], ["A", "B"], ["A", "C"]]
     assert run.end == 20.9 and run.trace == ["start", "run AC"]
-    assert [(t[0] and t[0][3], t[1], t[3]) for t in tries] == [
+    assert [(t[0] and t[0][3], t[1] and (t[1][0], t[1][1].end), t[3]) for t in tries] == [
         (None, None, False), ("A", (0, 21.57), True), ("B", (1, 21.0), False), ("C", (1, 21.0), True)]
     # together quicker: kept at once; one quicker move: tried once; none: the plan as it was
     asked.clear()

@@ -859,17 +859,22 @@ def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple 
     return out
 
 
-def _next_to_quicken(run: Coordinated, tried: set[int]) -> int | None:
-    """The robot whose air moves ``quicker_air_moves`` tries next: the one that ends last
-    (the lowest index of equals); if it waits at rendezvous, the others too, latest end
-    first (quicker moves of theirs may shorten its waits); a robot that ends last without
-    waiting ends when its own moves and welds do, so only its own moves can shorten the
-    plan. Each robot once; None when none is left."""
+def _next_to_quicken(run: Coordinated, tried: set[int]) -> tuple[int, bool] | None:
+    """The robot whose air moves ``quicker_air_moves`` tries next, and whether its moves
+    can shorten the plan: first the one that ends last (the lowest index of equals); if
+    it waits at rendezvous, the others too, latest end first (quicker moves of theirs may
+    shorten its waits); a robot that ends last without waiting ends when its own moves
+    and welds do, so only its own moves can shorten the plan. Then the others, latest end
+    first, for their own cycles (False). Each robot once; None when none is left."""
     ends = [tl.end() for tl in run.timelines]
     by_end = sorted(range(len(ends)), key=lambda r: (-ends[r], r))
     last = by_end[0]
     waits = sum(run.timelines[last].waits) > 1e-9
-    return next((r for r in (by_end if waits else [last]) if r not in tried), None)
+    index = next((r for r in (by_end if waits else [last]) if r not in tried), None)
+    if index is not None:
+        return index, True
+    index = next((r for r in by_end if r not in tried), None)
+    return None if index is None else (index, False)
 
 
 def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coordinated:
@@ -878,14 +883,16 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
     helper; the moves with more than ``program.alternative_from`` of ``move_slack``),
     robot by robot (``_next_to_quicken``): where one is quicker on the robot's own clock,
     the robot's program with those moves is coordinated with the others' again and kept
-    if the plan ends earlier (recorded in ``trace``). The TCP routes go round the part
+    if the plan ends earlier, or, for a robot that cannot shorten the plan, if it ends
+    earlier and the plan no later (recorded in ``trace``). The TCP routes go round the part
     and the fixtures as a tool-point path; a joint-space path may take the arm another
     way round."""
     count = env.options.program.alternative_seeds
     if count <= 0 or run.error is not None:
         return run
     tried: set[int] = set()
-    while (index := _next_to_quicken(run, tried)) is not None:
+    while (pick := _next_to_quicken(run, tried)) is not None:
+        index, shortens = pick
         tried.add(index)
         program, timeline = run.programs[index], run.timelines[index]
         robot = env.robots[index]
@@ -900,33 +907,81 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
         found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
         quicker = [(move_time(timeline, i, e) - alt[0], i, e, alt) for (i, e), alt in zip(legs, found)
                    if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3]
-        base = run
-        run, tries = keep_quicker_moves(run, quicker, functools.partial(_with_moves, env, base, index))
-        for move, before, alt_run, keep in tries:
-            after = f"{alt_run.end:.3f} s" if alt_run.error is None else "no plan"
-            if move is None:
-                what = (f"{len(quicker)} of the {len(legs)} of {robot.task}'s moves through via points looked at "
-                        f"are quicker on a whole-arm joint-space path: plan end {base.end:.3f} s as routed, "
-                        f"{after} with them")
-                end = min(base.end, alt_run.end)
-            else:
-                what = (f"{robot.task}'s quicker move {_move_name(program.raws, move[1], move[2])} "
-                        + (f"with the {before[0]} kept before it" if before[0] else "alone")
-                        + f": plan end {before[1]:.3f} s without it, {after} with it")
-                end = min(before[1], alt_run.end)
-            trace.append({"rule": f"air moves: {what}", "makespan_s": round(end, 3), "kept": keep})
+        base, tried_moves = run, {}
+
+        def attempt(moves, base=base, index=index, tried_moves=tried_moves):  # each set of moves coordinated once
+            key = tuple(sorted((m[1], m[2]) for m in moves))
+            if key not in tried_moves:
+                tried_moves[key] = _with_moves(env, base, index, moves)
+            return tried_moves[key]
+
+        # a robot that can shorten the plan but does not, with these moves, and ends before
+        # the plan: the same moves for its own cycle
+        for shortening in (True, False) if shortens else (False,):
+            if not shortening and run.timelines[index].end() >= run.end - 1e-9:
+                break
+            start = run
+            better = plan_ends_earlier if shortening else functools.partial(robot_ends_earlier, index)
+            run, tries = keep_quicker_moves(run, quicker, attempt, better)
+            for move, before, alt_run, keep in tries:
+                trace.append(_quicker_moves_record(robot.task, index, shortening, len(legs), len(quicker),
+                                                   program.raws, start if move is None else before[1], move,
+                                                   0 if move is None else before[0], alt_run, keep))
+            if any(t[3] for t in tries):
+                break
     return run
 
 
-def keep_quicker_moves(run: Coordinated, quicker: list, attempt: Callable[[list], Coordinated]
+def plan_ends_earlier(alt: Coordinated, run: Coordinated) -> bool:
+    """Whether the plan ``alt`` ends earlier than ``run``: a robot's quicker moves kept."""
+    return alt.error is None and alt.end < run.end - 1e-9
+
+
+def robot_ends_earlier(index: int, alt: Coordinated, run: Coordinated) -> bool:
+    """Whether in ``alt`` robot ``index`` ends earlier than in ``run`` and the plan no
+    later: the quicker moves of a robot that cannot shorten the plan kept for its own
+    cycle (the bench's per-robot figure, and room before it would set the plan's end)."""
+    return (alt.error is None and alt.end <= run.end
+            and alt.timelines[index].end() < run.timelines[index].end() - 1e-9)
+
+
+def _quicker_moves_record(task: str, index: int, shortens: bool, looked: int, count: int, raws: list,
+                          before: Coordinated, move: tuple | None, kept_before: int, alt: Coordinated,
+                          keep: bool) -> dict:
+    """The trace record of one try of ``quicker_air_moves``: the plan end (or, for a robot
+    that cannot shorten the plan, the robot's end and the plan's) without and with the
+    quicker moves (all of them: ``move`` None; or ``move`` on top of ``kept_before``)."""
+    if move is None:
+        what = (f"{count} of the {looked} of {task}'s moves through via points looked at are quicker on a "
+                f"whole-arm joint-space path")
+        routed, quicker = "as routed", "with them"
+    else:
+        what = (f"{task}'s quicker move {_move_name(raws, move[1], move[2])} "
+                + (f"with the {kept_before} kept before it" if kept_before else "alone"))
+        routed, quicker = "without it", "with it"
+    if shortens:
+        after = f"{alt.end:.3f} s" if alt.error is None else "no plan"
+        rule = f"{what}: plan end {before.end:.3f} s {routed}, {after} {quicker}"
+    else:
+        after = (f"{alt.timelines[index].end():.3f} s {quicker} (plan end {alt.end:.3f} s)" if alt.error is None
+                 else f"no plan {quicker}")
+        rule = (f"{what}, for {task}'s own cycle (it ends {before.end - before.timelines[index].end():.3f} s "
+                f"before the plan; kept where it ends earlier and the plan no later): {task} ends "
+                f"{before.timelines[index].end():.3f} s {routed} (plan end {before.end:.3f} s), {after}")
+    end = min(before.end, alt.end) if shortens else (alt.end if keep else before.end)
+    return {"rule": f"air moves: {rule}", "makespan_s": round(end, 3), "kept": keep}
+
+
+def keep_quicker_moves(run: Coordinated, quicker: list, attempt: Callable[[list], Coordinated],
+                       better: Callable[[Coordinated, Coordinated], bool] = plan_ends_earlier
                        ) -> tuple[Coordinated, list[tuple]]:
     """The plan with the quicker air moves ``quicker`` ((gain s, start, end, path) each)
-    that make it end earlier: all of them together (``attempt(moves)`` is the plan with
-    them); where that plan does not end earlier (a quicker move may meet the other robots
-    elsewhere), one at a time, the largest gain first, each kept where it makes the plan
-    end earlier with the ones kept before it. Returns (the plan, the tries as (move or
-    None for all, None or (moves kept before it, the plan end s without it), the plan
-    with it, kept))."""
+    that make it better (``better(plan with, plan without)``: by default, it ends
+    earlier): all of them together (``attempt(moves)`` is the plan with them); where that
+    plan is not better (a quicker move may meet the other robots elsewhere), one at a
+    time, the largest gain first, each kept where it makes the plan better with the ones
+    kept before it. Returns (the plan, the tries as (move or None for all, None or (moves
+    kept before it, the plan without it), the plan with it, kept))."""
     tries: list[tuple] = []
     if not quicker:
         return run, tries
@@ -934,8 +989,8 @@ def keep_quicker_moves(run: Coordinated, quicker: list, attempt: Callable[[list]
     singles = sorted(quicker, key=lambda q: (-q[0], q[1])) if len(quicker) > 1 else []
     for move in [None] + singles:
         alt = attempt(quicker if move is None else kept + [move])
-        keep = alt.error is None and alt.end < run.end - 1e-9
-        tries.append((move, None if move is None else (len(kept), run.end), alt, keep))
+        keep = better(alt, run)
+        tries.append((move, None if move is None else (len(kept), run), alt, keep))
         if keep:
             run = dataclasses.replace(alt, trace=base.trace + alt.trace)
             if move is None:

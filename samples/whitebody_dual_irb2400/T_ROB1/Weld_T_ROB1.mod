@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 25.440 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 24.576 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -62,8 +62,8 @@ MODULE Weld_T_ROB1
     CONST robtarget pA024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW024 := [[500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV024_025_1 := [[315.000,-435.000,165.000],[0.197845,-0.972473,0.118354,0.033848],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV024_025_2 := [[-42.500,-392.500,120.000],[0.382847,-0.807818,0.339237,0.292876],[-1,1,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_1 := [[-264.015,-217.092,265.446],[0.010909,0.909796,-0.097495,-0.403295],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_2 := [[-897.411,-448.445,205.977],[0.171717,0.742085,-0.219769,-0.609528],[0,1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 25, tong pose 1
     CONST robtarget pA025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW025 := [[-400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -80,8 +80,7 @@ MODULE Weld_T_ROB1
     CONST robtarget pA028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW028 := [[400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_H_1 := [[299.620,-367.016,113.187],[0.454474,-0.533076,0.498624,0.510547],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_H_2 := [[182.418,-542.133,489.097],[0.463724,-0.548918,0.549513,0.426245],[-1,-2,1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_1 := [[343.419,-462.715,277.172],[0.443653,-0.566809,0.340790,0.604782],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -138,8 +137,8 @@ MODULE Weld_T_ROB1
         MoveL pW024, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR024, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV024_025_1, vAir, fine, tGun1 \WObj:=wobjPart;
-        MoveJ pV024_025_2, vAir, fine, tGun1 \WObj:=wobjPart;
+        MoveJ pV024_025_1, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pV024_025_2, vAir, zAir5, tGun1 \WObj:=wobjPart;
         ! joint 25
         MoveJ pA025, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW025, vApproach, fine, tGun1 \WObj:=wobjPart;
@@ -161,7 +160,6 @@ MODULE Weld_T_ROB1
         WeldSpot 0.5;
         MoveL pR028, vApproach, zApproach, tGun1 \WObj:=wobjPart;
         MoveJ pV028_H_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
-        MoveJ pV028_H_2, vAir, zAir5, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
