@@ -45,6 +45,40 @@ def test_ruckig_segment_respects_limits(sample_robots):
     assert tcp_peak_speed(robot, slow.trajectory, slow.duration) <= 0.3 * 1.001
 
 
+def test_a_stretched_move_is_within_0_2_percent_of_the_shortest_that_keeps_the_tcp_limit(sample_robots):
+    """The TCP stretch keeps the sampled peak and is at most 0.2 % longer than the
+    shortest duration that keeps it, found by a 40-step bisection (rest to rest and
+    fly-by, 2 m/s): the stretch once stopped 1.4 % long (six bisection steps)."""
+    from weldop.plan.jerk import TCP_TOLERANCE, ZERO, _calculate
+
+    robot = sample_robots[0]
+    rng = np.random.default_rng(3)
+    limit, stretched = 2.0 * TCP_TOLERANCE, 0
+
+    def keeps(t, qa, qb, vb):
+        c = _calculate(robot, qa, qb, t, ZERO, vb)
+        return c is not None and tcp_peak_speed(robot, c, c.duration) <= limit
+
+    for i in range(45):
+        qa = robot.spec.home + rng.uniform(-0.8, 0.8, 6)
+        qb = qa + rng.uniform(-1.0, 1.0, 6)
+        vb = 0.3 * robot.velocity * rng.uniform(-1, 1, 6) if i % 3 == 0 else ZERO
+        seg = time_segment(robot, qa, qb, 2.0, ZERO, vb)
+        free = _calculate(robot, qa, qb, None, ZERO, vb)
+        if seg is None or seg.duration <= free.duration:
+            continue
+        stretched += 1
+        assert tcp_peak_speed(robot, seg.trajectory, seg.duration) <= limit
+        lo, hi = free.duration, free.duration
+        while not keeps(hi, qa, qb, vb):
+            lo, hi = hi, 2.0 * hi
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if keeps(mid, qa, qb, vb) else (mid, hi)
+        assert seg.duration <= hi * 1.002, (i, seg.duration, hi)
+    assert stretched >= 20
+
+
 def test_csv_times_are_no_faster_than_the_velocity_limits(sample_plan_dir, sample_robots):
     import csv
 

@@ -14,6 +14,7 @@ zone blending is not modelled (it cuts corners within the zone and is faster).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -24,7 +25,8 @@ from weldop.kinematics import Robot, fk_tcp, tcp_points
 
 SAMPLES = 40  # TCP speed checks per segment
 TCP_TOLERANCE = 1.001  # a segment keeps the TCP limit when its sampled peak is at most this times it
-STRETCH_ROUNDS = 6
+STRETCH_ROUNDS = 8  # false-position steps of a stretch at most
+STRETCH_PRECISION = 1e-3  # a stretch stops within this share of the TCP limit (peak) or of its duration
 
 
 @dataclass(frozen=True)
@@ -141,29 +143,58 @@ def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float,
     if traj is None:
         return None
     lim = _limits(robot)
-    if tcp_peak_speed(robot, traj, traj.duration) <= tcp_limit * TCP_TOLERANCE:
+    limit = tcp_limit * TCP_TOLERANCE
+    peak = tcp_peak_speed(robot, traj, traj.duration)
+    if peak <= limit:
         return Segment(qa, qb, traj.duration, traj, (qa, qb, None, va, vb, *lim))
-    # stretch: find a long-enough duration, then bisect down to the shortest that keeps the limit
-    lo, hi = traj.duration, traj.duration * 2.0
-    best = None
-    for _ in range(12):
-        cand = _calculate(robot, qa, qb, hi, va, vb)
-        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * TCP_TOLERANCE:
-            best, best_min = cand, hi
-            break
-        lo, hi = hi, hi * 2.0
-    if best is None:
+    found = _stretched(robot, qa, qb, va, vb, limit, traj.duration, peak)
+    if found is None:
         if flyby:
             return None
         raise RuntimeError("Ruckig could not keep a rest-to-rest segment under the TCP speed limit")
-    for _ in range(STRETCH_ROUNDS):
-        mid = 0.5 * (lo + hi)
-        cand = _calculate(robot, qa, qb, mid, va, vb)
-        if cand is not None and tcp_peak_speed(robot, cand, cand.duration) <= tcp_limit * TCP_TOLERANCE:
-            best, best_min, hi = cand, mid, mid
-        else:
-            lo = mid
+    best, best_min = found
     return Segment(qa, qb, best.duration, best, (qa, qb, best_min, va, vb, *lim))
+
+
+def _stretched(robot: Robot, qa, qb, va, vb, limit: float, duration: float, peak: float) -> tuple | None:
+    """(trajectory, the minimum duration given to Ruckig) of the shortest move qa -> qb
+    whose sampled TCP peak keeps ``limit`` (m/s), to ``STRETCH_PRECISION`` of its peak or
+    duration: the Ruckig duration ``duration`` (s) peaks at ``peak`` > limit. A duration
+    that keeps the limit is found from the peak's ratio (the peak falls faster than 1/T
+    as Ruckig stretches a move, so this one mostly does), else by doubling; then false
+    position (Illinois) on peak - aim between the longest that does not and the shortest
+    that does. The peak is taken as falling with the duration, as a bisection would."""
+    aim = limit * (1.0 - STRETCH_PRECISION)
+    lo, f_lo, t, best = duration, peak - aim, duration * peak / aim, None
+    for _ in range(12):
+        cand = _calculate(robot, qa, qb, t, va, vb)
+        p = math.inf if cand is None else tcp_peak_speed(robot, cand, cand.duration)
+        if p <= limit:
+            hi, f_hi, best = t, p - aim, cand
+            break
+        lo, f_lo, t = t, (p - aim if math.isfinite(p) else f_lo), 2.0 * t
+    if best is None:
+        return None
+    side = 0
+    for _ in range(STRETCH_ROUNDS):
+        if f_hi >= -STRETCH_PRECISION * limit or hi - lo <= STRETCH_PRECISION * hi:
+            break
+        t = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        if not lo < t < hi:
+            t = 0.5 * (lo + hi)
+        cand = _calculate(robot, qa, qb, t, va, vb)
+        p = math.inf if cand is None else tcp_peak_speed(robot, cand, cand.duration)
+        if p <= limit:
+            hi, f_hi, best = t, p - aim, cand
+            if side == 1:  # Illinois: the end kept twice has its value halved
+                f_lo *= 0.5
+            side = 1
+        else:
+            lo, f_lo = t, (p - aim if math.isfinite(p) else f_lo)
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+    return best, hi
 
 
 VIA_RULES = ("min", "mean", "central")

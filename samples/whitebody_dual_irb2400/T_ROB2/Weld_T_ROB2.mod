@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.314 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 31.356 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -24,7 +24,7 @@ MODULE Weld_T_ROB2
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir16 := [FALSE,16,24,24,2.4,24,2.4];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir15 := [FALSE,15,22.5,22.5,2.25,22.5,2.25];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 5, tong pose -1
@@ -85,7 +85,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV013_009_1 := [[-173.982,467.965,126.043],[0.103348,0.241655,-0.913048,0.311874],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_1 := [[-176.163,449.084,153.109],[0.111351,0.235126,-0.904946,0.336733],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 9, tong pose -1
     CONST robtarget pA009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW009 := [[0.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -103,7 +103,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV011_H_1 := [[402.745,401.040,143.155],[0.399701,0.523376,-0.456687,0.598125],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV011_H_1 := [[240.000,400.000,125.000],[0.399942,0.440508,-0.571193,0.565454],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -186,7 +186,7 @@ MODULE Weld_T_ROB2
         MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV013_009_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
         ! joint 9
         MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -208,7 +208,7 @@ MODULE Weld_T_ROB2
         MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV011_H_1, vAir, zAir16, tGun2 \WObj:=wobjPart;
+        MoveJ pV011_H_1, vAir, zAir15, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
