@@ -6,17 +6,16 @@ import numpy as np
 import pytest
 
 from weldop.kinematics import fk_tcp, tcp_points
-from weldop.kinematics.robot import BATCH_FROM
 
 
 def _one_by_one(robot, qs):
     return np.array([fk_tcp(robot, q)[:3, 3] for q in qs])
 
 
-@pytest.mark.parametrize("count", [1, BATCH_FROM - 1, BATCH_FROM, 300])
+@pytest.mark.parametrize("count", [1, 15, 300])
 def test_tcp_points_are_fk_tcp(sample_robots, count):
-    """Both robots of the sample (rotated bases, the gun's TCP), below and above the size
-    from which the batch is used: equal to rounding (m)."""
+    """Both robots of the sample (rotated bases, the gun's TCP), one and many
+    configurations: equal to rounding (m)."""
     rng = np.random.default_rng(7)
     for robot in sample_robots:
         qs = rng.uniform(robot.lower, robot.upper, size=(count, 6))

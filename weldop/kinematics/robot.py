@@ -177,41 +177,46 @@ def fk_tcp(robot: Robot, q: np.ndarray) -> np.ndarray:
     return robot.spec.base @ fk_flange(robot, q) @ robot.spec.tool.tcp
 
 
-BATCH_FROM = 16  # configurations from which the batch is quicker than a loop of fk_tcp (~90 us against 5.5 us each)
-
-
 def tcp_points(robot: Robot, qs) -> np.ndarray:
     """World TCP positions (k, 3), m, of the configurations ``qs`` (k, 6): ``fk_tcp``'s
     translation for many configurations at once, equal to Pinocchio's to rounding
     (1e-15 m), where a Python loop over the configurations costs most of the time.
-    The TCP point is carried from the last joint's frame out to the base (numpy over
-    k; an axis-aligned joint turns two coordinates); a chain with branches, or a flange
-    on another joint than the last, goes through ``fk_tcp``."""
+    The TCP point is carried from the last joint's frame out to the base (the numba
+    kernel ``batch.chain_points``; an axis-aligned joint turns two coordinates); a chain
+    with branches, or a flange on another joint than the last, goes through ``fk_tcp``."""
     qs = np.asarray(qs, dtype=float)
     if qs.size == 0:
         return np.zeros((0, 3))
     qs = qs[None] if qs.ndim == 1 else qs
     if qs.ndim != 2 or qs.shape[1] != robot.model.nq:
         raise ValueError(f"expected configurations of {robot.model.nq} joints, got an array of shape {qs.shape}")
-    joints, (f_parent, f_rot, f_pos) = robot.chain
-    base = robot.spec.base
-    serial = f_parent == len(joints) and all(parent == i for i, (parent, *_) in enumerate(joints))
-    if not serial or len(qs) < BATCH_FROM:
+    arrays = _chain_arrays(robot)
+    if not arrays:
         return np.array([fk_tcp(robot, q)[:3, 3] for q in qs]).reshape(-1, 3)
-    point = np.broadcast_to(f_pos + f_rot @ robot.spec.tool.tcp[:3, 3], (len(qs), 3))
-    for _, iq, rot, trans, axis, pair in reversed(joints):
-        s, c = np.sin(qs[:, iq]), np.cos(qs[:, iq])
-        if pair is not None:  # about x, y or z: two coordinates turn
-            a, b = pair
-            turned = point.copy()
-            turned[:, a] = c * point[:, a] - s * point[:, b]
-            turned[:, b] = s * point[:, a] + c * point[:, b]
-        else:  # Rodrigues about the unit axis
-            cross = np.cross(axis, point)
-            turned = (point * c[:, None] + cross * s[:, None]
-                      + np.outer(1.0 - c, axis) * (point @ axis)[:, None])
-        point = turned @ rot.T + trans
-    return point @ base[:3, :3].T + base[:3, 3]
+    from weldop.kinematics.batch import chain_points
+
+    if not (qs.flags.c_contiguous and qs.flags.writeable):  # the one signature the warm-up compiles
+        qs = np.array(qs, order="C")
+    return chain_points(qs, *arrays)
+
+
+_CHAIN_ARRAYS: dict = {}  # (id(chain), id(spec)) -> (chain, spec, the kernel's arrays or () for a chain with branches)
+
+
+def _chain_arrays(robot: Robot) -> tuple:
+    """``chain_points``' arrays of the robot's chain, tool and base, made once per chain
+    and spec (the entry keeps both, so their ids are not reused while it stands)."""
+    key = (id(robot.chain), id(robot.spec))
+    entry = _CHAIN_ARRAYS.get(key)
+    if entry is None or entry[0] is not robot.chain or entry[1] is not robot.spec:
+        joints, (f_parent, f_rot, f_pos) = robot.chain
+        arrays = ()
+        if f_parent == len(joints) and all(parent == i for i, (parent, *_) in enumerate(joints)):  # serial
+            from weldop.kinematics.batch import chain_arrays
+
+            arrays = chain_arrays(joints, f_rot, f_pos, robot.spec.tool.tcp, robot.spec.base)
+        entry = _CHAIN_ARRAYS[key] = (robot.chain, robot.spec, arrays)
+    return entry[2]
 
 
 def joint_frames(robot: Robot, qs) -> tuple[np.ndarray, np.ndarray]:
