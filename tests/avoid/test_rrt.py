@@ -168,6 +168,29 @@ def test_tighten_comes_near_the_best_via_point_round_a_disc():
     assert not moved and all(np.array_equal(a, b) for a, b in zip(same, path))
 
 
+def test_tighten_moves_the_wrist_alone_where_the_arm_must_keep_its_detour():
+    """A wall in axes 0-1 (axis 1 at least 0.8 where axis 0 is within 0.05 of 0.5) holds
+    the via point's arm axes, so no step of the whole configuration towards the midpoint
+    keeps both pieces valid; the wrist axes (3-5) alone go all the way to their midpoint,
+    each axis's travel then that of the direct move, the arm's as before. Without the axis
+    groups nothing moves."""
+    def segment(qa, qb):
+        qs = qa + np.linspace(0.0, 1.0, 401)[:, None] * (qb - qa)
+        return bool(np.all((np.abs(qs[:, 0] - 0.5) >= 0.05) | (qs[:, 1] >= 0.8)))
+
+    a, b = np.zeros(6), np.array([1.0, 0.0, 0.0, 1.0, 1.0, 1.0])
+    via = np.array([0.5, 1.0, 0.0, 3.0, -2.0, 3.0])
+    assert segment(a, via) and segment(via, b) and not segment(a, b)
+    out, moved = tighten([a, via, b], segment)
+    assert moved and np.array_equal(out[1][:3], via[:3]) and np.allclose(out[1][3:], 0.5 * (a + b)[3:])
+    assert segment(a, out[1]) and segment(out[1], b)
+    travel = np.abs(out[1] - a) + np.abs(b - out[1])
+    assert np.allclose(travel[3:], np.abs(b - a)[3:])
+    assert np.allclose(travel[:3], (np.abs(via - a) + np.abs(b - via))[:3])
+    same, moved = tighten([a, via, b], segment, TightenOptions(groups=()))
+    assert not moved and np.array_equal(same[1], via)
+
+
 @pytest.mark.slow
 def test_side_frame_move_that_no_tcp_route_gives_is_planned_in_joint_space():
     from conftest import ROOT

@@ -155,6 +155,7 @@ def quicken(path: list[np.ndarray], piece_cost: Callable[[np.ndarray, np.ndarray
 class TightenOptions:
     steps: tuple[float, ...] = (1.0, 0.5, 0.25, 0.125)  # fractions of the way to the neighbours' midpoint tried
     passes: int = 6  # sweeps over the path at most (it stops at the first that moves nothing)
+    groups: tuple[tuple[int, ...], ...] = ((3, 4, 5), (0, 1, 2))  # axes moved alone where all together cannot
 
 
 def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOptions = TightenOptions(),
@@ -163,10 +164,14 @@ def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOpti
     """The path with its inner configurations (those ``movable``, default all) moved
     towards the midpoint of their neighbours, the largest of ``options.steps`` that keeps
     the point ``valid`` and both segments beside it valid (and, given ``piece_cost``,
-    makes the two pieces cheaper together); sweeps repeated until one moves nothing. Any
-    norm of the joint path is never longer after a move (the sum of the distances to two
-    points is convex and least at their midpoint): a taut string where the detours of a
-    TCP route or a sampling planner left slack. Returns (path, whether a point moved)."""
+    makes the two pieces cheaper together); where no step of the whole configuration
+    does, the same steps of each of ``options.groups`` of axes alone (the wrist where the
+    arm must keep a detour round an obstacle); sweeps repeated until one moves nothing.
+    Any norm of the joint path is never longer after a move of the whole configuration
+    (the sum of the distances to two points is convex and least at their midpoint), and
+    no axis travels farther over the two pieces after a move of a group: a taut string
+    where the detours of a TCP route or a sampling planner left slack. Returns (path,
+    whether a point moved)."""
     path = [np.array(q, dtype=float) for q in path]
     movable = movable or [True] * len(path)
     moved = False
@@ -177,8 +182,15 @@ def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOpti
                 continue
             q, mid = path[i], 0.5 * (path[i - 1] + path[i + 1])
             before = None if piece_cost is None else piece_cost(path[i - 1], q) + piece_cost(q, path[i + 1])
-            for f in options.steps:
-                qn = q + f * (mid - q)
+            masks = [np.zeros(len(q), dtype=bool) for _ in options.groups]
+            for m, group in zip(masks, options.groups):
+                m[[k for k in group if k < len(q)]] = True
+            tries = [(f, np.ones(len(q), dtype=bool)) for f in options.steps]
+            tries += [(f, m) for m in masks if m.any() and not m.all() for f in options.steps]
+            for f, mask in tries:
+                if not np.any(np.abs(mid - q)[mask] > 1e-12):
+                    continue
+                qn = np.where(mask, q + f * (mid - q), q)
                 if before is not None and piece_cost(path[i - 1], qn) + piece_cost(qn, path[i + 1]) >= before - 1e-9:
                     continue
                 if ((valid is None or valid(qn)) and segment_valid(path[i - 1], qn)

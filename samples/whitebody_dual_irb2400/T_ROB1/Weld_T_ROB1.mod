@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 24.485 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 24.477 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -23,6 +23,7 @@ MODULE Weld_T_ROB1
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir6 := [FALSE,6,9,9,0.9,9,0.9];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 31, tong pose 1
@@ -37,7 +38,7 @@ MODULE Weld_T_ROB1
     CONST robtarget pA029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW029 := [[-300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR029 := [[-300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV029_019_1 := [[-421.894,-264.586,149.086],[0.000000,-1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV029_019_1 := [[-420.177,-256.346,143.560],[0.009852,-0.999930,-0.005515,0.003558],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 19, tong pose 1
     CONST robtarget pA019 := [[-500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW019 := [[-500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -62,7 +63,7 @@ MODULE Weld_T_ROB1
     CONST robtarget pA024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW024 := [[500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV024_025_1 := [[-197.059,-358.035,286.813],[0.138960,0.910771,0.114720,-0.371519],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_1 := [[-214.830,-368.193,262.212],[0.158373,0.907075,0.115856,-0.372438],[0,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pV024_025_2 := [[-897.411,-448.445,205.977],[0.171717,0.742085,-0.219769,-0.609528],[0,1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 25, tong pose 1
     CONST robtarget pA025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -106,7 +107,7 @@ MODULE Weld_T_ROB1
         MoveL pW029, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR029, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV029_019_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
+        MoveJ pV029_019_1, vAir, zAir6, tGun1 \WObj:=wobjPart;
         ! joint 19
         MoveJ pA019, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW019, vApproach, fine, tGun1 \WObj:=wobjPart;
