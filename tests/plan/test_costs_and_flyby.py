@@ -157,26 +157,28 @@ def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots)
     via velocities with the next quickest's that is quicker than that (else the next
     quickest itself); with the quickest two refused, the blend with the third's."""
     from weldop.plan.jerk import VIA_RULES, time_segment, via_velocities
-    from weldop.plan.schedule import FLYBY_BLENDS, FLYBY_SCALES, _quickest_flyby, _search_velocities, spread
+    from weldop.plan.schedule import FLYBY_BLENDS, FLYBY_SCALES, _quickest_flyby, _search_states, spread
 
     robot = sample_robots[0]
     qs = _chain(robot)
     lims = [2.0] * (len(qs) - 1)
     rest = [time_segment(robot, qa, qb, 2.0) for qa, qb in zip(qs[:-1], qs[1:])]
     durations = [s.duration for s in rest]
+    zero = [np.zeros(6) for _ in qs]
 
-    def timed(vel):
-        segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(len(lims))]
+    def timed(vel, acc):
+        segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1], acc[i], acc[i + 1])
+                for i in range(len(lims))]
         return None if any(s is None for s in segs) else sum(s.duration for s in segs)
 
     cands = []
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, qs, durations, 2.0, rule, scale)
-            if (t := timed(vel)) is not None:
-                cands.append((t, vel))
+            if (t := timed(vel, zero)) is not None:
+                cands.append((t, vel, zero))
     best = min(cands, key=lambda c: c[0])
-    cands += [(t, vel) for t, _, vel in spread(_search_velocities(robot, qs, lims, best[1], best[0]))]
+    cands += [(t, vel, acc) for t, _, vel, acc in spread(_search_states(robot, qs, lims, best[1], best[0]))]
     cands.sort(key=lambda c: c[0])
     assert len(cands) >= 3 and cands[0][0] < sum(durations)
     found, _ = _quickest_flyby(robot, qs, durations, lims, sum(durations), 1, lambda q: 1.0)
@@ -185,7 +187,7 @@ def test_flyby_takes_the_quickest_candidate_that_passes_the_check(sample_robots)
     def expected(refused: int) -> float:
         partner = cands[refused]
         for share in FLYBY_BLENDS:
-            t = timed([share * f + (1.0 - share) * p for f, p in zip(cands[0][1], partner[1])])
+            t = timed(*([share * f + (1.0 - share) * p for f, p in zip(cands[0][i], partner[i])] for i in (1, 2)))
             if t is not None and t < partner[0]:
                 return t
         return partner[0]
@@ -284,16 +286,19 @@ def test_the_straight_legs_kernel_gives_numpys_closed_form_to_the_bit():
         assert len(near) < 3 * len(ks)  # a shortlist, not every pair
 
 
-def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limits(sample_robots):
+def test_the_via_state_search_is_quicker_on_a_small_detour_and_keeps_the_limits(sample_robots):
     """A via point a few degrees off the straight joint move: the rules' velocities come
-    from each axis' own pieces, the search from all axes together. Every improvement it
-    returns is quicker than the one before, its velocities within the axis limits and the
-    TCP at the via point at most 0.9 x the TCP limit; on these chains it gains 3.0-9.6 %
-    (moving every via point at once, as the search did before, 2.8-8.2 %, mean 5.6 %)."""
+    from each axis' own pieces at zero acceleration, the search moves the velocity and the
+    acceleration of one axis at a time. Every improvement it returns is quicker than the
+    one before, its velocities and accelerations within the axis limits, the TCP at the
+    via point at most 0.9 x the TCP limit, and the pieces meet in that state; on these
+    chains it gains 5.1-16.3 %, mean 12.6 % (the velocities alone at zero acceleration,
+    as the search did before: 3.0-9.6 %, mean 6.4 %)."""
     from weldop.plan.jerk import VIA_RULES, via_velocities
-    from weldop.plan.schedule import FLYBY_SCALES, _search_velocities
+    from weldop.plan.schedule import FLYBY_SCALES, _search_states
 
     robot = sample_robots[0]
+    a_max = np.asarray(robot.spec.accel_limits)
     rng = np.random.default_rng(2)
     gains = []
     for _ in range(5):
@@ -310,22 +315,53 @@ def test_the_via_velocity_search_is_quicker_on_a_small_detour_and_keeps_the_limi
                 segs = [time_segment(robot, qs[i], qs[i + 1], 2.0, vel[i], vel[i + 1]) for i in range(2)]
                 if all(sg is not None for sg in segs) and (start is None or sum(sg.duration for sg in segs) < start[0]):
                     start = (sum(sg.duration for sg in segs), vel)
-        found = _search_velocities(robot, qs, lims, start[1], start[0])
+        found = _search_states(robot, qs, lims, start[1], start[0])
         last = start[0]
-        for total, segs, vel in found:
+        for total, segs, vel, acc in found:
             assert total < last and total == pytest.approx(sum(sg.duration for sg in segs))
             last = total
-            assert np.all(np.abs(vel[1]) <= robot.velocity * (1 + 1e-12))
-            np.testing.assert_array_equal(vel[0], 0.0)
-            np.testing.assert_array_equal(vel[2], 0.0)
+            assert np.all(np.abs(vel[1]) <= robot.velocity * (1 + 1e-12)) and np.all(np.abs(acc[1]) <= a_max)
+            for end in (0, 2):
+                np.testing.assert_array_equal(vel[end], 0.0)
+                np.testing.assert_array_equal(acc[end], 0.0)
             h = 1e-4
             tcp = np.linalg.norm(fk_tcp(robot, qs[1] + h * vel[1])[:3, 3] - fk_tcp(robot, qs[1])[:3, 3]) / h
             assert tcp <= 0.9 * 2.0 * (1 + 1e-6)
-            np.testing.assert_allclose(segs[0].trajectory.at_time(segs[0].duration)[1], vel[1], atol=1e-9)
-        again = _search_velocities(robot, qs, lims, start[1], start[0])
-        assert [t for t, _, _ in again] == [t for t, _, _ in found]  # seeded
+            _, v_in, a_in = segs[0].trajectory.at_time(segs[0].duration)
+            _, v_out, a_out = segs[1].trajectory.at_time(0.0)
+            np.testing.assert_allclose([v_in, v_out], [vel[1], vel[1]], atol=1e-9)
+            np.testing.assert_allclose([a_in, a_out], [acc[1], acc[1]], atol=1e-9)
+        again = _search_states(robot, qs, lims, start[1], start[0])
+        assert [t for t, *_ in again] == [t for t, *_ in found]  # seeded
         gains.append(1.0 - last / start[0])
-    assert min(gains) >= 0.025 and np.mean(gains) >= 0.06, gains
+    assert min(gains) >= 0.045 and np.mean(gains) >= 0.11, gains
+
+
+def test_a_segments_position_range_is_that_of_its_samples(sample_robots):
+    """Random fly-by pieces (boundary velocities and accelerations within the limits):
+    the exact range of every axis (``Segment.position_range``, from the constant-jerk
+    phases) holds every position sampled every 0.1 ms and is reached by them to 1e-6 rad,
+    where a turn inside a phase carries an axis beyond both ends."""
+    robot = sample_robots[0]
+    v_max, a_max = robot.velocity, np.asarray(robot.spec.accel_limits)
+    rng = np.random.default_rng(4)
+    beyond = 0
+    for _ in range(40):
+        qa = robot.spec.home + rng.uniform(-0.5, 0.5, 6)
+        qb = qa + rng.uniform(-0.3, 0.3, 6)
+        va, vb = (rng.uniform(-0.6, 0.6, 6) * v_max for _ in range(2))
+        aa, ab = (rng.uniform(-0.6, 0.6, 6) * a_max for _ in range(2))
+        seg = time_segment(robot, qa, qb, 50.0, va, vb, aa, ab)
+        if seg is None:
+            continue
+        ts = np.linspace(0.0, seg.duration, max(2, int(seg.duration / 1e-4)))
+        pos = np.array([seg.trajectory.at_time(t)[0] for t in ts])
+        lo, hi = seg.position_range
+        assert np.all(pos >= lo - 1e-12) and np.all(pos <= hi + 1e-12)
+        np.testing.assert_allclose(pos.min(0), lo, atol=1e-6)
+        np.testing.assert_allclose(pos.max(0), hi, atol=1e-6)
+        beyond += int(np.any(hi > np.maximum(qa, qb) + 1e-4) or np.any(lo < np.minimum(qa, qb) - 1e-4))
+    assert beyond >= 20
 
 
 def test_ruckig_duration_never_exceeds_the_tcp_limited_time(sample_robots):

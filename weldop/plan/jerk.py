@@ -7,7 +7,8 @@ Ruckig's ``minimum_duration`` until it does not.
 Only state-to-state segments: Ruckig's intermediate waypoints (``intermediate_positions``)
 are computed by a remote server in the community build and are never used here. Via
 and transition points are passed without stopping: each piece of an air route is its
-own state-to-state segment into a velocity chosen at the point (``via_velocities``).
+own state-to-state segment into a velocity (``via_velocities``) and an acceleration
+chosen at the point (``schedule._search_states``).
 Welds, approach and retract points and home are reached at rest. The controller's
 zone blending is not modelled (it cuts corners within the zone and is faster).
 """
@@ -60,6 +61,21 @@ class Segment:
                          for section in self.trajectory.profiles for dof in section]).reshape(-1, len(self.qa)).max(0)
 
 
+    @cached_property
+    def position_range(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per axis the smallest and largest joint position (rad) over the move, exactly,
+        from Ruckig's profiles (a fly-by may carry an axis beyond both its ends). Not
+        Ruckig's ``position_extrema``: in 0.19.4 it misses a turn inside a phase (a
+        fly-by piece it put at most 1.13256 rad passes 1.13475)."""
+        if self.trajectory is None:
+            return np.minimum(self.qa, self.qb), np.maximum(self.qa, self.qb)
+        ranges = [[_phases_range(x.t, x.j, x.a, x.v, x.p) for x in (dof.brake, dof.accel, dof)]
+                  for section in self.trajectory.profiles for dof in section]
+        lo = np.array([min(r[0] for r in axis) for axis in ranges]).reshape(-1, len(self.qa)).min(0)
+        hi = np.array([max(r[1] for r in axis) for axis in ranges]).reshape(-1, len(self.qa)).max(0)
+        return lo, hi
+
+
 def _phases_peak(durations, jerks, accels, velocities) -> float:
     """Largest |velocity| over constant-jerk phases, given each phase's duration (s), jerk,
     and its starting acceleration and velocity (the ends follow from them)."""
@@ -74,6 +90,28 @@ def _phases_peak(durations, jerks, accels, velocities) -> float:
     return peak
 
 
+def _phases_range(durations, jerks, accels, velocities, positions) -> tuple[float, float]:
+    """Smallest and largest position over constant-jerk phases, given each phase's
+    duration (s), jerk, and its starting acceleration, velocity and position: the phases'
+    ends and where a phase's velocity passes zero (the roots of v + a t + j t^2 / 2)."""
+    lo, hi = math.inf, -math.inf
+    for t, j, a, v, p in zip(durations, jerks, accels, velocities, positions):
+        if t <= 0.0:
+            continue
+        turns = [0.0, t]
+        if j != 0.0:
+            disc = a * a - 2.0 * j * v
+            if disc >= 0.0:
+                turns += [(-a + sign * math.sqrt(disc)) / j for sign in (1.0, -1.0)]
+        elif a != 0.0:
+            turns.append(-v / a)
+        for tau in turns:
+            if 0.0 <= tau <= t:
+                x = p + v * tau + 0.5 * a * tau * tau + j * tau ** 3 / 6.0
+                lo, hi = min(lo, x), max(hi, x)
+    return lo, hi
+
+
 ZERO = np.zeros(6)
 
 
@@ -86,19 +124,19 @@ def _limits(robot: Robot) -> tuple:
     return tuple(tuple(map(float, x)) for x in (robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
 
 
-def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO):
-    return _ruckig(qa, qb, minimum, va, vb, *_limits(robot))
+def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO, aa=ZERO, ab=ZERO):
+    return _ruckig(qa, qb, minimum, va, vb, *_limits(robot), aa, ab)
 
 
-def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max):
+def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
     otg = Ruckig(6)
     inp = InputParameter(6)
     inp.current_position = list(map(float, qa))
     inp.current_velocity = list(map(float, va))
-    inp.current_acceleration = [0.0] * 6
+    inp.current_acceleration = list(map(float, aa))
     inp.target_position = list(map(float, qb))
     inp.target_velocity = list(map(float, vb))
-    inp.target_acceleration = [0.0] * 6
+    inp.target_acceleration = list(map(float, ab))
     inp.max_velocity = list(v_max)
     inp.max_acceleration = list(a_max)
     inp.max_jerk = list(j_max)
@@ -110,7 +148,7 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max):
     except RuckigError as exc:  # input Ruckig refuses (e.g. a state beyond the limits): a failure like the others
         res = str(exc).strip()
     if res not in (Result.Working, Result.Finished):
-        if np.any(va) or np.any(vb):
+        if np.any(va) or np.any(vb) or np.any(aa) or np.any(ab):
             return None  # a fly-by state Ruckig cannot join: the caller stops there instead
         raise RuntimeError(f"Ruckig could not time a segment: {res}")
     return traj
@@ -123,40 +161,51 @@ def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
 
 
 def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO,
-                    vb: np.ndarray = ZERO) -> float | None:
+                    vb: np.ndarray = ZERO, aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> float | None:
     """Ruckig's duration (s) of the move, without the TCP limit: ``time_segment`` takes at
     least as long (it only ever stretches), so a caller can reject a candidate on it
     before the TCP checks. None where Ruckig cannot join the fly-by states."""
-    traj = _calculate(robot, qa, qb, None, va, vb)
+    traj = _calculate(robot, qa, qb, None, va, vb, aa, ab)
     return None if traj is None else traj.duration
 
 
+def axis_durations(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO, vb: np.ndarray = ZERO,
+                   aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> tuple[float, np.ndarray] | None:
+    """``ruckig_duration`` and each axis's own shortest time (s) for its part of the move:
+    Ruckig synchronises the axes to the slowest, so only that axis's boundary state can
+    make the move quicker. None where Ruckig cannot join the states."""
+    traj = _calculate(robot, qa, qb, None, va, vb, aa, ab)
+    return None if traj is None else (traj.duration, np.asarray(traj.independent_min_durations, dtype=float))
+
+
 def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float, va: np.ndarray = ZERO,
-                 vb: np.ndarray = ZERO) -> Segment | None:
-    """Jerk-limited move qa -> qb (rad) from joint velocity ``va`` to ``vb`` (rad/s; zero:
-    rest to rest), stretched to keep the TCP under ``tcp_limit`` (m/s). None only for a
-    fly-by move (non-zero va or vb) that cannot be joined or kept under the TCP limit."""
-    flyby = bool(np.any(va) or np.any(vb))
+                 vb: np.ndarray = ZERO, aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> Segment | None:
+    """Jerk-limited move qa -> qb (rad) from joint velocity ``va`` and acceleration ``aa``
+    to ``vb`` and ``ab`` (rad/s, rad/s^2; zero: rest to rest), stretched to keep the TCP
+    under ``tcp_limit`` (m/s). None only for a fly-by move (a non-zero boundary state)
+    that cannot be joined or kept under the TCP limit."""
+    flyby = bool(np.any(va) or np.any(vb) or np.any(aa) or np.any(ab))
     if not flyby and np.max(np.abs(qb - qa)) < 1e-12:
         return Segment(qa, qb, 0.0, None)
-    traj = _calculate(robot, qa, qb, None, va, vb)
+    traj = _calculate(robot, qa, qb, None, va, vb, aa, ab)
     if traj is None:
         return None
     lim = _limits(robot)
     limit = tcp_limit * TCP_TOLERANCE
     peak = tcp_peak_speed(robot, traj, traj.duration)
     if peak <= limit:
-        return Segment(qa, qb, traj.duration, traj, (qa, qb, None, va, vb, *lim))
-    found = _stretched(robot, qa, qb, va, vb, limit, traj.duration, peak)
+        return Segment(qa, qb, traj.duration, traj, (qa, qb, None, va, vb, *lim, aa, ab))
+    found = _stretched(robot, qa, qb, va, vb, limit, traj.duration, peak, aa, ab)
     if found is None:
         if flyby:
             return None
         raise RuntimeError("Ruckig could not keep a rest-to-rest segment under the TCP speed limit")
     best, best_min = found
-    return Segment(qa, qb, best.duration, best, (qa, qb, best_min, va, vb, *lim))
+    return Segment(qa, qb, best.duration, best, (qa, qb, best_min, va, vb, *lim, aa, ab))
 
 
-def _stretched(robot: Robot, qa, qb, va, vb, limit: float, duration: float, peak: float) -> tuple | None:
+def _stretched(robot: Robot, qa, qb, va, vb, limit: float, duration: float, peak: float, aa=ZERO,
+               ab=ZERO) -> tuple | None:
     """(trajectory, the minimum duration given to Ruckig) of the shortest move qa -> qb
     whose sampled TCP peak keeps ``limit`` (m/s), to ``STRETCH_PRECISION`` of its peak or
     duration: the Ruckig duration ``duration`` (s) peaks at ``peak`` > limit. A duration
@@ -167,7 +216,7 @@ def _stretched(robot: Robot, qa, qb, va, vb, limit: float, duration: float, peak
     aim = limit * (1.0 - STRETCH_PRECISION)
     lo, f_lo, t, best = duration, peak - aim, duration * peak / aim, None
     for _ in range(12):
-        cand = _calculate(robot, qa, qb, t, va, vb)
+        cand = _calculate(robot, qa, qb, t, va, vb, aa, ab)
         p = math.inf if cand is None else tcp_peak_speed(robot, cand, cand.duration)
         if p <= limit:
             hi, f_hi, best = t, p - aim, cand
@@ -182,7 +231,7 @@ def _stretched(robot: Robot, qa, qb, va, vb, limit: float, duration: float, peak
         t = hi - f_hi * (hi - lo) / (f_hi - f_lo)
         if not lo < t < hi:
             t = 0.5 * (lo + hi)
-        cand = _calculate(robot, qa, qb, t, va, vb)
+        cand = _calculate(robot, qa, qb, t, va, vb, aa, ab)
         p = math.inf if cand is None else tcp_peak_speed(robot, cand, cand.duration)
         if p <= limit:
             hi, f_hi, best = t, p - aim, cand

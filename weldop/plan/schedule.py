@@ -14,8 +14,8 @@ import numpy as np
 
 from weldop.collision.arm import reach_per_axis
 from weldop.collision.pair import PairDistance
-from weldop.plan.jerk import (VIA_RULES, Segment, ruckig_duration, sample_positions, time_segment, via_velocities,
-                              within_limits)
+from weldop.plan.jerk import (VIA_RULES, Segment, axis_durations, ruckig_duration, sample_positions, time_segment,
+                              via_velocities, within_limits)
 
 DT = 0.01  # s, finest sampling of the common clock
 
@@ -137,47 +137,50 @@ def _timed_stretch(robot, chain: list[np.ndarray], lims: list[float], check) -> 
 
 FLYBY_SCALES = (1.0, 1.5, 2.0, 3.0)  # via velocities tried, times the rule's
 FLYBY_CHECKS = 12  # the quickest timed candidates checked whole-arm, at most
-FLYBY_SEARCH = 64  # trials per via point of the local search from the quickest rule's velocities
-FLYBY_SEARCH_MAX = 512  # trials of one chain's search, at most
-FLYBY_STEP = 0.25  # its first step, a fraction of each axis' speed limit (halved every FLYBY_HALVE rounds)
+FLYBY_SEARCH = 128  # trials per via point of the local search from the quickest rule's velocities
+FLYBY_SEARCH_MAX = 1024  # trials of one chain's search, at most
+FLYBY_STEP = 0.1  # its first step, a share of the axis speed and acceleration limits (halved every FLYBY_HALVE rounds)
+FLYBY_SLOWEST = 0.7  # share of its trials that move the axis its piece is synchronised to (the others: a random axis)
 FLYBY_SEARCH_PICKS = 4  # of its improvements, how many (the last and evenly before it) are candidates
-FLYBY_BLENDS = (0.9, 0.75, 0.5)  # shares of a refused candidate's via velocities blended with a passing one's
-FLYBY_HALVE = 16  # rounds (one trial at every via point) between halvings of the step
+FLYBY_BLENDS = (0.9, 0.75, 0.5)  # shares of a refused candidate's via states blended with a passing one's
+FLYBY_HALVE = 32  # rounds (one trial at every via point) between halvings of the step
 
 
 def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     """The quickest fly-by timing of ``chain`` over the via-velocity rules and scales
-    (``via_velocities``) that is faster than ``to_beat`` (s), stays within the joint
+    (``via_velocities``, at zero acceleration) and the local search from the quickest of
+    them (``_search_states``) that is faster than ``to_beat`` (s), stays within the joint
     limits (sampled every 10 ms) and passes ``check``:
     (segments, clearance per step) or None. Timing is cheap and the whole-arm check is
     not, so the candidates are timed first and checked quickest first. Where the
-    quickest fails, blends of its via velocities with those of the one that passed (or
+    quickest fails, blends of its via states with those of the one that passed (or
     with rest, if none did) are tried too (``FLYBY_BLENDS``): slower fly-bys leave the
     checked joint lines less."""
     timed = []
+    zero = [np.zeros_like(q) for q in chain]
     for rule in VIA_RULES:
         for scale in FLYBY_SCALES:
             vel = via_velocities(robot, chain, durations, min(lims), rule, scale)
-            quicker = _quicker_chain(robot, chain, lims, vel, to_beat)
+            quicker = _quicker_chain(robot, chain, lims, vel, zero, to_beat)
             if quicker is not None:
-                timed.append((quicker[0], len(timed), quicker[1], vel))
+                timed.append((quicker[0], len(timed), quicker[1], vel, zero))
     if timed:
         quickest = min(timed, key=lambda c: (c[0], c[1]))
-        for found in spread(_search_velocities(robot, chain, lims, quickest[3], quickest[0])):
-            timed.append((found[0], len(timed), found[1], found[2]))
+        for found in spread(_search_states(robot, chain, lims, quickest[3], quickest[0])):
+            timed.append((found[0], len(timed), *found[1:]))
     failed, passed = None, None
-    for total, _, trial, vel in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
+    for total, _, trial, vel, acc in sorted(timed, key=lambda c: (c[0], c[1]))[:FLYBY_CHECKS]:
         clear = _flyby_clearance(robot, trial, first, check)
         if clear is not None:
-            passed = (total, trial, clear, vel)
+            passed = (total, trial, clear, vel, acc)
             break
-        failed = failed or vel
+        failed = failed or (vel, acc)
     if failed is None:
         return None if passed is None else passed[1:3]
-    partner, slowest = (passed[3], passed[0]) if passed is not None else ([np.zeros_like(v) for v in failed], to_beat)
-    for share in FLYBY_BLENDS:
-        vel = [share * f + (1.0 - share) * p for f, p in zip(failed, partner)]  # within the axis and TCP limits
-        quicker = _quicker_chain(robot, chain, lims, vel, slowest)
+    partner, slowest = (passed[3:5], passed[0]) if passed is not None else ((zero, zero), to_beat)
+    for share in FLYBY_BLENDS:  # within the axis and TCP limits, as both ends are
+        vel, acc = ([share * f + (1.0 - share) * p for f, p in zip(failed[i], partner[i])] for i in (0, 1))
+        quicker = _quicker_chain(robot, chain, lims, vel, acc, slowest)
         if quicker is not None and (clear := _flyby_clearance(robot, quicker[1], first, check)) is not None:
             return quicker[1], clear
     return None if passed is None else passed[1:3]
@@ -185,12 +188,12 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
 
 def _flyby_clearance(robot, trial, first, check) -> dict | None:
     """The clearance per step of a timed fly-by chain (``check`` on its samples every
-    10 ms; empty without one), or None where an axis passes its limit or ``check``
-    refuses a piece."""
+    10 ms; empty without one), or None where an axis passes its limit (exactly: Ruckig's
+    position extrema) or ``check`` refuses a piece."""
     lo, hi = robot.lower - 1e-9, robot.upper + 1e-9
+    if not all(np.all(sg.position_range[0] >= lo) and np.all(sg.position_range[1] <= hi) for sg in trial):
+        return None  # a fly-by state carries an axis past its limit before it turns
     samples = [sample_positions(sg) for sg in trial]
-    if not all(np.all((q >= lo) & (q <= hi)) for qs in samples for q in qs):
-        return None  # a fly-by velocity carries an axis past its limit before it turns
     clear = {}
     if check is not None:
         for i, qs in enumerate(samples):
@@ -208,71 +211,89 @@ def spread(found: list, picks: int = FLYBY_SEARCH_PICKS) -> list:
     return [found[i] for i in sorted({len(found) - 1 - (len(found) * k) // picks for k in range(picks)}) if i >= 0]
 
 
-def _quicker_chain(robot, chain, lims, vel, to_beat: float):
-    """(total s, segments) of the chain timed with these via velocities, if it takes less
-    than ``to_beat`` (s), else None (also where a piece cannot be timed)."""
-    if not _may_beat(robot, chain, vel, to_beat):
+def _quicker_chain(robot, chain, lims, vel, acc, to_beat: float):
+    """(total s, segments) of the chain timed through these via velocities and
+    accelerations, if it takes less than ``to_beat`` (s), else None (also where a piece
+    cannot be timed)."""
+    if not _may_beat(robot, chain, vel, acc, to_beat):
         return None
-    trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1]) for i in range(len(lims))]
+    trial = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1], acc[i], acc[i + 1])
+             for i in range(len(lims))]
     if any(sg is None for sg in trial):
         return None
     total = sum(sg.duration for sg in trial)
     return (total, trial) if total < to_beat - 1e-6 else None
 
 
-def _may_beat(robot, chain, vel, to_beat: float) -> bool:
-    """Whether the chain with these via velocities may take less than ``to_beat`` (s):
+def _may_beat(robot, chain, vel, acc, to_beat: float) -> bool:
+    """Whether the chain through these via states may take less than ``to_beat`` (s):
     its pieces' Ruckig durations without the TCP limit (which only stretches them) sum
     to less. The TCP checks are the expensive part of timing a candidate."""
     total = 0.0
     for i in range(len(chain) - 1):
-        d = ruckig_duration(robot, chain[i], chain[i + 1], vel[i], vel[i + 1])
+        d = ruckig_duration(robot, chain[i], chain[i + 1], vel[i], vel[i + 1], acc[i], acc[i + 1])
         if d is None:
             return False
         total += d
     return total < to_beat - 1e-6
 
 
-def _search_velocities(robot, chain, lims, vel, total):
-    """Random local search over the via velocities from ``vel`` (timing ``total`` s), one
-    via point at a time in turn: a trial moves that point's velocity by a normal step
-    (FLYBY_STEP of the axis speed limits, halved every FLYBY_HALVE rounds), within the
-    axis and TCP limits (``within_limits``), and is kept if the chain is quicker. Only
-    the two pieces on either side of the point change, so only they are timed again
-    (Ruckig's duration without the TCP limit first: it rejects most trials before the
-    TCP checks). The rules set the velocity of each axis from its own pieces; the
-    quickest chain depends on all axes at once (Ruckig synchronises them). Returns every
-    improvement found, as (total s, segments, velocities). Seeded: the same chain gives
-    the same result."""
+def _search_states(robot, chain, lims, vel, total):
+    """Random local search over the via points' velocities and accelerations, from
+    ``vel`` at zero acceleration (timing ``total`` s), one via point at a time in turn
+    and, in alternate rounds, the piece into it or out of it: a trial moves one axis's
+    velocity and acceleration at the point by normal steps (FLYBY_STEP of the axis's
+    speed and acceleration limits, halved every FLYBY_HALVE rounds), within the axis and
+    TCP limits, and is kept if the chain is quicker. Ruckig synchronises a piece's axes
+    to its slowest, and only that axis's boundary state can make the piece quicker: most
+    trials (FLYBY_SLOWEST) move it, the others a random axis (a trade between the two
+    pieces). A smooth motion through a point is mostly not at zero acceleration there:
+    on the rear-floor cell's 17 via moves this search takes 13.2 s where the velocities
+    alone (at zero acceleration) took 14.6 s. Only the two pieces beside the point
+    change, so only they are timed again (Ruckig's duration without the TCP limit first:
+    it rejects most trials before the TCP checks). Returns every improvement found, as
+    (total s, segments, velocities, accelerations). Seeded: the same chain gives the
+    same result."""
     inner = len(chain) - 2
     if inner < 1:
         return []
     rng = np.random.default_rng(FLYBY_SEARCH)
-    tcp = min(lims)
-    vel = list(vel)
+    tcp, v_max, a_max = min(lims), robot.velocity, np.asarray(robot.spec.accel_limits, dtype=float)
+    vel, acc = list(vel), [np.zeros_like(q) for q in chain]
     segs = [time_segment(robot, chain[i], chain[i + 1], lims[i], vel[i], vel[i + 1]) for i in range(len(lims))]
-    if any(sg is None for sg in segs):
+    axes = [axis_durations(robot, chain[i], chain[i + 1], vel[i], vel[i + 1]) for i in range(len(lims))]
+    if any(sg is None for sg in segs) or any(a is None for a in axes):
         return []
+    slowest = [a[1] for a in axes]
     found, step = [], FLYBY_STEP
     trials = min(FLYBY_SEARCH_MAX, FLYBY_SEARCH * inner)
-    noise = rng.normal(size=(trials, len(robot.velocity)))
+    noise, picks = rng.normal(size=(trials, 2)), rng.random(trials)
+    others_axis = rng.integers(len(v_max), size=trials)
     for trial_no in range(trials):
         if trial_no and trial_no % (FLYBY_HALVE * inner) == 0:
             step *= 0.5
         k = 1 + trial_no % inner
-        cand = within_limits(robot, chain[k], vel[k] + step * robot.velocity * noise[trial_no], tcp)
+        piece = k - 1 + (trial_no // inner) % 2
+        i = int(np.argmax(slowest[piece])) if picks[trial_no] < FLYBY_SLOWEST else int(others_axis[trial_no])
+        cand_v, cand_a = vel[k].copy(), acc[k].copy()
+        cand_v[i] += step * v_max[i] * noise[trial_no, 0]
+        cand_a[i] = min(a_max[i], max(-a_max[i], cand_a[i] + step * a_max[i] * noise[trial_no, 1]))
+        cand_v = within_limits(robot, chain[k], cand_v, tcp)
         others = total - segs[k - 1].duration - segs[k].duration
-        into = ruckig_duration(robot, chain[k - 1], chain[k], vel[k - 1], cand)
-        out = None if into is None else ruckig_duration(robot, chain[k], chain[k + 1], cand, vel[k + 1])
-        if out is None or others + into + out >= total - 1e-6:
+        into = axis_durations(robot, chain[k - 1], chain[k], vel[k - 1], cand_v, acc[k - 1], cand_a)
+        out = None if into is None else axis_durations(robot, chain[k], chain[k + 1], cand_v, vel[k + 1], cand_a,
+                                                       acc[k + 1])
+        if out is None or others + into[0] + out[0] >= total - 1e-6:
             continue
-        first = time_segment(robot, chain[k - 1], chain[k], lims[k - 1], vel[k - 1], cand)
-        second = None if first is None else time_segment(robot, chain[k], chain[k + 1], lims[k], cand, vel[k + 1])
+        first = time_segment(robot, chain[k - 1], chain[k], lims[k - 1], vel[k - 1], cand_v, acc[k - 1], cand_a)
+        second = None if first is None else time_segment(robot, chain[k], chain[k + 1], lims[k], cand_v, vel[k + 1],
+                                                         cand_a, acc[k + 1])
         if second is None or others + first.duration + second.duration >= total - 1e-6:
             continue
-        segs[k - 1], segs[k], vel[k] = first, second, cand
+        segs[k - 1], segs[k], vel[k], acc[k] = first, second, cand_v, cand_a
+        slowest[k - 1], slowest[k] = into[1], out[1]
         total = sum(sg.duration for sg in segs)
-        found.append((total, list(segs), list(vel)))
+        found.append((total, list(segs), list(vel), list(acc)))
     return found
 
 

@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 24.477 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 24.336 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none

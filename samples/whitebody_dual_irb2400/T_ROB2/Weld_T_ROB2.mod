@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.275 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 31.057 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -23,7 +23,6 @@ MODULE Weld_T_ROB2
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir11 := [FALSE,11,16.5,16.5,1.65,16.5,1.65];  ! air zone cut: clearance less the margin
     CONST zonedata zAir12 := [FALSE,12,18,18,1.8,18,1.8];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
@@ -94,7 +93,9 @@ MODULE Weld_T_ROB2
     CONST robtarget pA010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW010 := [[80.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pT010_012_1 := [[165.000,535.000,75.000],[0.502057,0.497322,-0.497489,0.503105],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV010_012_1 := [[157.254,384.258,179.747],[0.378516,0.392896,-0.543595,0.637858],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV010_012_2 := [[274.216,418.504,247.804],[0.261007,0.335178,-0.544115,0.723512],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV010_012_3 := [[348.835,399.868,211.465],[0.356245,0.393057,-0.512701,0.675080],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 12, tong pose -1
     CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -197,7 +198,9 @@ MODULE Weld_T_ROB2
         MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pT010_012_1, vAir, zAir11, tGun2 \WObj:=wobjPart;
+        MoveJ pV010_012_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
+        MoveJ pV010_012_2, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV010_012_3, vAir, zAir5, tGun2 \WObj:=wobjPart;
         ! joint 12
         MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
