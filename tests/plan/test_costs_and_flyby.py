@@ -357,6 +357,7 @@ def test_a_segments_position_range_is_that_of_its_samples(sample_robots):
         ts = np.linspace(0.0, seg.duration, max(2, int(seg.duration / 1e-4)))
         pos = np.array([seg.trajectory.at_time(t)[0] for t in ts])
         lo, hi = seg.position_range
+        assert np.all(seg.peak_velocity <= v_max * (1.0 + 1e-9))  # Ruckig's braking beyond the limit refused
         assert np.all(pos >= lo - 1e-12) and np.all(pos <= hi + 1e-12)
         np.testing.assert_allclose(pos.min(0), lo, atol=1e-6)
         np.testing.assert_allclose(pos.max(0), hi, atol=1e-6)
@@ -395,3 +396,19 @@ def test_spread_keeps_the_last_improvement_and_evenly_before_it():
     assert spread([5, 6], 4) == [5, 6]
     assert spread([], 4) == []
     assert spread(list(range(3)), 1) == [2]
+
+
+def test_a_fly_by_state_that_carries_an_axis_past_its_speed_limit_is_refused(sample_robots):
+    """Leaving at axis 1's speed limit while still accelerating: Ruckig would brake from
+    beyond the limit (a pre-trajectory), so the piece cannot be flown and ``time_segment``
+    says so (None); decelerating from the same speed is a fly-by within the limits."""
+    robot = sample_robots[0]
+    qa = robot.spec.home
+    qb = qa + np.radians([40.0, 5.0, 5.0, 0.0, 0.0, 0.0])
+    va = np.zeros(6)
+    va[0] = robot.velocity[0]
+    aa = np.zeros(6)
+    aa[0] = 0.5 * robot.spec.accel_limits[0]
+    assert time_segment(robot, qa, qb, 50.0, va, np.zeros(6), aa) is None
+    seg = time_segment(robot, qa, qb, 50.0, va, np.zeros(6), -aa)
+    assert seg is not None and np.all(seg.peak_velocity <= robot.velocity * (1.0 + 1e-9))

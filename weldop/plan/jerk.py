@@ -147,10 +147,13 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
         res = otg.calculate(inp, traj)
     except RuckigError as exc:  # input Ruckig refuses (e.g. a state beyond the limits): a failure like the others
         res = str(exc).strip()
+    flyby = np.any(va) or np.any(vb) or np.any(aa) or np.any(ab)
     if res not in (Result.Working, Result.Finished):
-        if np.any(va) or np.any(vb) or np.any(aa) or np.any(ab):
+        if flyby:
             return None  # a fly-by state Ruckig cannot join: the caller stops there instead
         raise RuntimeError(f"Ruckig could not time a segment: {res}")
+    if flyby and any(d.brake.duration > 0.0 or d.accel.duration > 0.0 for sec in traj.profiles for d in sec):
+        return None  # a state that carries an axis past its speed limit: Ruckig brakes beyond it first
     return traj
 
 
