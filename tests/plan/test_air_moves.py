@@ -174,3 +174,39 @@ def test_the_joint_space_planner_keeps_the_tcp_above_the_floor_and_off_the_fixtu
         assert min_fixture_distance(cell.fixtures, world).min() >= cell.process.safety_distance
         for r0, r1 in zip([a] + vias, vias + [b]):
             assert check_motion(ac, [r0.q, r1.q], cell.process.clearance_margin).ok
+
+
+def test_a_direct_move_held_back_by_the_tcp_speed_is_flown_through_its_midpoint(sample_cell, sample_robots,
+                                                                                golden_steps):
+    """The sample's T_ROB1 home -> joint 31 is a clear direct MoveJ that the TCP speed
+    stretches; the program passes it through its exact joint-space midpoint. Timed as the
+    program times it (fly-by, the timed motion checked whole-arm), that is quicker than the
+    direct move by more than SPEED_SPLIT_GAIN, and it is what ``speed_split`` gives for
+    the move's ends; a move the TCP speed does not hold back gets no via point."""
+    from weldop.plan.jerk import time_segment
+    from weldop.plan.program import SPEED_SPLIT_GAIN, speed_split
+    from weldop.plan.schedule import time_program
+
+    cell, robot = sample_cell, sample_robots[0]
+    ac = build_arm_collision(cell, robot)
+    steps = golden_steps["T_ROB1"]
+    a, via, b = raw(steps["jHome"], "home"), steps["pVH_031_1"], raw(steps["pA031"], "approach")
+    np.testing.assert_allclose(np.radians(via["q_deg"]), 0.5 * (a.q + b.q), atol=1e-9)
+    speed, margin = cell.process.tcp_speed, cell.process.clearance_margin
+    direct = time_segment(robot, a.q, b.q, speed)
+    assert direct.inputs[2] is not None  # stretched for the TCP speed
+    assert check_motion(ac, [a.q, b.q], margin).ok
+
+    def check(qs):
+        res = check_motion(ac, qs, margin)
+        return res.worst.distance if res.ok else None
+
+    mid = 0.5 * (a.q + b.q)
+    timed = time_program(robot, [a.q, mid, b.q], [speed] * 3, [0.0] * 3, [False, True, False], check)
+    assert timed.clearance and timed.end() < direct.duration - SPEED_SPLIT_GAIN
+    got = speed_split(cell, robot, ac, cell.workpiece.pose, a, b, np.inf)
+    assert len(got) == 1 and np.array_equal(got[0].q, mid)
+    near = raw(steps["pA031"], "approach")
+    near.q = a.q + 0.02 * (b.q - a.q)  # a short move: the TCP speed does not stretch it
+    assert time_segment(robot, a.q, near.q, speed).inputs[2] is None
+    assert speed_split(cell, robot, ac, cell.workpiece.pose, a, near, np.inf) == []

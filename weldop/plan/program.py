@@ -30,6 +30,7 @@ from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_
 from weldop.plan.configs import Candidate, choose_configurations, ptp_time
 from weldop.plan.jerk import time_segment
 from weldop.plan.model import Step
+from weldop.plan.schedule import time_program
 
 SPLIT_STEP = 0.05  # m, shortest MoveJ split in two when its swept arm comes too close
 
@@ -94,6 +95,7 @@ class ProgramOptions:
     joint_space_pairs: int = 2  # of those, how many get the joint-space planner (a failing search costs seconds)
     alternative_seeds: int = 2  # joint-space paths tried for each air move through via points once coordinated (0: off)
     alternative_from: float = 0.1  # s a move must take over the direct rest-to-rest move to get those paths
+    speed_split: bool = True  # a direct move held back by the TCP speed flown through its joint-space midpoint
 
 
 @dataclass(frozen=True)
@@ -195,6 +197,8 @@ def air_move(cell: Cell, robot: Robot, ac: ArmCollision, ctx: AvoidContext, a: R
                             if checked is relaxed:  # nothing dropped: the moved points' clearances are not known yet
                                 _recheck(ac, a, checked, b, margin, b_clearance)
                                 break
+                    if not checked and options.speed_split:
+                        checked = speed_split(cell, robot, ac, wobj, a, b, b_clearance)
                     return name_vias(checked, a, b), tried + [f"{label}: clear"]
                 tried.append(f"{label}: {_describe(ac, _worst(ac, a, vias, b))}")
         if name == "TCP route":
@@ -324,6 +328,40 @@ def joint_shortcut(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.n
     new = [chain[k] for k in keep][1:-1]
     _recheck(ac, a, new, b, margin, b_clearance)
     return new
+
+
+def speed_split(cell: Cell, robot: Robot, ac: ArmCollision, wobj: np.ndarray, a: Raw, b: Raw,
+                b_clearance: float) -> list[Raw]:
+    """[a via point at the joint-space midpoint] of the clear direct MoveJ a -> b where
+    the TCP speed holds that move back and flying through the midpoint is quicker (its
+    timed motion checked whole-arm as the program's timing checks it), else []. The
+    direct move is stretched evenly until its TCP peak keeps the air speed, so it crawls
+    where the TCP moves slowly too; through the midpoint each half is held to its own
+    peak. The side frame's T_ROB1 home -> 11: 1.215 -> 1.090 s. The path is the direct
+    move's, so its clearances are."""
+    speed, margin = cell.process.tcp_speed, cell.process.clearance_margin
+    direct = time_segment(robot, a.q, b.q, speed)
+    if direct.trajectory is None or direct.inputs[2] is None:  # not stretched: the TCP speed does not hold it back
+        return []
+
+    def check(qs):
+        res = check_motion(ac, qs, margin)
+        return res.worst.distance if res.ok else None
+
+    mid = 0.5 * (a.q + b.q)
+    timed = time_program(robot, [a.q, mid, b.q], [speed] * 3, [0.0] * 3, [False, True, False], check)
+    if not timed.clearance or timed.end() >= direct.duration - SPEED_SPLIT_GAIN:
+        return []
+    via = Raw("via", "", None, inverse(wobj) @ fk_tcp(robot, mid), mid, "joint", "air", "air")
+    direct_clearance = b.clearance
+    _recheck(ac, a, [via], b, margin, b_clearance)
+    if min(via.clearance, b.clearance) - margin < 0.001:  # no room for a corner zone: a stop (``corner_zones``)
+        b.clearance = direct_clearance
+        return []
+    return [via]
+
+
+SPEED_SPLIT_GAIN = 0.005  # s a speed split must gain over the direct move to be worth a target
 
 
 def relax_vias(robot: Robot, ac: ArmCollision, ctx: AvoidContext, wobj: np.ndarray, a: Raw, vias: list[Raw],

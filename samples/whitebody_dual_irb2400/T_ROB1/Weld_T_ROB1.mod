@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 24.336 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 24.327 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -24,8 +24,10 @@ MODULE Weld_T_ROB1
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST zonedata zAir6 := [FALSE,6,9,9,0.9,9,0.9];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir17 := [FALSE,17,25.5,25.5,2.55,25.5,2.55];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
+    CONST robtarget pVH_031_1 := [[124.937,-385.126,534.570],[0.249428,-0.892399,0.369644,0.069087],[-1,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 31, tong pose 1
     CONST robtarget pA031 := [[300.000,-200.000,52.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW031 := [[300.000,-200.000,2.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -92,6 +94,7 @@ MODULE Weld_T_ROB1
         ENDIF
         MoveAbsJ jHome, vHome, fine, tGun1;
         WaitSyncTask syncStart, taskList;
+        MoveJ pVH_031_1, vAir, zAir17, tGun1 \WObj:=wobjPart;
         ! joint 31
         MoveJ pA031, vAir, zApproach, tGun1 \WObj:=wobjPart;
         MoveL pW031, vApproach, fine, tGun1 \WObj:=wobjPart;
