@@ -60,7 +60,6 @@ class Segment:
                              _phases_peak(dof.t, dof.j, dof.a, dof.v))
                          for section in self.trajectory.profiles for dof in section]).reshape(-1, len(self.qa)).max(0)
 
-
     @cached_property
     def position_range(self) -> tuple[np.ndarray, np.ndarray]:
         """Per axis the smallest and largest joint position (rad) over the move, exactly,

@@ -150,7 +150,7 @@ def _quickest_flyby(robot, chain, durations, lims, to_beat, first, check):
     """The quickest fly-by timing of ``chain`` over the via-velocity rules and scales
     (``via_velocities``, at zero acceleration) and the local search from the quickest of
     them (``_search_states``) that is faster than ``to_beat`` (s), stays within the joint
-    limits (sampled every 10 ms) and passes ``check``:
+    limits (exactly: ``Segment.position_range``) and passes ``check``:
     (segments, clearance per step) or None. Timing is cheap and the whole-arm check is
     not, so the candidates are timed first and checked quickest first. Where the
     quickest fails, blends of its via states with those of the one that passed (or
