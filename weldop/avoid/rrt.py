@@ -175,6 +175,12 @@ def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOpti
     path = [np.array(q, dtype=float) for q in path]
     movable = movable or [True] * len(path)
     moved = False
+    dof = len(path[0])
+    masks = [np.zeros(dof, dtype=bool) for _ in options.groups]  # the axes each group moves
+    for m, group in zip(masks, options.groups):
+        m[[k for k in group if k < dof]] = True
+    tries = [(f, np.ones(dof, dtype=bool)) for f in options.steps]  # the whole configuration first
+    tries += [(f, m) for m in masks if m.any() and not m.all() for f in options.steps]
     for _ in range(options.passes):
         moved_now = False
         for i in range(1, len(path) - 1):
@@ -182,11 +188,6 @@ def tighten(path: list[np.ndarray], segment_valid: Segment, options: TightenOpti
                 continue
             q, mid = path[i], 0.5 * (path[i - 1] + path[i + 1])
             before = None if piece_cost is None else piece_cost(path[i - 1], q) + piece_cost(q, path[i + 1])
-            masks = [np.zeros(len(q), dtype=bool) for _ in options.groups]
-            for m, group in zip(masks, options.groups):
-                m[[k for k in group if k < len(q)]] = True
-            tries = [(f, np.ones(len(q), dtype=bool)) for f in options.steps]
-            tries += [(f, m) for m in masks if m.any() and not m.all() for f in options.steps]
             for f, mask in tries:
                 if not np.any(np.abs(mid - q)[mask] > 1e-12):
                     continue
