@@ -4,6 +4,7 @@
 start and finds the optimum on small problems, and the round keeps the quicker program."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -135,6 +136,28 @@ def test_coordinating_again_reuses_the_sequencing_and_adds_the_reversed_order(sa
     assert [r.joint_id for r in built2[0][1].raws if r.kind == "weld"] == other2
     run = pipeline.coordinate_assignment(sample_env, assignment, both_directions=True)
     assert run.directions == 2 and sorted(calls) == [0, 1]
+
+
+def test_an_option_whose_own_cycle_cannot_beat_the_plan_is_not_coordinated(sample_env, monkeypatch):
+    """``beat``: the longest own cycle is a lower bound of the coordinated end (waits only
+    add), so an assignment whose cycle already ends at or after the plan to beat is not
+    coordinated and says so; below that bound it is coordinated as before."""
+    import weldop.plan.pipeline as pipeline
+
+    assignment = {"T_ROB1": [19, 20, 21, 29], "T_ROB2": [1, 2, 3, 6]}
+    full = pipeline.coordinate_assignment(sample_env, assignment)
+    _, built, other = pipeline.sequence_and_program(sample_env, assignment, [])
+    second = [built[1][0]] + ([built[0][1]] if other is not None else [])
+    own = max(built[0][0].timeline.end(), min(b.timeline.end() for b in second))
+    assert not full.uncoordinated and full.end >= own - 1e-9
+    calls = []
+    real = pipeline._coordinate_job
+    monkeypatch.setattr(pipeline, "_coordinate_job", lambda *a: calls.append(1) or real(*a))
+    cut = pipeline.coordinate_assignment(sample_env, assignment, beat=own)
+    assert cut.uncoordinated and cut.end == pytest.approx(own, abs=1e-12) and not calls
+    again = pipeline.coordinate_assignment(sample_env, assignment, beat=full.end + 1.0)
+    assert not again.uncoordinated and calls and again.end == pytest.approx(full.end, abs=1e-9)
+    assert math.isnan(again.robot_clear) and pipeline.with_robot_clearance(again).robot_clear > 0.0
 
 
 def test_a_robot_well_below_the_others_time_keeps_its_first_program(sample_env):

@@ -150,13 +150,14 @@ class Coordinated:
 
     programs: list  # RobotProgram per robot
     timelines: list
-    robot_clear: float  # m, on the planned clock
+    robot_clear: float  # m, on the planned clock (NaN until ``with_robot_clearance``)
     interlocks: list
     trace: list  # assignment_trace records of this stage (the second robot's direction)
     end: float  # s, plan end on the coordinated clock
     error: InputError | None = None
     robot_clear_any_timing: float = math.inf  # m, over every timing the rendezvous allow
     directions: int = 1  # the second robot's directions coordinated (2: as sequenced and reversed)
+    uncoordinated: bool = False  # not coordinated: ``end`` is its longest own cycle, no earlier than the plan to beat
 
 
 class RobotTimes:
@@ -492,12 +493,14 @@ def sequence_and_program(env: Stages, assignment: dict[str, list[int]], trace: l
     raise PlanningError(str(cell.path), key, message)
 
 
-def coordinate_assignment(env: Stages, assignment: dict[str, list[int]], both_directions: bool = False
-                          ) -> Coordinated:
+def coordinate_assignment(env: Stages, assignment: dict[str, list[int]], both_directions: bool = False,
+                          beat: float = math.inf) -> Coordinated:
     """Sequence, program, time and coordinate the robots for one assignment: the orders,
     the checked programs and timelines, and the rendezvous that keep the robots apart.
     ``end`` is the plan's end on the coordinated clock (inf, with ``error``, when the
-    interlocks cannot keep the robots apart)."""
+    interlocks cannot keep the robots apart). Options whose longest own cycle already
+    ends at or after ``beat`` s (waits only add to it) are not coordinated
+    (``coordinate_robots``)."""
     trace: list[dict] = []
     orders, built, other = sequence_and_program(env, assignment, trace, both_directions)
     programs = [RobotProgram(robot, order, curve, ac, b[0].raws)
@@ -509,7 +512,7 @@ def coordinate_assignment(env: Stages, assignment: dict[str, list[int]], both_di
     options = [(orders[1][0], built[1][0])]
     if other is not None:
         options.append((other, built[0][1]))
-    return coordinate_robots(env, programs, timelines, options, trace)
+    return coordinate_robots(env, programs, timelines, options, trace, beat=beat)
 
 
 def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
@@ -526,11 +529,25 @@ def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
 
 def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list,
                       options: list[tuple[list, Built]], trace: list[dict], directions: bool = True,
-                      index: int = 1) -> Coordinated:
+                      index: int = 1, beat: float = math.inf) -> Coordinated:
     """The rendezvous of the robots for each option of robot ``index``'s program ((order,
     built): the second robot's as sequenced, and the other way round when both were built,
     or, not ``directions``, other orders), the earliest plan end kept; the exact
-    robot-robot clearance (every pair) on the clock of the result."""
+    robot-robot clearance (every pair) on the clock of the result. An option whose
+    longest own cycle ends at or after ``beat`` s cannot give an earlier plan (waits only
+    add to the cycles) and is not coordinated; where none is left, the result is
+    ``uncoordinated`` with that cycle as its ``end``."""
+    own = [max(b.timeline.end() if k == index else t.end() for k, t in enumerate(timelines)) for _, b in options]
+    if min(own) >= beat - 1e-9:
+        return Coordinated(programs, timelines, math.inf, [], trace, min(own), uncoordinated=True)
+    left = [k for k in range(len(options)) if own[k] < beat - 1e-9]
+    if directions and len(options) == 2 and len(left) == 1:
+        gone = 1 - left[0]
+        trace.append({"rule": f"direction: {env.robots[1].task}'s order {('as chosen', 'the other way')[gone]} "
+                      f"not coordinated: the longest own cycle with it ends at {own[gone]:.3f} s, no earlier "
+                      f"than the plan to beat ({beat:.3f} s)", "kept": left[0] == 1})
+        directions = False
+    options = [options[k] for k in left]
     jobs = []
     for _, b in options:
         raws = [p.raws for p in programs]
@@ -549,10 +566,19 @@ def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list
     programs[index] = dataclasses.replace(programs[index], order=order, raws=chosen.raws)
     timelines[index] = chosen.timeline
     interlocks = write_interlocks(timelines, results[best].at_steps)
-    robot_clear = min(clock_minimum(timelines[x], timelines[y], PairDistance(programs[x].arm, programs[y].arm))
-                      for x in range(len(programs)) for y in range(x + 1, len(programs)))
-    return Coordinated(programs, timelines, robot_clear, interlocks, trace, results[best].end, None,
+    return Coordinated(programs, timelines, math.nan, interlocks, trace, results[best].end, None,
                        results[best].any_timing_clearance, len(options))
+
+
+def with_robot_clearance(run: Coordinated) -> Coordinated:
+    """The plan with its exact robot-robot clearance (m, every pair, on its clock), found
+    only for the plan chosen (``coordinate_robots`` leaves it unset, NaN)."""
+    programs, timelines = run.programs, run.timelines
+    if len(programs) < 2:
+        return run
+    clear = min(clock_minimum(timelines[x], timelines[y], PairDistance(programs[x].arm, programs[y].arm))
+                for x in range(len(programs)) for y in range(x + 1, len(programs)))
+    return dataclasses.replace(run, robot_clear=clear)
 
 
 def corner_zones(raws: list, air_zone: float, margin: float) -> None:
@@ -801,7 +827,8 @@ def phase_shifted(env: Stages, run: Coordinated, index: int = 1) -> Coordinated 
     if not options:
         return None
     timelines = [dataclasses.replace(t, waits=[0.0] * len(t.segments), interlocks={}) for t in run.timelines]
-    alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False, index=index)
+    alt = coordinate_robots(env, list(run.programs), timelines, options, [], directions=False, index=index,
+                            beat=run.end)
     return None if alt.error is not None else alt
 
 
@@ -1036,9 +1063,9 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
     (also where it has no plan) the nearest-robot split; the earliest end kept (recorded
     in ``trace``). The
     orders and programs found once are not found again (``Stages.sequenced``)."""
-    def attempt(split: dict[str, list[int]], both: bool = False) -> Coordinated:  # a failure is kept, not raised
-        try:
-            return coordinate_assignment(env, split, both)
+    def attempt(split: dict[str, list[int]], both: bool = False, beat: float = math.inf) -> Coordinated:
+        try:  # a failure is kept, not raised
+            return coordinate_assignment(env, split, both, beat)
         except PlanningError as exc:  # e.g. an air move no attempt can make: the other split may avoid it
             return Coordinated([], [], math.inf, [], [], math.inf, exc)
 
@@ -1046,9 +1073,12 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
     waits = total_waits(run)
     if run.error is None and run.directions == 1 and len(env.robots) == 2 and waits > 0.01 * run.end:
         env.progress("coordinate: the robots wait for each other; the second robot's order reversed too")
-        alt = attempt(assignment, True)
-        keep = alt.end < run.end - 1e-9
-        second = f"{alt.end:.3f} s with both directions" if alt.error is None else "no plan with both directions"
+        alt = attempt(assignment, True, run.end)
+        keep = alt.end < run.end - 1e-9 and not alt.uncoordinated
+        second = (f"{alt.end:.3f} s with both directions" if alt.error is None and not alt.uncoordinated
+                  else f"not coordinated with both directions: the longest own cycle ends at {alt.end:.3f} s, "
+                  "no earlier"
+                  if alt.error is None else "no plan with both directions")
         trace.append({"rule": f"coordinated: the robots wait {waits:.3f} s for each other, so "
                       f"{env.robots[1].task}'s order was coordinated reversed too: plan end {run.end:.3f} s as "
                       f"chosen, {second}", "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
@@ -1063,11 +1093,13 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
         env.progress(f"coordinate: the robots wait for each other; {task}'s order started elsewhere too")
         alt = phase_shifted(env, run, index)
         if alt is not None:
-            keep = alt.end < run.end - 1e-9
+            keep = alt.end < run.end - 1e-9 and not alt.uncoordinated
+            shifted = (f"{alt.end:.3f} s starting at joint {alt.programs[index].order[0]}" if not alt.uncoordinated
+                       else f"not coordinated: the longest own cycle with any of them ends at {alt.end:.3f} s, "
+                       "no earlier")
             trace.append({"rule": f"coordinated: the robots wait {waits:.3f} s for each other, so "
                           f"{task}'s order was coordinated starting at another joint too: plan end "
-                          f"{run.end:.3f} s as chosen, {alt.end:.3f} s starting at joint "
-                          f"{alt.programs[index].order[0]}", "makespan_s": round(min(run.end, alt.end), 3),
+                          f"{run.end:.3f} s as chosen, {shifted}", "makespan_s": round(min(run.end, alt.end), 3),
                           "kept": keep})
             if keep:
                 run = dataclasses.replace(alt, trace=run.trace + alt.trace)
@@ -1075,10 +1107,12 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
     other = nearest_split(env.cell, env.robots, env.candidates, assignment)
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         env.progress("assign: the robots wait for each other; planning the nearest-robot split too")
-        alt = attempt(other)  # only an alternative: its failure keeps the first plan
-        keep = alt.end < run.end - 1e-9
+        alt = attempt(other, beat=run.end)  # only an alternative: its failure keeps the first plan
+        keep = alt.end < run.end - 1e-9 and not alt.uncoordinated
         first = f"ends at {run.end:.3f} s ({waits:.3f} s of waits)" if run.error is None else "has no plan"
-        second = f"at {alt.end:.3f} s" if alt.error is None else "no plan"
+        second = (f"at {alt.end:.3f} s" if alt.error is None and not alt.uncoordinated
+                  else f"not coordinated: its longest own cycle ends at {alt.end:.3f} s, no earlier"
+                  if alt.error is None else "no plan")
         trace.append({"rule": f"coordinated: the balanced assignment {first}, each movable joint with the nearer "
                       f"robot {second}",
                       "makespan_s": round(min(run.end, alt.end), 3), "kept": keep})
@@ -1088,7 +1122,7 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
         raise run.error
     run = quicker_air_moves(env, run, trace)
     trace += run.trace
-    return run
+    return with_robot_clearance(run)
 
 
 def timing_note(robots: int) -> str:
