@@ -59,7 +59,8 @@ def test_vias_turned_with_the_joints_travel_less_than_turned_between_the_ends(wo
     direct = travel([a.q, b.q])
     assert by_mode["joint"] <= by_mode["slerp"] and by_mode["joint"] <= 1.05 * direct
     # the golden plan's move: its vias' joints as written, and no slower on the robot's clock than
-    # the TCP route's (a joint-space path replaces a route only where it is quicker)
+    # the TCP route's, both flown by with the whole-arm check (a joint-space path replaces a route
+    # only where it is quicker)
     from weldop.plan.schedule import time_program
 
     order = list(golden_steps["T_ROB2"])
@@ -67,10 +68,14 @@ def test_vias_turned_with_the_joints_travel_less_than_turned_between_the_ends(wo
     qs = [a.q] + [np.radians(steps[t]["q_deg"]) for t in inner] + [b.q]
     vias, _ = via_targets(robot, cell.workpiece.pose, a, b, list(route.points), list(route.kinds), False, "joint")
 
+    def check(qs):  # the fly-by checked whole-arm, as the program times it
+        res = check_motion(ac, qs, cell.process.clearance_margin)
+        return res.worst.distance if res.ok else None
+
     def timed(chain):
         n = len(chain)
         return time_program(robot, chain, [cell.process.tcp_speed] * n, [0.0] * n,
-                            [False] + [True] * (n - 2) + [False]).end()
+                            [False] + [True] * (n - 2) + [False], check).end()
 
     assert travel(qs) <= 1.01 * direct or timed(qs) < timed([a.q] + [v.q for v in vias] + [b.q])
 
@@ -210,3 +215,33 @@ def test_a_direct_move_held_back_by_the_tcp_speed_is_flown_through_its_midpoint(
     near.q = a.q + 0.02 * (b.q - a.q)  # a short move: the TCP speed does not stretch it
     assert time_segment(robot, a.q, near.q, speed).inputs[2] is None
     assert speed_split(cell, robot, ac, cell.workpiece.pose, a, near, np.inf) == []
+
+
+def test_structured_detours_of_a_blocked_move_pass_the_whole_arm_check(world, golden_steps):
+    """``detour_moves`` on the sample's T_ROB2 13 -> 9, whose direct MoveJ is blocked:
+    at most ``count`` detours of one or two via points, every motion clear whole-arm at
+    the margin, every via within the joint limits with its pose the FK of its joints,
+    the end's clearance that of its own last motion (the target passed in untouched),
+    ranked by their pieces' rest-to-rest times."""
+    from weldop.plan.jerk import time_segment
+    from weldop.plan.program import detour_moves
+
+    cell, robot, ac, ctx = world
+    steps = golden_steps["T_ROB2"]
+    a, b = raw(steps["pR013"]), raw(steps["pA009"], "approach")
+    margin, speed = cell.process.clearance_margin, cell.process.tcp_speed
+    assert not check_motion(ac, [a.q, b.q], margin).ok
+    found = detour_moves(cell, robot, ac, a, b, 3, room=0.005, ctx=ctx)
+    assert 1 <= len(found) <= 3 and b.clearance == np.inf
+    times = []
+    for vias, end in found:
+        qs = [a.q] + [v.q for v in vias] + [b.q]
+        assert 1 <= len(vias) <= 2 and np.array_equal(end.q, b.q)
+        for x, y in zip(qs, qs[1:]):
+            assert check_motion(ac, [x, y], margin).ok
+        assert end.clearance == pytest.approx(check_motion(ac, qs[-2:], margin).worst.distance, abs=1e-12)
+        for v in vias:
+            assert np.all(v.q >= robot.lower) and np.all(v.q <= robot.upper)
+            assert np.allclose(cell.workpiece.pose @ v.pose, fk_tcp(robot, v.q), atol=1e-9)
+        times.append(sum(time_segment(robot, x, y, speed).duration for x, y in zip(qs, qs[1:])))
+    assert times == sorted(times)

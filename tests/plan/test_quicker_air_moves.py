@@ -9,7 +9,7 @@ import re
 
 import numpy as np
 
-from weldop.plan.pipeline import Coordinated, _next_to_quicken, via_legs
+from weldop.plan.pipeline import Coordinated, _next_to_quicken, direct_legs, via_legs
 from weldop.plan.program import Raw
 from weldop.plan.schedule import Timeline
 
@@ -25,6 +25,14 @@ def test_via_legs_are_the_moves_through_via_points_without_a_reversal():
     assert via_legs(raws(kinds)) == [(0, 2), (7, 10), (12, 14), (16, 18)]
     assert via_legs(raws(kinds, reversal={13})) == [(0, 2), (7, 10), (16, 18)]
     assert via_legs(raws(["home", "approach", "weld", "retract", "home"])) == []
+
+
+def test_direct_legs_are_the_air_moves_without_via_points():
+    kinds = ["home", "via", "approach", "weld", "retract", "approach", "weld", "retract", "via", "transition",
+             "approach", "weld", "retract", "home"]
+    assert direct_legs(raws(kinds)) == [(4, 5), (12, 13)]
+    assert direct_legs(raws(["home", "approach", "weld", "retract", "home"])) == [(0, 1), (3, 4)]
+    assert direct_legs(raws(["home", "home"])) == []  # a robot without joints stays at home
 
 
 def run_of(ends, waits):

@@ -59,9 +59,9 @@ ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", 
                 "measured_within",
                 "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials", "tighten_passes", "phase_shifts",
-                "speed_split"}
+                "speed_split", "detours"}
 # held_karp: 2^n n; shortcut 0/1; measured_within a fraction
-AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "speed_split": 1,
+AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "speed_split": 1, "detours": 36,
            "measured_within": 1.0}
 AT_LEAST = {"quick_population": 2}  # a swarm of one has nobody to compete with
 INT_MOST = 100_000  # any count: larger asks for hours (the products are checked at load too)

@@ -36,8 +36,8 @@ from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.options import PlannerOptions, SequencingOptions, planner_options
 from weldop.avoid.rrt import TightenOptions
-from weldop.plan.program import (AirMoveFailure, home_pose, joint_space_move, name_vias, plan_program, seed_for,
-                                 to_steps)
+from weldop.plan.program import (AirMoveFailure, detour_moves, home_pose, joint_space_move, name_vias, plan_program,
+                                 seed_for, to_steps)
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.plan.jerk import rest_to_rest_time
 from weldop.collision.pair import PairDistance
@@ -862,28 +862,43 @@ def move_slack(robot: Robot, raws: list, timeline: Timeline, start: int, end: in
 
 
 def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple | None]:
-    """Per air move (start target, end target, seeds): the quickest of the whole-arm
-    joint-space planner's paths, one per seed, timed as the program times them, as
-    (s, via targets, the end target with its new clearance); None where none was found."""
+    """Per air move (start target, end target, seeds, direct): the quickest of the
+    whole-arm joint-space planner's paths, one per seed, and of the ``program.detours``
+    quickest structured detours (``detour_moves``; not pulled taut for a ``direct`` move,
+    whose fly-by round the midpoint is what they offer), timed as the program times them,
+    as (s, via targets, the end target with its new clearance); None where none was found."""
     robot, cell, arm = env.robots[index], env.cell, env.arms[index]
     options = env.options.program
     taut = TightenOptions(passes=options.tighten_passes)
     out = []
-    for a, b, seeds in legs:
+    for a, b, seeds, direct in legs:
         best = None
+        paths = []
         for seed in seeds:
             end = copy.copy(b)
             end.clearance = math.inf  # measured afresh on the new path's last motion
             vias = joint_space_move(cell, robot, arm, a, end, seed, options.joint_space, options.shortcut_keep,
                                     env.ctx, taut)
-            if vias is None:
-                continue
+            if vias is not None:
+                paths.append((vias, end))
+        if options.detours > 0:
+            paths += detour_moves(cell, robot, arm, a, b, options.detours, room=options.shortcut_keep, ctx=env.ctx,
+                                  taut=None if direct else taut)
+        for vias, end in paths:
             chain = [copy.copy(a)] + name_vias(vias, a, end) + [end]
             t = timed_program(env, index, chain).end()
             if best is None or t < best[0]:
                 best = (t, chain[1:-1], end)
         out.append(best)
     return out
+
+
+def direct_legs(raws: list) -> list[tuple[int, int]]:
+    """(index of the move's start, index of its end) of every direct air move of the
+    program: from a retract or home target straight to an approach or home target."""
+    return [(k - 1, k) for k in range(1, len(raws))
+            if raws[k - 1].kind in ("retract", "home") and raws[k].kind in ("approach", "home")
+            and not raws[k - 1].kind == raws[k].kind == "home"]
 
 
 def _next_to_quicken(run: Coordinated, tried: set[int]) -> tuple[int, bool] | None:
@@ -907,10 +922,12 @@ def _next_to_quicken(run: Coordinated, tried: set[int]) -> tuple[int, bool] | No
 def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coordinated:
     """Each robot's air moves through via points against the whole-arm joint-space
     planner's paths (``program.alternative_seeds`` seeds a move, half of the moves in the
-    helper; the moves with more than ``program.alternative_from`` of ``move_slack``),
-    robot by robot (``_next_to_quicken``): where one is quicker on the robot's own clock,
-    the robot's program with those moves is coordinated with the others' again and kept
-    if the plan ends earlier, or, for a robot that cannot shorten the plan, if it ends
+    helper) and the structured detours (``program.detours``), and its direct moves held
+    back by the TCP speed against the detours alone (the moves with more than
+    ``program.alternative_from`` of ``move_slack``), robot by robot
+    (``_next_to_quicken``): where one is quicker on the robot's own clock, the robot's
+    program with those moves is coordinated with the others' again and kept if the plan
+    ends earlier, or, for a robot that cannot shorten the plan, if it ends
     earlier and the plan no later (recorded in ``trace``). The TCP routes go round the part
     and the fixtures as a tool-point path; a joint-space path may take the arm another
     way round."""
@@ -923,12 +940,17 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
         tried.add(index)
         program, timeline = run.programs[index], run.timelines[index]
         robot = env.robots[index]
-        legs = [(i, e) for i, e in via_legs(program.raws)
+        slow = [(i, e) for i, e in via_legs(program.raws)
                 if move_slack(robot, program.raws, timeline, i, e) > env.options.program.alternative_from]
+        direct = ([(i, e) for i, e in direct_legs(program.raws)
+                   if move_slack(robot, program.raws, timeline, i, e) > env.options.program.alternative_from]
+                  if env.options.program.detours > 0 else [])  # held back by the TCP speed
+        legs = sorted(slow + direct)
         if not legs:
             continue
-        jobs = [(program.raws[i], program.raws[e], [seed_for(env.seed, program.raws[i].joint_id,
-                                                             program.raws[e].joint_id) + 1 + k for k in range(count)])
+        jobs = [(program.raws[i], program.raws[e],  # a clear direct move: only detours can be quicker
+                 [] if (i, e) in direct else [seed_for(env.seed, program.raws[i].joint_id, program.raws[e].joint_id)
+                                              + 1 + k for k in range(count)], (i, e) in direct)
                 for i, e in legs]
         found: list = [None] * len(jobs)
         found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
@@ -979,7 +1001,7 @@ def _quicker_moves_record(task: str, index: int, shortens: bool, looked: int, co
     that cannot shorten the plan, the robot's end and the plan's) without and with the
     quicker moves (all of them: ``move`` None; or ``move`` on top of ``kept_before``)."""
     if move is None:
-        what = (f"{count} of the {looked} of {task}'s moves through via points looked at are quicker on a "
+        what = (f"{count} of the {looked} of {task}'s slow air moves looked at are quicker on a "
                 f"whole-arm joint-space path")
         routed, quicker = "as routed", "with them"
     else:

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from weldop.avoid.detour import DetourOptions, detour_paths
 from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, tighten
@@ -96,6 +97,7 @@ class ProgramOptions:
     alternative_seeds: int = 2  # joint-space paths tried for each air move through via points once coordinated (0: off)
     alternative_from: float = 0.1  # s a move must take over the direct rest-to-rest move to get those paths
     speed_split: bool = True  # a direct move held back by the TCP speed flown through its joint-space midpoint
+    detours: int = 3  # structured detours (avoid.detour) timed beside those paths, the quickest first (0: off)
 
 
 @dataclass(frozen=True)
@@ -229,7 +231,51 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     (``quicken``, then towards their neighbours' midpoints: ``tighten`` with ``taut``; the
     moved ones keep ``room``, m, beyond the margin), or None."""
     margin = cell.process.clearance_margin
-    wobj_inv = inverse(cell.workpiece.pose)
+    valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
+    rng = np.random.default_rng(seed)
+    path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), rng, options,
+                       scale=1.0 / robot.velocity)
+    if path is None:
+        return None
+    keep = margin + room  # the moved points leave room for a corner zone
+    piece_time = _piece_time(robot, cell.process.tcp_speed)
+    path = quicken(path, piece_time, valid_with(keep), segment_with(keep), rng, robot.lower, robot.upper, options,
+                   scale=1.0 / robot.velocity)
+    path, _ = tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)
+    return _path_vias(cell, robot, ac, a, b, path)
+
+
+def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, count: int,
+                 options: DetourOptions = DetourOptions(), room: float = 0.0, ctx: AvoidContext | None = None,
+                 taut: TightenOptions | None = TightenOptions()) -> list[tuple[list[Raw], Raw]]:
+    """(via targets, b's copy with the clearance of its new last motion) of the ``count``
+    quickest structured detours a -> b (``detour_paths``:
+    the midpoint or both ends pushed along an arm-axis direction, checked as
+    ``joint_space_move`` checks its paths), each pulled taut (``tighten``: the points it
+    moves keep ``room`` m beyond the margin) and ranked by its pieces' rest-to-rest times at the air
+    speed: where a sampling planner's path swings round, the taught-by-hand one."""
+    margin = cell.process.clearance_margin
+    valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
+    keep = margin + room
+    piece_time = _piece_time(robot, cell.process.tcp_speed)
+    ranked = []
+    for path in detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), options):
+        if taut is not None:  # None: as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
+            path, _ = tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)
+        ranked.append((sum(piece_time(x, y) for x, y in zip(path, path[1:])), len(ranked), path))
+    ranked.sort(key=lambda r: r[:2])
+    out = []
+    for _, _, path in ranked[:count]:
+        end = copy.copy(b)
+        end.clearance = math.inf  # measured afresh on the new path's last motion
+        out.append((_path_vias(cell, robot, ac, a, end, path), end))
+    return out
+
+
+def _joint_space_checks(robot: Robot, ac: ArmCollision, ctx: AvoidContext | None, a: Raw, b: Raw):
+    """(valid(keep), segment_valid(keep)): the tests of a joint-space path a -> b, for a
+    clearance ``keep`` (m): the whole arm that far from everything, the TCP as
+    ``tcp_keeps`` keeps it."""
     tcp_ok = tcp_keeps(robot, ctx, a.q, b.q)
 
     def valid_with(keep):
@@ -241,24 +287,24 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
             return tcp_ok(world) and motion_clear(ac, [qa, qb], keep, dense)
         return segment_valid
 
-    rng = np.random.default_rng(seed)
-    path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), rng, options,
-                       scale=1.0 / robot.velocity)
-    if path is None:
-        return None
-    tcp_speed, keep = cell.process.tcp_speed, margin + room  # the moved points leave room for a corner zone
-    def piece_time(qa, qb):
-        return time_segment(robot, qa, qb, tcp_speed).duration
+    return valid_with, segment_with
 
-    path = quicken(path, piece_time, valid_with(keep), segment_with(keep), rng, robot.lower, robot.upper, options,
-                   scale=1.0 / robot.velocity)
-    path, _ = tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)
+
+def _piece_time(robot: Robot, tcp_speed: float):
+    """The rest-to-rest time (s) of a joint move at the air speed: the cost the paths are shortened by."""
+    return lambda qa, qb: time_segment(robot, qa, qb, tcp_speed).duration
+
+
+def _path_vias(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, path: list[np.ndarray]) -> list[Raw]:
+    """Via targets at the path's inner configurations; each motion's whole-arm clearance
+    recorded on the target it ends at (b's lowered only)."""
+    wobj_inv = inverse(cell.workpiece.pose)
     out = []
     for q in path[1:-1]:
         pose = wobj_inv @ fk_tcp(robot, q)
         out.append(Raw("via", "", None, pose, np.array(q), "joint", "air", "air"))
     for r0, r1 in zip([a] + out, out + [b]):
-        r1.clearance = min(r1.clearance, check_motion(ac, [r0.q, r1.q], margin).worst.distance)
+        r1.clearance = min(r1.clearance, check_motion(ac, [r0.q, r1.q], cell.process.clearance_margin).worst.distance)
     return out
 
 

@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB1
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB1
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 24.327 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 23.994 s, interlock waits 0.000 s
     ! weld order: 31 30 29 19 20 21 22 23 24 25 26 27 28
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -24,6 +24,7 @@ MODULE Weld_T_ROB1
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
     CONST zonedata zAir6 := [FALSE,6,9,9,0.9,9,0.9];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir7 := [FALSE,7,10.5,10.5,1.05,10.5,1.05];  ! air zone cut: clearance less the margin
     CONST zonedata zAir17 := [FALSE,17,25.5,25.5,2.55,25.5,2.55];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
@@ -65,8 +66,8 @@ MODULE Weld_T_ROB1
     CONST robtarget pA024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW024 := [[500.000,-330.000,150.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR024 := [[500.000,-330.000,200.000],[0.000000,1.000000,0.000000,0.000000],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV024_025_1 := [[-214.830,-368.193,262.212],[0.158373,0.907075,0.115856,-0.372438],[0,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV024_025_2 := [[-897.411,-448.445,205.977],[0.171717,0.742085,-0.219769,-0.609528],[0,1,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_1 := [[-153.447,-119.587,177.158],[0.405703,-0.857728,0.246959,0.196771],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV024_025_2 := [[-539.895,-436.499,242.478],[0.469826,-0.507494,0.436031,0.575839],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 25, tong pose 1
     CONST robtarget pA025 := [[-400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW025 := [[-400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[0,0,-1,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -83,7 +84,7 @@ MODULE Weld_T_ROB1
     CONST robtarget pA028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW028 := [[400.000,-300.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR028 := [[400.000,-350.000,75.000],[0.500000,-0.500000,0.500000,0.500000],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV028_H_1 := [[199.171,-439.113,187.971],[0.290363,-0.590544,0.440719,0.610503],[-1,-1,0,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV028_H_1 := [[520.897,-518.714,223.133],[0.461783,-0.472762,0.716420,0.223595],[-1,-1,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -141,7 +142,7 @@ MODULE Weld_T_ROB1
         MoveL pW024, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR024, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV024_025_1, vAir, zAir, tGun1 \WObj:=wobjPart;
+        MoveJ pV024_025_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
         MoveJ pV024_025_2, vAir, zAir5, tGun1 \WObj:=wobjPart;
         ! joint 25
         MoveJ pA025, vAir, zApproach, tGun1 \WObj:=wobjPart;
@@ -163,7 +164,7 @@ MODULE Weld_T_ROB1
         MoveL pW028, vApproach, fine, tGun1 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR028, vApproach, zApproach, tGun1 \WObj:=wobjPart;
-        MoveJ pV028_H_1, vAir, zAir5, tGun1 \WObj:=wobjPart;
+        MoveJ pV028_H_1, vAir, zAir7, tGun1 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun1;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;

@@ -1,7 +1,7 @@
 MODULE Weld_T_ROB2
     ! weldop 0.1.0 - cell whitebody_dual_irb2400 - task T_ROB2
     ! seed 1 - inputs sha256 e07317a475d136d086efa099b769c6e79347964b03483299628af59576a08de6
-    ! timing model: ruckig; cycle time 31.057 s, interlock waits 0.000 s
+    ! timing model: ruckig; cycle time 30.907 s, interlock waits 0.000 s
     ! weld order: 5 4 3 2 1 6 7 8 16 17 18 15 14 13 9 10 12 11
     ! targets: pA approach, pW weld, pR retract (joint id), pV via and pT transition points of the air move between two joints (H: home)
     ! interlocks: none
@@ -22,8 +22,11 @@ MODULE Weld_T_ROB2
     CONST speeddata vHome := [250,500,5000,1000];
     CONST zonedata zAir := [FALSE,20,30,30,3,30,3];
     CONST zonedata zApproach := [FALSE,5,7.5,7.5,0.75,7.5,0.75];
+    CONST zonedata zAir1 := [FALSE,1,1.5,1.5,0.15,1.5,0.15];  ! air zone cut: clearance less the margin
     CONST zonedata zAir5 := [FALSE,5,7.5,7.5,0.75,7.5,0.75];  ! air zone cut: clearance less the margin
-    CONST zonedata zAir12 := [FALSE,12,18,18,1.8,18,1.8];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir7 := [FALSE,7,10.5,10.5,1.05,10.5,1.05];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir14 := [FALSE,14,21,21,2.1,21,2.1];  ! air zone cut: clearance less the margin
+    CONST zonedata zAir16 := [FALSE,16,24,24,2.4,24,2.4];  ! air zone cut: clearance less the margin
     CONST jointtarget jHome := [[0.0000,-30.0000,0.0000,0.0000,60.0000,0.0000],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST num homeTolerance := 2;
     ! joint 5, tong pose -1
@@ -84,7 +87,8 @@ MODULE Weld_T_ROB2
     CONST robtarget pA013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW013 := [[300.000,330.000,150.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR013 := [[300.000,330.000,200.000],[0.000000,0.000000,1.000000,0.000000],[0,0,-1,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV013_009_1 := [[-176.163,449.084,153.109],[0.111351,0.235126,-0.904946,0.336733],[-1,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_1 := [[232.776,280.553,240.337],[0.002243,-0.188443,0.947366,-0.258809],[0,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV013_009_2 := [[0.000,392.216,237.535],[0.541675,0.454519,-0.454519,0.541675],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 9, tong pose -1
     CONST robtarget pA009 := [[0.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW009 := [[0.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -93,9 +97,8 @@ MODULE Weld_T_ROB2
     CONST robtarget pA010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW010 := [[80.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR010 := [[80.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV010_012_1 := [[157.254,384.258,179.747],[0.378516,0.392896,-0.543595,0.637858],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV010_012_2 := [[274.216,418.504,247.804],[0.261007,0.335178,-0.544115,0.723512],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV010_012_3 := [[348.835,399.868,211.465],[0.356245,0.393057,-0.512701,0.675080],[0,0,-2,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV010_012_1 := [[128.562,451.410,-73.776],[0.463795,0.550798,-0.531828,0.445730],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV010_012_2 := [[264.242,459.611,-86.904],[0.471955,0.563529,-0.522863,0.431633],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     ! joint 12, tong pose -1
     CONST robtarget pA012 := [[350.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW012 := [[350.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
@@ -104,7 +107,7 @@ MODULE Weld_T_ROB2
     CONST robtarget pA011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pW011 := [[270.000,300.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
     CONST robtarget pR011 := [[270.000,350.000,75.000],[0.500000,0.500000,-0.500000,0.500000],[0,0,-3,1],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
-    CONST robtarget pV011_H_1 := [[278.852,426.163,74.574],[0.083490,-0.083521,0.894191,-0.431829],[0,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
+    CONST robtarget pV011_H_1 := [[441.746,508.616,206.512],[0.139390,-0.158097,0.849574,-0.483528],[0,0,-2,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];
 
     PROC main()
         ConfJ \On;
@@ -187,7 +190,8 @@ MODULE Weld_T_ROB2
         MoveL pW013, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR013, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV013_009_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_1, vAir, zAir, tGun2 \WObj:=wobjPart;
+        MoveJ pV013_009_2, vAir, zAir1, tGun2 \WObj:=wobjPart;
         ! joint 9
         MoveJ pA009, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW009, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -198,9 +202,8 @@ MODULE Weld_T_ROB2
         MoveL pW010, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR010, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV010_012_1, vAir, zAir5, tGun2 \WObj:=wobjPart;
-        MoveJ pV010_012_2, vAir, zAir, tGun2 \WObj:=wobjPart;
-        MoveJ pV010_012_3, vAir, zAir5, tGun2 \WObj:=wobjPart;
+        MoveJ pV010_012_1, vAir, zAir14, tGun2 \WObj:=wobjPart;
+        MoveJ pV010_012_2, vAir, zAir16, tGun2 \WObj:=wobjPart;
         ! joint 12
         MoveJ pA012, vAir, zApproach, tGun2 \WObj:=wobjPart;
         MoveL pW012, vApproach, fine, tGun2 \WObj:=wobjPart;
@@ -211,7 +214,7 @@ MODULE Weld_T_ROB2
         MoveL pW011, vApproach, fine, tGun2 \WObj:=wobjPart;
         WeldSpot 0.5;
         MoveL pR011, vApproach, zApproach, tGun2 \WObj:=wobjPart;
-        MoveJ pV011_H_1, vAir, zAir12, tGun2 \WObj:=wobjPart;
+        MoveJ pV011_H_1, vAir, zAir7, tGun2 \WObj:=wobjPart;
         MoveAbsJ jHome, vAir, fine, tGun2;
         syncPoint := "syncEnd: every task at home";
         WaitSyncTask syncEnd, taskList \TimeOut:=syncTimeout;
