@@ -29,6 +29,7 @@ Segment = Callable[[np.ndarray, np.ndarray], bool]
 class DetourOptions:
     magnitudes: tuple[float, ...] = tuple(math.radians(d) for d in (5, 10, 15, 20, 30, 40, 50, 60, 75, 90))  # rad
     axes: tuple[int, ...] = (0, 1, 2)  # the axes pushed (the wrist follows the joint interpolation)
+    tightened_per_timed: int = 2  # detours pulled taut (plan.program.detour_moves) per detour timed
 
 
 def detour_directions(dof: int, axes: tuple[int, ...]) -> list[np.ndarray]:

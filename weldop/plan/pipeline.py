@@ -863,10 +863,13 @@ def move_slack(robot: Robot, raws: list, timeline: Timeline, start: int, end: in
 
 def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple | None]:
     """Per air move (start target, end target, seeds, direct): the quickest of the
-    whole-arm joint-space planner's paths, one per seed, and of the ``program.detours``
-    quickest structured detours (``detour_moves``; not pulled taut for a ``direct`` move,
-    whose fly-by round the midpoint is what they offer), timed as the program times them,
-    as (s, via targets, the end target with its new clearance); None where none was found."""
+    ``program.detours`` quickest structured detours (``detour_moves``; not pulled taut for
+    a ``direct`` move, whose fly-by round the midpoint is what they offer) or, where none
+    clears, of the whole-arm joint-space planner's paths, one per seed, timed as the
+    program times them, as (s, via targets, the end target with its new clearance); None
+    where none was found. With detours found, the planner's paths gained 2-21 ms on 3 of
+    the side frame's 10 moves and nothing on the sample's 5, and cost a fifth of the
+    planning time."""
     robot, cell, arm = env.robots[index], env.cell, env.arms[index]
     options = env.options.program
     taut = TightenOptions(passes=options.tighten_passes)
@@ -874,16 +877,16 @@ def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple 
     for a, b, seeds, direct in legs:
         best = None
         paths = []
-        for seed in seeds:
+        if options.detours > 0:
+            paths += detour_moves(cell, robot, arm, a, b, options.detours, room=options.shortcut_keep, ctx=env.ctx,
+                                  taut=None if direct else taut)
+        for seed in seeds if not paths else ():
             end = copy.copy(b)
             end.clearance = math.inf  # measured afresh on the new path's last motion
             vias = joint_space_move(cell, robot, arm, a, end, seed, options.joint_space, options.shortcut_keep,
                                     env.ctx, taut)
             if vias is not None:
                 paths.append((vias, end))
-        if options.detours > 0:
-            paths += detour_moves(cell, robot, arm, a, b, options.detours, room=options.shortcut_keep, ctx=env.ctx,
-                                  taut=None if direct else taut)
         for vias, end in paths:
             chain = [copy.copy(a)] + name_vias(vias, a, end) + [end]
             t = timed_program(env, index, chain).end()

@@ -251,19 +251,25 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
     """(via targets, b's copy with the clearance of its new last motion) of the ``count``
     quickest structured detours a -> b (``detour_paths``:
     the midpoint or both ends pushed along an arm-axis direction, checked as
-    ``joint_space_move`` checks its paths), each pulled taut (``tighten``: the points it
-    moves keep ``room`` m beyond the margin) and ranked by its pieces' rest-to-rest times at the air
-    speed: where a sampling planner's path swings round, the taught-by-hand one."""
+    ``joint_space_move`` checks its paths), ranked by their pieces' rest-to-rest times at
+    the air speed; given ``taut``, the ``options.tightened_per_timed * count`` quickest pulled taut
+    (``tighten``: the points it moves keep ``room`` m beyond the margin) and ranked again:
+    where a sampling planner's path swings round, the taught-by-hand one."""
     margin = cell.process.clearance_margin
     valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
     keep = margin + room
     piece_time = _piece_time(robot, cell.process.tcp_speed)
-    ranked = []
-    for path in detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), options):
-        if taut is not None:  # None: as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
-            path, _ = tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)
-        ranked.append((sum(piece_time(x, y) for x, y in zip(path, path[1:])), len(ranked), path))
-    ranked.sort(key=lambda r: r[:2])
+    def cost(path):
+        return sum(piece_time(x, y) for x, y in zip(path, path[1:]))
+
+    found = detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), options)
+    ranked = sorted((cost(path), k, path) for k, path in enumerate(found))
+    if taut is not None:  # None: as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
+        ranked = ranked[:options.tightened_per_timed * count]  # tightening costs whole-arm checks: the likeliest only
+        ranked = [(cost(p), k, p) for k, p in
+                  ((k, tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)[0])
+                   for _, k, path in ranked)]
+        ranked.sort(key=lambda r: r[:2])
     out = []
     for _, _, path in ranked[:count]:
         end = copy.copy(b)
