@@ -34,8 +34,8 @@ from weldop.plan.configs import Candidate
 class AssignOptions:
     """The assignment search (the cell file's ``process.advanced.assignment``)."""
 
-    quick_population: int = 30  # swarm of the quick time estimate of a robot's joint set
-    quick_iterations: int = 60
+    quick_population: int = 15  # swarm of the quick time estimate of a robot's joint set
+    quick_iterations: int = 30
     quick_kicks_per_node: float = 10.0  # the quick estimate's final iterated local search (gcpso-ls: 300)
     best_move_candidates: int = 10  # per robot: the movable joints nearest the other robot are tried
     swap_candidates: int = 6  # per robot, of those: every pair is tried as a swap
