@@ -131,6 +131,13 @@ def test_shared_zone_assignment_within_two_percent_of_the_best_hand_split(planne
         ends[name] = run.end
     assert plan.makespan <= 1.02 * min(ends.values()), (plan.makespan, ends)
     assert all(r.joints for r in plan.robots)
+    # the nearest-robot split its estimate kept from being planned would not have ended earlier
+    from weldop.plan.pipeline import nearest_split
+
+    skipped = [t for t in plan.assignment_trace if "nearer robot not planned" in t["rule"]]
+    assert len(skipped) == 1
+    nearest = nearest_split(cell, robots, env.candidates, {r.task: list(r.joints) for r in plan.robots})
+    assert coordinate_assignment(env, nearest).end >= skipped[0]["makespan_s"] - 5e-4
 
 
 def _names(rp):

@@ -45,6 +45,8 @@ class InterlockOptions:
     sync_cost: float = 1e-6  # s, the tie-break that prefers fewer rendezvous
     rechecks: int = 3  # times the rendezvous are chosen again, on a wider margin, if the clock finds them too close
     phase_shifts: int = 2  # cyclic shifts of a robot's order (the second's, then the first's) tried where they wait
+    nearest_within: float = 0.05  # the nearest-robot split is planned where they wait only if its estimate is at
+    # most this share above the plan's end (on the bundled cells the estimate came within 2.9 % of its own cycle)
 
 
 def unit_bounds(kinds: list[str]) -> list[int]:

@@ -59,7 +59,7 @@ ZERO_ALLOWED = {"kicks", "kick_max_joints", "quick_kicks_per_node", "rechecks", 
                 "measured_within",
                 "alpha", "beta", "sync_cost",
                 "goal_bias", "joint_shortcut", "shortcut_keep", "quicken_trials", "tighten_passes", "phase_shifts",
-                "speed_split", "detours"}
+                "speed_split", "detours", "nearest_within"}
 # held_karp: 2^n n; shortcut 0/1; measured_within a fraction
 AT_MOST = {"goal_bias": 1.0, "rho": 1.0, "exact_up_to": 12, "joint_shortcut": 1, "speed_split": 1, "detours": 36,
            "measured_within": 1.0}

@@ -1085,8 +1085,9 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
     """The assignment coordinated; where the robots wait for each other, the second
     robot's order reversed as well (if not coordinated already; two robots), then the
     second's and the first's orders started at other joints (``phase_shifted``), and
-    (also where it has no plan) the nearest-robot split; the earliest end kept (recorded
-    in ``trace``). The
+    (also where it has no plan) the nearest-robot split, unless its quick estimate is
+    more than ``interlocks.nearest_within`` above the plan's end; the earliest end kept
+    (recorded in ``trace``). The
     orders and programs found once are not found again (``Stages.sequenced``)."""
     def attempt(split: dict[str, list[int]], both: bool = False, beat: float = math.inf) -> Coordinated:
         try:  # a failure is kept, not raised
@@ -1130,6 +1131,14 @@ def best_coordinated(env: Stages, assignment: dict[str, list[int]], trace: list[
                 run = dataclasses.replace(alt, trace=run.trace + alt.trace)
                 waits = total_waits(run)
     other = nearest_split(env.cell, env.robots, env.candidates, assignment)
+    if other is not None and run.error is None and waits > 0.01 * run.end:
+        estimate = max(env.robot_time(task, ids) for task, ids in other.items())
+        if estimate > (1.0 + env.options.interlocks.nearest_within) * run.end:
+            trace.append({"rule": f"coordinated: the balanced assignment ends at {run.end:.3f} s ({waits:.3f} s of "
+                          f"waits), each movable joint with the nearer robot not planned: estimated at "
+                          f"{estimate:.3f} s, more than {env.options.interlocks.nearest_within:.0%} above it",
+                          "makespan_s": round(run.end, 3), "kept": False})
+            other = None
     if other is not None and (run.error is not None or waits > 0.01 * run.end):
         env.progress("assign: the robots wait for each other; planning the nearest-robot split too")
         alt = attempt(other, beat=run.end)  # only an alternative: its failure keeps the first plan
