@@ -97,7 +97,7 @@ class ProgramOptions:
     alternative_seeds: int = 2  # joint-space paths tried for each air move through via points once coordinated (0: off)
     alternative_from: float = 0.1  # s a move must take over the direct rest-to-rest move to get those paths
     speed_split: bool = True  # a direct move held back by the TCP speed flown through its joint-space midpoint
-    detours: int = 3  # structured detours (avoid.detour) timed beside those paths, the quickest first (0: off)
+    detours: int = 3  # structured detours (avoid.detour) timed first; those paths only where none clears (0: off)
 
 
 @dataclass(frozen=True)
@@ -259,6 +259,7 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
     valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
     keep = margin + room
     piece_time = _piece_time(robot, cell.process.tcp_speed)
+
     def cost(path):
         return sum(piece_time(x, y) for x, y in zip(path, path[1:]))
 
