@@ -172,24 +172,28 @@ def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray
 
 
 def axis_durations(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO, vb: np.ndarray = ZERO,
-                   aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> tuple[float, np.ndarray] | None:
-    """``ruckig_duration`` and each axis's own shortest time (s) for its part of the move:
-    Ruckig synchronises the axes to the slowest, so only that axis's boundary state can
-    make the move quicker. None where Ruckig cannot join the states."""
+                   aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> tuple[float, np.ndarray, object] | None:
+    """``ruckig_duration``, each axis's own shortest time (s) for its part of the move
+    (Ruckig synchronises the axes to the slowest, so only that axis's boundary state can
+    make the move quicker) and the trajectory (``time_segment``'s ``unstretched``). None
+    where Ruckig cannot join the states."""
     traj = _calculate(robot, qa, qb, None, va, vb, aa, ab)
-    return None if traj is None else (traj.duration, np.asarray(traj.independent_min_durations, dtype=float))
+    return None if traj is None else (traj.duration, np.asarray(traj.independent_min_durations, dtype=float), traj)
 
 
 def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float, va: np.ndarray = ZERO,
-                 vb: np.ndarray = ZERO, aa: np.ndarray = ZERO, ab: np.ndarray = ZERO) -> Segment | None:
+                 vb: np.ndarray = ZERO, aa: np.ndarray = ZERO, ab: np.ndarray = ZERO,
+                 unstretched=None) -> Segment | None:
     """Jerk-limited move qa -> qb (rad) from joint velocity ``va`` and acceleration ``aa``
     to ``vb`` and ``ab`` (rad/s, rad/s^2; zero: rest to rest), stretched to keep the TCP
     under ``tcp_limit`` (m/s). None only for a fly-by move (a non-zero boundary state)
-    that cannot be joined or kept under the TCP limit."""
+    that cannot be joined or kept under the TCP limit. ``unstretched``: Ruckig's
+    trajectory of these very inputs without a minimum duration, where the caller has it
+    (``axis_durations``), so it is not calculated again."""
     flyby = bool(np.any(va) or np.any(vb) or np.any(aa) or np.any(ab))
     if not flyby and np.max(np.abs(qb - qa)) < 1e-12:
         return Segment(qa, qb, 0.0, None)
-    traj = _calculate(robot, qa, qb, None, va, vb, aa, ab)
+    traj = _calculate(robot, qa, qb, None, va, vb, aa, ab) if unstretched is None else unstretched
     if traj is None:
         return None
     lim = _limits(robot)

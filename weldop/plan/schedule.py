@@ -251,7 +251,8 @@ def _search_states(robot, chain, lims, vel, total):
     on the rear-floor cell's 17 via moves this search takes 13.2 s where the velocities
     alone (at zero acceleration) took 14.6 s. Only the two pieces beside the point
     change, so only they are timed again (Ruckig's duration without the TCP limit first:
-    it rejects most trials before the TCP checks). Returns every improvement found, as
+    it rejects most trials before the TCP checks; a trial it passes reuses that
+    trajectory). Returns every improvement found, as
     (total s, segments, velocities, accelerations). Seeded: the same chain gives the
     same result."""
     inner = len(chain) - 2
@@ -285,9 +286,10 @@ def _search_states(robot, chain, lims, vel, total):
                                                        acc[k + 1])
         if out is None or others + into[0] + out[0] >= total - 1e-6:
             continue
-        first = time_segment(robot, chain[k - 1], chain[k], lims[k - 1], vel[k - 1], cand_v, acc[k - 1], cand_a)
+        first = time_segment(robot, chain[k - 1], chain[k], lims[k - 1], vel[k - 1], cand_v, acc[k - 1], cand_a,
+                             into[2])
         second = None if first is None else time_segment(robot, chain[k], chain[k + 1], lims[k], cand_v, vel[k + 1],
-                                                         cand_a, acc[k + 1])
+                                                         cand_a, acc[k + 1], out[2])
         if second is None or others + first.duration + second.duration >= total - 1e-6:
             continue
         segs[k - 1], segs[k], vel[k], acc[k] = first, second, cand_v, cand_a
