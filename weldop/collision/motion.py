@@ -83,6 +83,18 @@ def check_motion(ac: ArmCollision, qs: list[np.ndarray], margin: float,
     return MotionCheck(ok, worst, len(dense))
 
 
+def clearance_check(ac: ArmCollision, margin: float):
+    """The whole-arm check a timed motion is given (``schedule.time_program``'s ``check``):
+    for the configurations ``qs`` of a sampled trajectory, the smallest clearance (m) of
+    the motion through them (``check_motion``), or None where it comes closer than
+    ``margin``."""
+    def check(qs: list[np.ndarray]) -> float | None:
+        res = check_motion(ac, qs, margin)
+        return res.worst.distance if res.ok else None
+
+    return check
+
+
 def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float, dense: list | None = None) -> bool:
     """Whether the motion through ``qs`` (joint interpolation; first configuration excluded,
     as in ``check_motion``) keeps the margin everywhere: the same samples as

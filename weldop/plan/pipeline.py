@@ -24,7 +24,7 @@ import numpy as np
 from weldop.avoid.route import AirPath, AvoidContext, air_path, make_context
 from weldop.cell.model import Cell, Tool
 from weldop.collision.arm import ArmCollision, build_arm_collision, clearance
-from weldop.collision.motion import check_motion
+from weldop.collision.motion import clearance_check
 from weldop.errors import InputError, PlanningError
 from weldop.kinematics import Robot
 from weldop.kinematics import load_robot
@@ -348,12 +348,8 @@ def timed_program(env: Stages, index: int, raws: list) -> Timeline:
     corner_zones(raws, proc.air_zone, proc.clearance_margin)
     limits = [proc.approach_speed if r.speed == "approach" else proc.tcp_speed for r in raws]
     flyby = [r.kind in ("via", "transition") and r.zone != "fine" for r in raws]
-
-    def check(qs):
-        res = check_motion(env.arms[index], qs, proc.clearance_margin)
-        return res.worst.distance if res.ok else None
-
-    return time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby, check,
+    return time_program(robot, [r.q for r in raws], limits, [r.dwell for r in raws], flyby,
+                        clearance_check(env.arms[index], proc.clearance_margin),
                         env.memos.setdefault(("stretches", robot.task), {}))
 
 

@@ -24,7 +24,7 @@ from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, tighten
 from weldop.collision.arm import ArmCollision, clearance
-from weldop.collision.motion import check_motion, densify_tcp, motion_clear
+from weldop.collision.motion import check_motion, clearance_check, densify_tcp, motion_clear
 from weldop.collision.points import min_fixture_distance
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_tcp_pose
@@ -397,12 +397,9 @@ def speed_split(cell: Cell, robot: Robot, ac: ArmCollision, wobj: np.ndarray, a:
     if direct.trajectory is None or direct.inputs[2] is None:  # not stretched: the TCP speed does not hold it back
         return []
 
-    def check(qs):
-        res = check_motion(ac, qs, margin)
-        return res.worst.distance if res.ok else None
-
     mid = 0.5 * (a.q + b.q)
-    timed = time_program(robot, [a.q, mid, b.q], [speed] * 3, [0.0] * 3, [False, True, False], check)
+    timed = time_program(robot, [a.q, mid, b.q], [speed] * 3, [0.0] * 3, [False, True, False],
+                         clearance_check(ac, margin))
     if not timed.clearance or timed.end() >= direct.duration - SPEED_SPLIT_GAIN:
         return []
     via = Raw("via", "", None, inverse(wobj) @ fk_tcp(robot, mid), mid, "joint", "air", "air")
