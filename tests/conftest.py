@@ -82,6 +82,14 @@ def run_weldop_process(*args, **kw):
     return subprocess.run([sys.executable, "-m", "weldop", *map(str, args)], capture_output=True, text=True, **kw)
 
 
+def pytest_collection_modifyitems(config, items):
+    """With pytest-xdist (``-n``, ``--dist loadgroup``), every test of the session's sample
+    plan runs on one worker, so the sample is planned once, not once per worker."""
+    for item in items:
+        if "sample_plan_dir" in item.fixturenames:
+            item.add_marker(pytest.mark.xdist_group("sample_plan"))
+
+
 @pytest.fixture(scope="session")
 def sample_plan_dir(tmp_path_factory):
     """The sample cell planned once for the session (read-only for the tests)."""

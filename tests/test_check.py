@@ -1,17 +1,15 @@
 """`weldop check` on the sample cell and on a cell with a joint out of reach."""
 
 import copy
-import subprocess
-import sys
 
 import yaml
 
-from conftest import SAMPLE_CELL, write_cell
+from conftest import SAMPLE_CELL, run_weldop, write_cell
 from weldop.check import check_cell
 
 
 def run_check(path):
-    return subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
+    return run_weldop("check", path)  # the CLI's main in this process: the kernels and imports are the suite's
 
 
 def test_sample_cell_every_joint_reachable_by_its_side(sample_cell, sample_robots):

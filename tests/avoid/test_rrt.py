@@ -25,23 +25,31 @@ def scene(rng, n):
 
 
 def make_checks(discs, walls=()):
+    """(valid(q), segment(a, b)): q in the unit square, outside every disc and wall; the
+    segment valid at every 2 mm (numpy over the samples: the same answers as a loop)."""
+    def free(pts):  # (k, 2) -> (k,) bool
+        ok = np.all((pts >= 0) & (pts <= 1), axis=1)
+        for c, r in discs:
+            ok &= np.linalg.norm(pts - c, axis=1) >= r
+        for lo, hi in walls:
+            ok &= ~((lo[0] <= pts[:, 0]) & (pts[:, 0] <= hi[0]) & (lo[1] <= pts[:, 1]) & (pts[:, 1] <= hi[1]))
+        return ok
+
     def valid(q):
-        if np.any(q < 0) or np.any(q > 1):
-            return False
-        if any(np.linalg.norm(q - c) < r for c, r in discs):
-            return False
-        return not any(lo[0] <= q[0] <= hi[0] and lo[1] <= q[1] <= hi[1] for lo, hi in walls)
+        return bool(free(np.asarray(q, dtype=float)[None])[0])
 
     def segment(a, b):
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / 0.002)))
-        return all(valid(a + (b - a) * t) for t in np.linspace(0, 1, n + 1)[1:])
+        return bool(np.all(free(a + (b - a) * np.linspace(0, 1, n + 1)[1:, None])))
 
+    valid.free = free
     return valid, segment
 
 
 def grid_connected(valid, start, goal, n=200):
     """Brute force: 4-connected flood fill over an n x n grid of valid cells."""
-    ok = np.array([[valid(np.array([(i + 0.5) / n, (j + 0.5) / n])) for j in range(n)] for i in range(n)])
+    centres = (np.arange(n) + 0.5) / n
+    ok = valid.free(np.stack(np.meshgrid(centres, centres, indexing="ij"), axis=-1).reshape(-1, 2)).reshape(n, n)
     s = tuple(np.minimum((start * n).astype(int), n - 1))
     g = tuple(np.minimum((goal * n).astype(int), n - 1))
     seen, todo = {s}, deque([s])
@@ -112,12 +120,14 @@ def test_quicken_comes_near_the_best_via_point_of_a_grid_search():
     vias = np.stack([xs.ravel(), ys.ravel()], axis=1)
     costs = np.linalg.norm(vias - start, axis=1) + np.linalg.norm(vias - goal, axis=1)
 
-    def apart(a, b):  # exactly: the segment's nearest point to the disc's centre is outside it
-        t = np.clip(np.dot(np.array([0.5, 0.5]) - a, b - a) / max(np.dot(b - a, b - a), 1e-18), 0.0, 1.0)
-        return np.linalg.norm(a + t * (b - a) - 0.5) >= 0.2
+    def apart(a, b):  # (k, 2) each, exactly: each segment's nearest point to the disc's centre is outside it
+        d = b - a
+        t = np.clip(np.sum((0.5 - a) * d, axis=1) / np.maximum(np.sum(d * d, axis=1), 1e-18), 0.0, 1.0)
+        return np.linalg.norm(a + t[:, None] * d - 0.5, axis=1) >= 0.2
 
-    best = next(costs[k] for k in np.argsort(costs)  # the cheapest valid one: checked cheapest first
-                if valid(vias[k]) and apart(start, vias[k]) and apart(vias[k], goal))
+    starts, goals = np.broadcast_to(start, vias.shape), np.broadcast_to(goal, vias.shape)
+    ok = valid.free(vias) & apart(starts, vias) & apart(vias, goals)
+    best = costs[ok].min()  # the cheapest valid one
     options = RRTOptions(quicken_trials=400, quicken_step=0.1)
     out = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2), options)
     again = quicken(path, piece, valid, segment, np.random.default_rng(3), np.zeros(2), np.ones(2), options)

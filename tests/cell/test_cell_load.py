@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BASE, IRB2400_URDF, write_cell
+from conftest import BASE, IRB2400_URDF, run_weldop, write_cell
 from weldop.cell import load_cell
 from weldop.errors import InputError
 
@@ -230,7 +230,7 @@ def test_urdf_without_flange_frame(tmp_path):
 
 def test_cli_bad_input_is_one_line_exit_2(tmp_path):
     path = write_cell(tmp_path, mutated(lambda d: d["weld_joints"][12].update(pose=3)))
-    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(path)], capture_output=True, text=True)
+    res = run_weldop("check", path)
     assert res.returncode == 2
     assert "Traceback" not in res.stderr
     lines = res.stderr.strip().splitlines()
@@ -239,8 +239,7 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
 
 
 def test_cli_missing_cell_file(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "weldop", "check", str(tmp_path / "none.yaml")],
-                         capture_output=True, text=True)
+    res = run_weldop("check", tmp_path / "none.yaml")
     assert res.returncode == 2 and "cell file not found" in res.stderr and "Traceback" not in res.stderr
 
 

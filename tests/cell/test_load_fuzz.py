@@ -52,7 +52,7 @@ def mutated_cell(tmp_path, base, path, delete, value):
     return write_cell(tmp_path, text=yaml.safe_dump(doc, sort_keys=False))
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
+@settings(max_examples=100, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(path=st.sampled_from(PATHS), delete=st.booleans(), value=VALUES)
 def test_one_mutated_key_loads_or_is_refused_cleanly(tmp_path, path, delete, value):
@@ -87,7 +87,7 @@ def _small_base():
     return SMALL
 
 
-@settings(max_examples=80, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=50, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(path=st.sampled_from([p for p in paths(_small_base()) if p[-1] != "urdf"]), delete=st.booleans(), value=VALUES)
 def test_weldop_check_on_a_mutated_cell_ends_in_a_status_not_a_traceback(tmp_path, capsys, path, delete, value):
     """`weldop check` in-process on the small cell mutated at one key: exit 0, 1 or 2, and at

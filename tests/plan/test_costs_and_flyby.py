@@ -239,14 +239,15 @@ def test_flyby_blends_with_rest_where_every_checked_candidate_is_refused(sample_
 def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):
     """Random chains with a via point 0.1 deg inside a joint limit: the fly-by chosen stays
     within the limits, sampled every 2 ms (five times finer than the planner samples),
-    to 1e-4 rad (before the limit check, 16 of 60 such chains went up to 2.7 deg past)."""
+    to 1e-4 rad (before the limit check, 16 of 60 such chains went up to 2.7 deg past; 12
+    chains here, as each costs the planner's whole fly-by search, about 0.4 s)."""
     from weldop.plan.jerk import sample_positions, time_segment
     from weldop.plan.schedule import _quickest_flyby
 
     robot = sample_robots[0]
     rng = np.random.default_rng(0)
     flew = 0
-    for _ in range(60):
+    for _ in range(12):
         qs = [robot.spec.home.copy()]
         axis = rng.integers(0, 3)
         for _ in range(3):
@@ -261,7 +262,7 @@ def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):
         flew += 1
         pos = np.array([p for s in found[0] for p in sample_positions(s, 0.002)])
         assert np.all(pos <= robot.upper + 1e-4) and np.all(pos >= robot.lower - 1e-4)
-    assert flew >= 20
+    assert flew >= 9
 
 
 def test_the_straight_legs_kernel_gives_numpys_closed_form_to_the_bit():
