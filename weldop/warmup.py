@@ -31,12 +31,13 @@ def _kernels() -> list:
 def _early_kernels() -> list:
     """The kernels ``start``'s process and ``compile_grid`` compile before the helper forks."""
     from weldop.avoid import aco
+    from weldop.collision import bounds
     from weldop.kinematics import batch
     from weldop.plan import costs
     from weldop.sequence import ils, kernels
 
-    return [batch.chain_points, aco.segment_mask_check, aco._astar_search, aco._colony, costs.quickest_pairs,
-            kernels.population_cost, kernels.random_velocities, kernels.move_particles,
+    return [batch.chain_points, bounds.sphere_box_gaps, aco.segment_mask_check, aco._astar_search, aco._colony,
+            costs.quickest_pairs, kernels.population_cost, kernels.random_velocities, kernels.move_particles,
             ils.iterated_local_search]
 
 
@@ -63,17 +64,20 @@ def compile_search() -> None:
 
 def compile_grid() -> None:
     """The TCP forward kinematics (the plan's first call has usually compiled it), the
-    grid's kernels (routes, detours), through a tiny grid, and the cost matrices'
-    shortlist."""
+    whole-arm bounds of many configurations, the grid's kernels (routes, detours),
+    through a tiny grid, and the cost matrices' shortlist."""
     import numpy as np
 
     from weldop.avoid.aco import ACOOptions, aco_path, shortest_grid_path
     from weldop.avoid.route import segment_mask_check
+    from weldop.collision.bounds import chain_frames, sphere_box_gaps
     from weldop.kinematics.batch import chain_arrays, chain_points
     from weldop.plan.costs import quickest_pairs
 
     joint = (0, 0, np.eye(3), np.zeros(3), np.eye(3)[2], (0, 1))
     chain_points(np.zeros((1, 1)), *chain_arrays((joint,), np.eye(3), np.zeros(3), np.eye(4), np.eye(4)))
+    one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 3))
+    sphere_box_gaps(np.zeros((1, 1)), *chain_frames((joint,)), one, box, one, box, box, np.zeros(1))
 
     free = np.ones((8, 8, 8), dtype=bool)
     start, goal = np.array([1, 1, 1], dtype=np.int64), np.array([6, 6, 6], dtype=np.int64)

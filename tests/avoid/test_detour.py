@@ -26,6 +26,11 @@ def checks(blocked):
     return valid, segment
 
 
+def motion(segment):
+    """``detour_paths``' motion check: every piece of the path valid."""
+    return lambda path: all(segment(x, y) for x, y in zip(path, path[1:]))
+
+
 def direction_of(path, qa, qb):
     """(shape, unit direction, magnitude) that made ``path``."""
     if len(path) == 3:
@@ -51,7 +56,7 @@ def test_each_detour_is_valid_and_the_smallest_listed_magnitude(radius):
     centre = 0.5 * (qa + qb)
     valid, segment = checks(lambda q: np.linalg.norm(q - centre) < radius)
     options = DetourOptions()
-    found = detour_paths(qa, qb, LOWER, UPPER, valid, segment, options)
+    found = detour_paths(qa, qb, LOWER, UPPER, valid, motion(segment), options)
     assert found, "a ball on the direct move leaves ways round it"
     for path in found:
         assert all(valid(q) for q in path) and all(segment(x, y) for x, y in zip(path, path[1:]))
@@ -76,17 +81,17 @@ def test_each_detour_is_valid_and_the_smallest_listed_magnitude(radius):
 def test_free_space_gives_the_smallest_magnitude_and_a_wall_gives_none():
     qa, qb = np.array([-1.0, 0.0, 0.0]), np.array([1.0, 0.0, 0.0])
     valid, segment = checks(lambda q: False)
-    found = detour_paths(qa, qb, LOWER, UPPER, valid, segment)
+    found = detour_paths(qa, qb, LOWER, UPPER, valid, motion(segment))
     assert len(found) == 2 * 18  # both shapes, every direction
     assert all(abs(direction_of(p, qa, qb)[2] - math.radians(5)) < 1e-9 for p in found)
     valid, segment = checks(lambda q: abs(q[0]) < 0.05)  # a wall across axis 1's whole range
-    assert detour_paths(qa, qb, LOWER, UPPER, valid, segment) == []
+    assert detour_paths(qa, qb, LOWER, UPPER, valid, motion(segment)) == []
 
 
 def test_no_via_point_leaves_the_joint_limits():
     qa, qb = np.array([-1.0, 2.9, 0.0]), np.array([1.0, 2.9, 0.0])
     centre = 0.5 * (qa + qb)
     valid, segment = checks(lambda q: np.linalg.norm(q - centre) < 0.5)
-    found = detour_paths(qa, qb, LOWER, UPPER, valid, segment)
+    found = detour_paths(qa, qb, LOWER, UPPER, valid, motion(segment))
     assert found
     assert all(np.all(q >= LOWER) and np.all(q <= UPPER) for p in found for q in p[1:-1])

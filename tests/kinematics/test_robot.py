@@ -46,24 +46,3 @@ def test_tcp_points_takes_one_configuration_none_and_refuses_a_wrong_shape(sampl
     assert tcp_points(robot, []).shape == (0, 3)
     with pytest.raises(ValueError):
         tcp_points(robot, np.zeros((6, 20)))  # transposed
-
-
-def test_joint_frames_are_pinocchios(sample_robots):
-    """Every joint's frame for many configurations at once equals Pinocchio's oMi, one
-    configuration at a time; also with every joint taken as a general axis."""
-    import pinocchio as pin
-
-    from weldop.kinematics.robot import joint_frames
-
-    rng = np.random.default_rng(11)
-    for robot in sample_robots:
-        general = dataclasses.replace(robot, chain=(tuple(j[:5] + (None,) for j in robot.chain[0]), robot.chain[1]))
-        qs = rng.uniform(robot.lower, robot.upper, size=(40, 6))
-        for arm in (robot, general):
-            rot, pos = joint_frames(arm, qs)
-            assert rot.shape == (40, robot.model.njoints, 3, 3) and pos.shape == (40, robot.model.njoints, 3)
-            for q, r, p in zip(qs, rot, pos):
-                pin.forwardKinematics(robot.model, robot.data, q)
-                for j in range(robot.model.njoints):
-                    np.testing.assert_allclose(r[j], robot.data.oMi[j].rotation, rtol=0, atol=1e-12)
-                    np.testing.assert_allclose(p[j], robot.data.oMi[j].translation, rtol=0, atol=1e-12)

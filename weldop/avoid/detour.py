@@ -10,7 +10,7 @@ pairs, both signs):
 
 For each shape and direction the smallest magnitude of ``DetourOptions.magnitudes`` that
 gives a valid path is kept. Like ``rrt``, the module only asks the caller whether a
-configuration and a straight joint segment are valid; deterministic (no sampling).
+configuration and a joint-interpolated motion are valid; deterministic (no sampling).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-Segment = Callable[[np.ndarray, np.ndarray], bool]
+Motion = Callable[[list[np.ndarray]], bool]  # whether the joint-interpolated motion through the configurations is valid
 
 
 @dataclass(frozen=True)
@@ -56,10 +56,13 @@ def detour_path(qa: np.ndarray, qb: np.ndarray, shape: str, d: np.ndarray, m: fl
 
 
 def detour_paths(qa: np.ndarray, qb: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                 valid: Callable[[np.ndarray], bool], segment_valid: Segment,
+                 valid: Callable[[np.ndarray], bool], motion_valid: Motion,
                  options: DetourOptions = DetourOptions()) -> list[list[np.ndarray]]:
     """Every valid detour qa -> qb, one per shape and direction (its smallest valid
-    magnitude; none past the joint limits), ``mid`` ones first, in direction order."""
+    magnitude; none past the joint limits), ``mid`` ones first, in direction order. A
+    path is asked of ``motion_valid`` whole, not piece by piece, so a caller can check
+    its samples coarse to fine over all its pieces (a blocked last piece is found before
+    the first is checked through)."""
     qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
     found = []
     for shape in ("mid", "lift"):
@@ -68,7 +71,7 @@ def detour_paths(qa: np.ndarray, qb: np.ndarray, lower: np.ndarray, upper: np.nd
                 path = detour_path(qa, qb, shape, d, m)
                 if any(np.any(q < lower) or np.any(q > upper) for q in path[1:-1]):
                     break  # farther along d only leaves the limits further
-                if all(valid(q) for q in path[1:-1]) and all(segment_valid(x, y) for x, y in zip(path, path[1:])):
+                if all(valid(q) for q in path[1:-1]) and motion_valid(path):
                     found.append(path)
                     break
     return found

@@ -7,10 +7,13 @@ so no algorithm ever has to guess a unit. Poses are 4x4 homogeneous transforms.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 import trimesh
+
+from weldop.geometry import inverse
 
 
 @dataclass(frozen=True)
@@ -129,6 +132,12 @@ class Fixture:
     primitive: Primitive | None = None  # pose of the primitive is identity: ``pose`` places it
     mesh_path: Path | None = None
     mesh: trimesh.Trimesh | None = field(default=None, repr=False)  # local frame, metres
+
+    @cached_property
+    def from_world(self) -> np.ndarray:
+        """The inverse of ``pose`` (4x4): world points into the fixture's frame (made once:
+        the TCP tests ask for it per motion)."""
+        return inverse(self.pose)
 
     def world_mesh(self) -> trimesh.Trimesh:
         local = self.primitive.to_mesh() if self.primitive is not None else self.mesh.copy()

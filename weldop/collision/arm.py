@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from weldop.cell.model import Cell, Primitive
 from weldop.errors import InputError
-from weldop.kinematics.robot import Robot, joint_frames
+from weldop.kinematics.robot import Robot
 
 
 @dataclass
@@ -169,7 +169,7 @@ def _bounds_data(ac: ArmCollision):
 
 
 def _part_lever(ac: ArmCollision) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per robot part the joint that carries it (index into ``joint_frames``), its
+    """Per robot part the joint that carries it (its frame in ``bounds.sphere_box_gaps``), its
     bounding sphere's centre in that joint's frame and its radius, m (cached)."""
     if "lever" not in ac.extra:
         centre = _bounds_data(ac)[0]
@@ -197,13 +197,30 @@ def tip_pairs(ac: ArmCollision) -> np.ndarray:
 def pair_bounds(ac: ArmCollision, qs) -> np.ndarray:
     """``clearance_bound``'s lower bounds (m) of every collision pair's distance (part
     sphere to obstacle box) for many configurations at once, (k, pairs): the same numbers
-    to rounding (1e-15 m), from the batch joint frames instead of a placement update
-    per configuration."""
-    _, radius, lo, hi, _ = _bounds_data(ac)
-    parent, local, _ = _part_lever(ac)
-    rot, pos = joint_frames(ac.robot, qs)
-    c = np.einsum("kpij,pj->kpi", rot[:, parent], local) + pos[:, parent]  # (k, parts, 3)
-    return _sphere_box_gap(c[:, ac.pair_robot], lo, hi, radius)
+    to rounding (1e-15 m), from the joint frames of every configuration in one compiled
+    pass (``bounds.sphere_box_gaps``) instead of a placement update per configuration."""
+    from weldop.collision.bounds import sphere_box_gaps
+
+    qs = np.asarray(qs, dtype=float).reshape(-1, ac.robot.model.nq)
+    if not (qs.flags.c_contiguous and qs.flags.writeable):  # the one signature the warm-up compiles
+        qs = np.array(qs, order="C")
+    return sphere_box_gaps(qs, *_gap_arrays(ac))
+
+
+def _gap_arrays(ac: ArmCollision) -> tuple:
+    """``sphere_box_gaps``' arrays after ``qs`` (cached): the chain, the parts' spheres in
+    the frames carrying them, per pair its part, its obstacle's box and its radius."""
+    if "gap_arrays" not in ac.extra:
+        from weldop.collision.bounds import chain_frames
+
+        _, radius, lo, hi, _ = _bounds_data(ac)
+        parent, local, _ = _part_lever(ac)
+        ac.extra["gap_arrays"] = (*chain_frames(ac.robot.chain[0]), np.ascontiguousarray(parent, dtype=np.int64),
+                                  np.ascontiguousarray(local, dtype=float),
+                                  np.ascontiguousarray(ac.pair_robot, dtype=np.int64),
+                                  np.ascontiguousarray(lo, dtype=float), np.ascontiguousarray(hi, dtype=float),
+                                  np.ascontiguousarray(radius, dtype=float))
+    return ac.extra["gap_arrays"]
 
 
 def clearance(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool = False,

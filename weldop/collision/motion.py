@@ -38,9 +38,16 @@ def densify_tcp(robot, qs: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarr
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
             seg = qa + ts[:, None] * (qb - qa)  # the same numbers as qa + t * (qb - qa), one row per t
             pts = tcp_points(robot, np.vstack([qa, seg]))
-            if np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) <= MAX_TCP_STEP or n > 4096:
+            longest = float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+            if longest <= MAX_TCP_STEP or n > 4096:
                 break
-            n *= 2
+            # halving the steps i times splits each TCP chord into 2^i whose lengths sum to at
+            # least its own: the halvings whose longest chord must still be over the step are
+            # skipped (the samples are those of halving one at a time)
+            for _ in range(max(1, math.ceil(math.log2(longest / MAX_TCP_STEP / (1.0 + 1e-9))))):
+                n *= 2
+                if n > 4096:
+                    break
         out += list(seg)
         tcp.append(pts if i == 0 else pts[1:])
     if not tcp:
@@ -95,6 +102,24 @@ def clearance_check(ac: ArmCollision, margin: float):
     return check
 
 
+_ORDERS: dict[int, list[int]] = {}
+
+
+def _bisection_order(n: int) -> list[int]:
+    """The indices 0..n-1 coarse to fine: with steps s = 2^L (the first power of two >= n),
+    then s / 2, ... 1, the indices s - 1, 2 s - 1, ... not listed yet. Index k comes at the
+    largest power of two dividing k + 1, so it is the sort by that power (descending),
+    then by k (cached per n: motions of one length recur)."""
+    order = _ORDERS.get(n)
+    if order is None:
+        if len(_ORDERS) >= 4096:  # bounded: a long run meets many lengths
+            _ORDERS.clear()
+        k = np.arange(n, dtype=np.int64)
+        low = (k + 1) & -(k + 1)  # the largest power of two dividing k + 1
+        order = _ORDERS[n] = np.lexsort((k, -low)).tolist()
+    return order
+
+
 def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float, dense: list | None = None) -> bool:
     """Whether the motion through ``qs`` (joint interpolation; first configuration excluded,
     as in ``check_motion``) keeps the margin everywhere: the same samples as
@@ -106,15 +131,9 @@ def motion_clear(ac: ArmCollision, qs: list[np.ndarray], margin: float, dense: l
     caller has it already."""
     dense = densify(ac.robot, qs) if dense is None else dense
     n = len(dense)
-    order, seen, step = [], set(), 1 << max(0, (n - 1).bit_length())
-    while step >= 1:
-        for k in range(step - 1, n, step):
-            if k not in seen:
-                seen.add(k)
-                order.append(k)
-        step //= 2
     if n == 0:
         return True
+    order = _bisection_order(n)
     samples, reach = np.array(dense), reach_per_axis(ac)
     # once a few queries have not found the motion blocked (most blocked ones are found
     # by the first two), the (samples, pairs) bounds at once: a sample whose every pair's

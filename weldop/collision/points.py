@@ -7,11 +7,10 @@ from __future__ import annotations
 import numpy as np
 
 from weldop.cell.model import Fixture
-from weldop.geometry import inverse
 
 
 def _local(fixture: Fixture, points: np.ndarray) -> np.ndarray:
-    inv = inverse(fixture.pose)
+    inv = fixture.from_world
     return points @ inv[:3, :3].T + inv[:3, 3]
 
 

@@ -219,27 +219,6 @@ def _chain_arrays(robot: Robot) -> tuple:
     return entry[2]
 
 
-def joint_frames(robot: Robot, qs) -> tuple[np.ndarray, np.ndarray]:
-    """Every joint's frame in the robot's base frame (Pinocchio's ``oMi``) for many
-    configurations at once: rotations (k, njoints, 3, 3) and origins (k, njoints, 3), m,
-    index 0 the universe; equal to Pinocchio's to rounding (1e-15), without a Python
-    call per configuration."""
-    qs = np.asarray(qs, dtype=float).reshape(-1, robot.model.nq)
-    joints = robot.chain[0]
-    k = len(qs)
-    rot = np.empty((k, len(joints) + 1, 3, 3))
-    pos = np.empty((k, len(joints) + 1, 3))
-    rot[:, 0], pos[:, 0] = np.eye(3), 0.0
-    for j, (parent, iq, place_rot, place_pos, axis, _) in enumerate(joints, start=1):
-        s, c = np.sin(qs[:, iq]), np.cos(qs[:, iq])
-        cross = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-        turn = (np.eye(3) * c[:, None, None] + cross * s[:, None, None]
-                + np.outer(axis, axis) * (1.0 - c)[:, None, None])  # Rodrigues, (k, 3, 3)
-        rot[:, j] = rot[:, parent] @ place_rot @ turn
-        pos[:, j] = pos[:, parent] + rot[:, parent] @ place_pos
-    return rot, pos
-
-
 def wrist_centre_in_arm_plane(arm: ArmParameters, q2: float, q3: float) -> tuple[float, float]:
     """Wrist centre (r, s) relative to the shoulder in the plane of axis 1 (m):
     r forward along the arm, s up."""

@@ -231,7 +231,7 @@ def joint_space_move(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
     (``quicken``, then towards their neighbours' midpoints: ``tighten`` with ``taut``; the
     moved ones keep ``room``, m, beyond the margin), or None."""
     margin = cell.process.clearance_margin
-    valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
+    valid_with, segment_with, _ = _joint_space_checks(robot, ac, ctx, a, b)
     rng = np.random.default_rng(seed)
     path = rrt_connect(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), rng, options,
                        scale=1.0 / robot.velocity)
@@ -256,14 +256,14 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
     (``tighten``: the points it moves keep ``room`` m beyond the margin) and ranked again:
     where a sampling planner's path swings round, the taught-by-hand one."""
     margin = cell.process.clearance_margin
-    valid_with, segment_with = _joint_space_checks(robot, ac, ctx, a, b)
+    valid_with, segment_with, motion_with = _joint_space_checks(robot, ac, ctx, a, b)
     keep = margin + room
     piece_time = _piece_time(robot, cell.process.tcp_speed)
 
     def cost(path):
         return sum(piece_time(x, y) for x, y in zip(path, path[1:]))
 
-    found = detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), segment_with(margin), options)
+    found = detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), motion_with(margin), options)
     ranked = sorted((cost(path), k, path) for k, path in enumerate(found))
     if taut is not None:  # None: as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
         ranked = ranked[:options.tightened_per_timed * count]  # tightening costs whole-arm checks: the likeliest only
@@ -280,21 +280,28 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
 
 
 def _joint_space_checks(robot: Robot, ac: ArmCollision, ctx: AvoidContext | None, a: Raw, b: Raw):
-    """(valid(keep), segment_valid(keep)): the tests of a joint-space path a -> b, for a
-    clearance ``keep`` (m): the whole arm that far from everything, the TCP as
-    ``tcp_keeps`` keeps it."""
+    """(valid(keep), segment_valid(keep), motion_valid(keep)): the tests of a joint-space
+    path a -> b, for a clearance ``keep`` (m): the whole arm that far from everything, the
+    TCP as ``tcp_keeps`` keeps it; of a configuration, of a joint segment (qa, qb) and of
+    the joint-interpolated motion through a list of configurations (all its samples in
+    one ``motion_clear``: the answer of checking each segment, found sooner where a
+    later segment is blocked)."""
     tcp_ok = tcp_keeps(robot, ctx, a.q, b.q)
 
     def valid_with(keep):
         return lambda q: tcp_ok(tcp_points(robot, q[None])) and clearance(ac, q, below=keep).distance >= keep
 
-    def segment_with(keep):
-        def segment_valid(qa, qb):
-            dense, world = densify_tcp(robot, [qa, qb])
-            return tcp_ok(world) and motion_clear(ac, [qa, qb], keep, dense)
-        return segment_valid
+    def motion_with(keep):
+        def motion_valid(qs):
+            dense, world = densify_tcp(robot, qs)
+            return tcp_ok(world) and motion_clear(ac, qs, keep, dense)
+        return motion_valid
 
-    return valid_with, segment_with
+    def segment_with(keep):
+        motion_valid = motion_with(keep)
+        return lambda qa, qb: motion_valid([qa, qb])
+
+    return valid_with, segment_with, motion_with
 
 
 def _piece_time(robot: Robot, tcp_speed: float):
