@@ -80,11 +80,16 @@ def check_rows(out_dir, cell, robots):
             assert fh.readline().strip().split(",")[: len(CSV_COLUMNS)] == CSV_COLUMNS
         mod = check_module((out_dir / task / f"Weld_{task}.mod").read_text(), signals)
         robtargets = {d.name: d.value for d in mod.data if d.type == "robtarget"}
+        (tool,) = [d.value for d in mod.data if d.type == "tooldata"]  # the gun's tool frame, as the cell has it
+        spec_tcp = robot.spec.tool.tcp
+        assert tool[0] is True and np.allclose(np.array(tool[1][0]) / 1000.0, spec_tcp[:3, 3], atol=1e-6)
+        assert rotation_error(quat_to_matrix(np.array(tool[1][1])), spec_tcp[:3, :3]) < 2e-6
         main = mod.routine("main")
         moved = [c.args[0].value.name for c in calls(main) if c.routine in ("MoveJ", "MoveL", "MoveAbsJ", "SpotL")]
         assert moved == ["jHome" if row["kind"] == "home" else row["target"] for row in rows]
         assert rows[0]["kind"] == rows[-1]["kind"] == "home"
         base, wobj, tcp = frame(r_sum["base_frame"]), frame(r_sum["wobj_uframe"]), frame(r_sum["tool_tcp"])
+        assert np.allclose(tcp, spec_tcp, atol=1e-9)
         last_end = 0.0
         weld_ids = []
         for i, row in enumerate(rows):

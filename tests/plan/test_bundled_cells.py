@@ -24,7 +24,7 @@ def test_the_library_covers_the_cell_classes():
     assert len(PLANNED) >= 5
     assert {"sideframe_upright_irb2400", "floorpan_rotated_riser_irb2400", "rocker_same_side_irb2400",
             "roof_gantry_inverted_irb2400", "panel_shared_zone_irb2400", "underbody_triple_irb2400",
-            "rearfloor_irb6700"} <= set(PLANNED)
+            "rearfloor_irb6700", "dash_mixed_cgun_irb2400_irb6700"} <= set(PLANNED)
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,95 @@
+"""Builds part.stl and cell.yaml: a car dash panel (firewall, 1.4 x 0.6 m, standing upright)
+with a cowl flange along its top and a reinforcement bracket on each face, welded by an
+IRB 2400 with an angled C-gun in front of it and an IRB 6700 with an X-gun behind it.
+
+Two robot models in one station, each with its own axis limits, and a tool whose TCP
+is not on the flange axis: the C-gun's electrode sits 120 mm off the flange axis and
+leans 25 deg, so its tool frame is turned (ABB tooldata with a rotation). Welds: the
+front bracket and the panel's front face (normal -x, robot 1), the back bracket and
+back face (normal +x, robot 2), the cowl flange from above (shared, pose 0).
+Run ``python make_cell.py`` to rebuild; the output is deterministic.
+"""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from cellkit import Joints, T, box, robot, write  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+URDF_6700 = "../abb_irb6700/irb6700_200_260.urdf"
+
+
+def cgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
+    """``cellkit.robot`` with a 14 kg C-gun: body along the flange axis, the electrode arm
+    reaching 120 mm to the side, its TCP leaning 25 deg about the flange x axis."""
+    doc = robot(task, xyz, [0, 0, yaw], tool)
+    doc["tool"] = {"name": tool, "tcp": {"xyz_mm": [0, -120, 300], "rpy_deg": [25, 0, 0]}, "mass_kg": 14,
+                   "cog_mm": [0, -40, 110],
+                   "geometry": [{"cylinder": {"radius_mm": 70, "length_mm": 160}, "pose": {"xyz_mm": [0, 0, 80]}},
+                                {"box": {"size_mm": [40, 150, 40]}, "pose": {"xyz_mm": [0, -65, 180]}},
+                                {"box": {"size_mm": [40, 40, 100]}, "pose": {"xyz_mm": [0, -120, 230]}}]}
+    return doc
+
+
+def xgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
+    """The IRB 6700-200/2.60 with a 110 kg X-gun on its flange axis (as the rear-floor cell)."""
+    doc = robot(task, xyz, [0, 0, yaw], tool, home=(0, -25, 10, 0, 75, 0), urdf=URDF_6700,
+                accel_limits_deg_s2=[300, 300, 300, 700, 700, 900],
+                jerk_limits_deg_s3=[1500, 1500, 1500, 3500, 3500, 4500])
+    doc["tool"] = {"name": tool, "tcp": {"xyz_mm": [0, 0, 450]}, "mass_kg": 110, "cog_mm": [0, 0, 180],
+                   "geometry": [{"cylinder": {"radius_mm": 110, "length_mm": 260}, "pose": {"xyz_mm": [0, 0, 130]}},
+                                {"box": {"size_mm": [60, 60, 180]}, "pose": {"xyz_mm": [0, 0, 350]}}]}
+    return doc
+
+
+def parts():
+    return [
+        box(-T, 0, -700, 700, 0, 600),  # the panel, standing in the y-z plane
+        box(0, 110, -700, 700, 600 - T, 600),  # cowl flange along its top, towards +x
+        box(-90, -T, -450, -150, 300, 300 + T),  # front bracket: a shelf on the front face
+        box(-90 - T, -90, -450, -150, 200, 300 + T),  # and its lip hanging down
+        box(0, 80, 150, 450, 250, 250 + T),  # back bracket: a shelf on the back face
+        box(80, 80 + T, 150, 450, 150, 250 + T),  # and its lip
+    ]
+
+
+def joints():
+    out = Joints()
+    add = out.add
+    for y in (-600, -350, -100, 150, 400, 600):  # panel's front face, upper row
+        add([-T, y, 450], [-1, 0, 0], 1)
+    for y in (-420, -300, -180):  # front bracket's lip
+        add([-90 - T, y, 250], [-1, 0, 0], 1)
+    for y in (-550, 0, 550):  # front face, lower row
+        add([-T, y, 120], [-1, 0, 0], 1)
+    for y in (-600, -250, 100, 600):  # back face, upper row
+        add([0, y, 450], [1, 0, 0], 1)
+    for y in (180, 300, 420):  # back bracket's lip
+        add([80 + T, y, 200], [1, 0, 0], 1)
+    for y in (-450, 50, 550):  # back face, lower row
+        add([0, y, 120], [1, 0, 0], 1)
+    for y in (-650, -400, -150, 150, 400, 650):  # cowl flange from above, shared
+        add([60, y, 600], [0, 0, 1], 0)
+    return out.rows
+
+
+def cell():
+    return {
+        "name": "dash_mixed_cgun_irb2400_irb6700",
+        "seed": 1,
+        "process": {"approach_distance_mm": 50, "clearance_margin_mm": 12},
+        "robots": [cgun_robot("T_ROB1", [-1000, 0, 0], 0, "tCGun1"),
+                   xgun_robot("T_ROB2", [1800, 0, 0], 180, "tXGun2")],
+        "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 600]}},
+        "fixtures": [
+            {"name": "panel_stand_left", "box": {"size_mm": [120, 120, 597]}, "pose": {"xyz_mm": [40, -620, 298.5]}},
+            {"name": "panel_stand_right", "box": {"size_mm": [120, 120, 597]}, "pose": {"xyz_mm": [40, 620, 298.5]}},
+            {"name": "panel_clamp_mid", "box": {"size_mm": [60, 60, 597]}, "pose": {"xyz_mm": [30, 0, 298.5]}},
+        ],
+        "weld_joints": joints(),
+    }
+
+
+if __name__ == "__main__":
+    write(HERE, __doc__, cell(), parts())
