@@ -15,6 +15,24 @@ from weldop.sequence import Problem
 from weldop.sequence.exact import subset_path_costs, two_robot_minmax
 
 
+def test_tcp_peak_speed_is_the_linspace_and_norm_reference_to_the_bit(sample_robots):
+    """The peak TCP speed of a trajectory over SAMPLES chords at ``np.linspace`` times,
+    lengths by ``np.linalg.norm``: the same float, on short, long and stretched moves."""
+    from weldop.kinematics import tcp_points
+    from weldop.plan.jerk import SAMPLES, _calculate
+
+    robot = sample_robots[0]
+    rng = np.random.default_rng(31)
+    for _ in range(300):
+        qa = rng.uniform(robot.lower, robot.upper)
+        qb = np.clip(qa + rng.normal(0.0, rng.choice([0.01, 0.3, 1.5]), 6), robot.lower, robot.upper)
+        traj = _calculate(robot, qa, qb, None)
+        duration = traj.duration * rng.choice([1.0, rng.uniform(1.0, 3.0)])
+        pts = tcp_points(robot, [traj.at_time(t)[0] for t in np.linspace(0.0, duration, SAMPLES + 1)])
+        want = float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / (duration / SAMPLES))
+        assert tcp_peak_speed(robot, traj, duration) == want
+
+
 def test_ruckig_segment_respects_limits(sample_robots):
     robot = sample_robots[0]
     qa = robot.spec.home

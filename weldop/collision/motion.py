@@ -38,7 +38,8 @@ def densify_tcp(robot, qs: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarr
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
             seg = qa + ts[:, None] * (qb - qa)  # the same numbers as qa + t * (qb - qa), one row per t
             pts = tcp_points(robot, np.vstack([qa, seg]))
-            longest = float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+            chords = pts[1:] - pts[:-1]  # np.linalg.norm(np.diff(pts)) to the bit: the root of the largest square
+            longest = float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1))))
             if longest <= MAX_TCP_STEP or n > 4096:
                 break
             # halving the steps i times splits each TCP chord into 2^i whose lengths sum to at

@@ -119,8 +119,17 @@ def _rebuild(qa, qb, duration, inputs) -> Segment:
     return Segment(qa, qb, duration, traj, inputs)
 
 
+_LIMITS: dict[int, tuple] = {}  # id(robot) -> (robot, its limits): the entry keeps the robot, so its id is not reused
+
+
 def _limits(robot: Robot) -> tuple:
-    return tuple(tuple(map(float, x)) for x in (robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
+    """The axis velocity, acceleration and jerk limits as Ruckig takes them (tuples of
+    floats; made once per robot: every Ruckig call asks)."""
+    entry = _LIMITS.get(id(robot))
+    if entry is None or entry[0] is not robot:
+        limits = tuple(tuple(map(float, x)) for x in (robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
+        entry = _LIMITS[id(robot)] = (robot, limits)
+    return entry[1]
 
 
 def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO, aa=ZERO, ab=ZERO):
@@ -156,10 +165,24 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
     return traj
 
 
+_SAMPLE_INDEX = np.arange(SAMPLES + 1, dtype=float)
+
+
 def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
-    ts = np.linspace(0.0, duration, SAMPLES + 1)
-    pts = tcp_points(robot, [seg_traj.at_time(t)[0] for t in ts])
-    return float(np.max(np.linalg.norm(np.diff(pts, axis=0), axis=1)) / (duration / SAMPLES))
+    """The largest TCP speed (m/s) over the trajectory's SAMPLES chords: the times are
+    ``np.linspace(0, duration, SAMPLES + 1)``'s to the bit (index times step, the last
+    the duration), the chord lengths ``np.linalg.norm``'s (the root of the largest
+    squared length: the root is monotonic), without their per-call overheads (the
+    fly-by search calls this some 10^5 times on a cell)."""
+    step = duration / SAMPLES
+    if step == 0.0:  # as linspace, for a denormal duration
+        ts = np.linspace(0.0, duration, SAMPLES + 1)
+    else:
+        ts = _SAMPLE_INDEX * step
+        ts[-1] = duration
+    pts = tcp_points(robot, [seg_traj.at_time(t)[0] for t in ts.tolist()])
+    chords = pts[1:] - pts[:-1]
+    return float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1)))) / step
 
 
 def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO,
