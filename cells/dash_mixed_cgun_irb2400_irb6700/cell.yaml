@@ -10,8 +10,8 @@ robots:
   urdf: ../abb_irb2400/irb2400.urdf
   flange_frame: tool0
   base_frame:
-    xyz_mm: [-1000, 0, 0]
-    rpy_deg: [0, 0, 0]
+    xyz_mm: [0, -1000, 0]
+    rpy_deg: [0, 0, 90]
   tool:
     name: tCGun1
     tcp:
@@ -38,8 +38,8 @@ robots:
   urdf: ../abb_irb6700/irb6700_200_260.urdf
   flange_frame: tool0
   base_frame:
-    xyz_mm: [1800, 0, 0]
-    rpy_deg: [0, 0, 180]
+    xyz_mm: [0, 1800, 0]
+    rpy_deg: [0, 0, -90]
   tool:
     name: tXGun2
     tcp:
@@ -62,22 +62,26 @@ workpiece:
   mesh_units: mm
   pose:
     xyz_mm: [0, 0, 600]
+    rpy_deg: [0, -3, 90]
 fixtures:
 - name: panel_stand_left
   box:
-    size_mm: [120, 120, 597]
+    size_mm: [120, 120, 590]
   pose:
-    xyz_mm: [40, -620, 298.5]
+    xyz_mm: [620, 40, 295]
+    rpy_deg: [0, 0, 90]
 - name: panel_stand_right
   box:
-    size_mm: [120, 120, 597]
+    size_mm: [120, 120, 590]
   pose:
-    xyz_mm: [40, 620, 298.5]
+    xyz_mm: [-620, 40, 295]
+    rpy_deg: [0, 0, 90]
 - name: panel_clamp_mid
   box:
-    size_mm: [60, 60, 597]
+    size_mm: [60, 60, 590]
   pose:
-    xyz_mm: [30, 0, 298.5]
+    xyz_mm: [0, 30, 295]
+    rpy_deg: [0, 0, 90]
 weld_joints:
 - id: 1
   position_mm: [-2.0, -600.0, 450.0]

@@ -4,7 +4,9 @@ IRB 2400 with an angled C-gun in front of it and an IRB 6700 with an X-gun behin
 
 Two robot models in one station, each with its own axis limits, and a tool whose TCP
 is not on the flange axis: the C-gun's electrode sits 120 mm off the flange axis and
-leans 25 deg, so its tool frame is turned (ABB tooldata with a rotation). Welds: the
+leans 25 deg, so its tool frame is turned (ABB tooldata with a rotation). The panel's
+fixture holds it leaning 3 deg forward and turned 90 deg in the cell (the workpiece frame,
+RAPID's user frame, turned and tilted; the robots and stands placed round it). Welds: the
 front bracket and the panel's front face (normal -x, robot 1), the back bracket and
 back face (normal +x, robot 2), the cowl flange from above (shared, pose 0).
 Run ``python make_cell.py`` to rebuild; the output is deterministic.
@@ -18,6 +20,12 @@ from cellkit import Joints, T, box, robot, write  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 URDF_6700 = "../abb_irb6700/irb6700_200_260.urdf"
+PART_RPY = [0, -3, 90]  # deg: leaning 3 deg about the panel's long axis (its top towards robot 1), then turned 90 deg
+
+
+def in_cell(x: float, y: float) -> list[float]:
+    """A floor point (mm) given in the part's unturned layout, turned 90 deg with it."""
+    return [-y, x]
 
 
 def cgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
@@ -79,13 +87,14 @@ def cell():
         "name": "dash_mixed_cgun_irb2400_irb6700",
         "seed": 1,
         "process": {"approach_distance_mm": 50, "clearance_margin_mm": 12},
-        "robots": [cgun_robot("T_ROB1", [-1000, 0, 0], 0, "tCGun1"),
-                   xgun_robot("T_ROB2", [1800, 0, 0], 180, "tXGun2")],
-        "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 600]}},
+        "robots": [cgun_robot("T_ROB1", in_cell(-1000, 0) + [0], 90, "tCGun1"),
+                   xgun_robot("T_ROB2", in_cell(1800, 0) + [0], -90, "tXGun2")],
+        "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 600], "rpy_deg": PART_RPY}},
         "fixtures": [
-            {"name": "panel_stand_left", "box": {"size_mm": [120, 120, 597]}, "pose": {"xyz_mm": [40, -620, 298.5]}},
-            {"name": "panel_stand_right", "box": {"size_mm": [120, 120, 597]}, "pose": {"xyz_mm": [40, 620, 298.5]}},
-            {"name": "panel_clamp_mid", "box": {"size_mm": [60, 60, 597]}, "pose": {"xyz_mm": [30, 0, 298.5]}},
+            {"name": name, "box": {"size_mm": [size, size, 590]},
+             "pose": {"xyz_mm": in_cell(x, y) + [295], "rpy_deg": [0, 0, 90]}}
+            for name, size, x, y in (("panel_stand_left", 120, 40, -620), ("panel_stand_right", 120, 40, 620),
+                                     ("panel_clamp_mid", 60, 30, 0))
         ],
         "weld_joints": joints(),
     }
