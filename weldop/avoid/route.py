@@ -21,7 +21,7 @@ import numpy as np
 
 from weldop.avoid.aco import ACOOptions, aco_path, segment_mask_check, shortest_grid_path
 from weldop.avoid.fixtures import fixture_edges
-from weldop.collision.points import fixture_distance, min_fixture_distance
+from weldop.collision.points import fixtures_kept, min_fixture_distance
 from weldop.avoid.grid import Grid, build_grid, dilate, sample_segment
 from weldop.cell.model import Cell
 from weldop.geometry import inverse
@@ -130,7 +130,7 @@ def make_context(cell: Cell, fixture_clearance: float | None = None, aco: ACOOpt
         idx = np.stack([gi.ravel(), gj.ravel(), gk.ravel()], axis=1)
         centres = grid.centre(idx + lo)
         world = centres @ wobj[:3, :3].T + wobj[:3, 3]
-        near = (fixture_distance(fixture, world) < need).reshape(gi.shape)
+        near = ~fixtures_kept([fixture], world, need).reshape(gi.shape)
         free[f_lo[0]:f_hi[0] + 1, f_lo[1]:f_hi[1] + 1, f_lo[2]:f_hi[2] + 1] &= ~near
     return AvoidContext(cell, grid, wobj, wobj_inv, cell.process.safety_distance, free, lo, clear_r, floor, aco)
 
@@ -153,7 +153,7 @@ def points_clear(ctx: AvoidContext, pts: np.ndarray) -> np.ndarray:
         rest = pts[~inside]
         ok = np.ones(len(rest), dtype=bool)  # beyond REGION_MARGIN of the part: only fixtures matter
         if ctx.cell.fixtures:
-            ok &= min_fixture_distance(ctx.cell.fixtures, _to_world(ctx, rest)) >= max(ctx.safety, ctx.tool_clearance)
+            ok &= fixtures_kept(ctx.cell.fixtures, _to_world(ctx, rest), max(ctx.safety, ctx.tool_clearance))
         out[~inside] = ok
     return out & above
 

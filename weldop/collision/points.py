@@ -41,6 +41,27 @@ def min_fixture_distance(fixtures, points: np.ndarray) -> np.ndarray:
     return np.min([fixture_distance(f, pts) for f in fixtures], axis=0)
 
 
+def fixtures_kept(fixtures, points: np.ndarray, distance: float) -> np.ndarray:
+    """Per world point (k, 3), m: whether it is at least ``distance`` (m) from every fixture,
+    as ``min_fixture_distance(fixtures, points) >= distance`` says. A mesh fixture's exact
+    distance (trimesh's signed distance: some 20 us a point) is taken only for the points
+    its mesh's box, in the fixture's frame, does not already keep that far: outside the
+    box a point is at least as far from the mesh inside it (1e-9 m kept for rounding)."""
+    pts = np.atleast_2d(np.asarray(points, dtype=float))
+    kept = np.ones(len(pts), dtype=bool)
+    for fixture in fixtures:
+        if fixture.primitive is not None:
+            kept &= fixture_distance(fixture, pts) >= distance
+            continue
+        lo, hi = fixture.mesh.bounds
+        local = _local(fixture, pts)
+        box = np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi)), axis=1)
+        near = np.nonzero(kept & (box < distance + 1e-9))[0]
+        if len(near):
+            kept[near] = fixture_distance(fixture, pts[near]) >= distance
+    return kept
+
+
 def nearest_fixture(fixtures, point: np.ndarray) -> tuple[float, str]:
     """The smallest distance (m) from a world point to the fixtures and the nearest one's
     name; (inf, "") without fixtures."""

@@ -25,7 +25,7 @@ from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, tighten
 from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import check_motion, clearance_check, densify_tcp, motion_clear
-from weldop.collision.points import min_fixture_distance
+from weldop.collision.points import fixtures_kept, min_fixture_distance
 from weldop.geometry import inverse, matrix_to_quat, quat_to_matrix
 from weldop.kinematics import Robot, confdata, fk_tcp, ik_all, tcp_points, weld_tcp_pose
 from weldop.plan.configs import Candidate, choose_configurations, ptp_time
@@ -327,7 +327,7 @@ def _tcp_within(world: np.ndarray, fixtures, floor: float, safety: float) -> boo
     (m) from every fixture."""
     if np.any(world[:, 2] < floor):
         return False
-    return not fixtures or float(min_fixture_distance(fixtures, world).min()) >= safety
+    return not fixtures or bool(fixtures_kept(fixtures, world, safety).all())
 
 
 def tcp_keeps(robot: Robot, ctx: AvoidContext | None, qa: np.ndarray, qb: np.ndarray):
