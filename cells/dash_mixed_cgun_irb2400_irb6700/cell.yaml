@@ -77,10 +77,10 @@ fixtures:
     xyz_mm: [-620, 40, 295]
     rpy_deg: [0, 0, 90]
 - name: panel_clamp_mid
-  box:
-    size_mm: [60, 60, 590]
+  mesh: clamp_mid.stl
+  mesh_units: mm
   pose:
-    xyz_mm: [0, 30, 295]
+    xyz_mm: [0, 30, 0]
     rpy_deg: [0, 0, 90]
 weld_joints:
 - id: 1

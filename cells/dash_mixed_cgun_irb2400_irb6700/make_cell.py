@@ -6,7 +6,8 @@ Two robot models in one station, each with its own axis limits, and a tool whose
 is not on the flange axis: the C-gun's electrode sits 120 mm off the flange axis and
 leans 25 deg, so its tool frame is turned (ABB tooldata with a rotation). The panel's
 fixture holds it leaning 3 deg forward and turned 90 deg in the cell (the workpiece frame,
-RAPID's user frame, turned and tilted; the robots and stands placed round it). Welds: the
+RAPID's user frame, turned and tilted; the robots and stands placed round it), its
+middle clamp an STL mesh. Welds: the
 front bracket and the panel's front face (normal -x, robot 1), the back bracket and
 back face (normal +x, robot 2), the cowl flange from above (shared, pose 0).
 Run ``python make_cell.py`` to rebuild; the output is deterministic.
@@ -14,6 +15,9 @@ Run ``python make_cell.py`` to rebuild; the output is deterministic.
 
 import sys
 from pathlib import Path
+
+import numpy as np
+import trimesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from cellkit import Joints, T, box, robot, write  # noqa: E402
@@ -49,6 +53,23 @@ def xgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
                    "geometry": [{"cylinder": {"radius_mm": 110, "length_mm": 260}, "pose": {"xyz_mm": [0, 0, 130]}},
                                 {"box": {"size_mm": [60, 60, 180]}, "pose": {"xyz_mm": [0, 0, 350]}}]}
     return doc
+
+
+def clamp_mesh() -> trimesh.Trimesh:
+    """The middle clamp as a mesh fixture (the others are boxes): an L-shaped post, 60 mm
+    square and 590 mm high on a 200 mm foot 30 mm thick, the L drawn in x-z and 60 mm
+    deep in y (watertight: its distances are signed)."""
+    outline = [(-30, 0), (170, 0), (170, 30), (30, 30), (30, 590), (-30, 590)]  # mm, x-z
+    vertices = [(x, y, z) for y in (-30, 30) for x, z in outline]
+    caps = [(0, 1, 2), (0, 2, 3), (0, 3, 4), (0, 4, 5)]
+    faces = [c[::-1] for c in caps] + [tuple(6 + k for k in c) for c in caps]
+    for k in range(6):  # the sides, two triangles each
+        a, b = k, (k + 1) % 6
+        faces += [(a, b, 6 + b), (a, 6 + b, 6 + a)]
+    mesh = trimesh.Trimesh(np.array(vertices, dtype=float), np.array(faces), process=True)
+    mesh.fix_normals()
+    assert mesh.is_watertight and mesh.volume > 0
+    return mesh
 
 
 def parts():
@@ -91,10 +112,11 @@ def cell():
                    xgun_robot("T_ROB2", in_cell(1800, 0) + [0], -90, "tXGun2")],
         "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 600], "rpy_deg": PART_RPY}},
         "fixtures": [
-            {"name": name, "box": {"size_mm": [size, size, 590]},
-             "pose": {"xyz_mm": in_cell(x, y) + [295], "rpy_deg": [0, 0, 90]}}
-            for name, size, x, y in (("panel_stand_left", 120, 40, -620), ("panel_stand_right", 120, 40, 620),
-                                     ("panel_clamp_mid", 60, 30, 0))
+            *({"name": name, "box": {"size_mm": [120, 120, 590]},
+               "pose": {"xyz_mm": in_cell(40, y) + [295], "rpy_deg": [0, 0, 90]}}
+              for name, y in (("panel_stand_left", -620), ("panel_stand_right", 620))),
+            {"name": "panel_clamp_mid", "mesh": "clamp_mid.stl", "mesh_units": "mm",
+             "pose": {"xyz_mm": in_cell(30, 0) + [0], "rpy_deg": [0, 0, 90]}},
         ],
         "weld_joints": joints(),
     }
@@ -102,3 +124,7 @@ def cell():
 
 if __name__ == "__main__":
     write(HERE, __doc__, cell(), parts())
+    clamp = clamp_mesh()
+    clamp.vertices = np.round(clamp.vertices, 6)
+    clamp.export(HERE / "clamp_mid.stl", file_type="stl")
+    print(f"wrote {HERE / 'clamp_mid.stl'}")
