@@ -182,7 +182,7 @@ def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
         ts[-1] = duration
     pts = tcp_points(robot, [seg_traj.at_time(t)[0] for t in ts.tolist()])
     chords = pts[1:] - pts[:-1]
-    return float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1)))) / step
+    return float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1))) / step)  # numpy's division, as before
 
 
 def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO,
