@@ -2,8 +2,8 @@
 joint frames of the chain, each robot part's bounding-sphere centre, and per collision
 pair the gap from that sphere to the obstacle's world box (numpy over the
 configurations built a (k, 3, 3) array per joint and spent most of its time in
-temporaries: about 4 ms for 300 configurations, where the motion checks of one blocked
-air move's detours ask for several hundred such batches)."""
+temporaries: about 4 ms for a batch of some 500 configurations, where the motion checks
+of one blocked air move's detours ask for about a hundred such batches)."""
 
 from __future__ import annotations
 
