@@ -17,6 +17,7 @@ import yaml
 
 T = 2.0  # sheet thickness, mm
 URDF = "../abb_irb2400/irb2400.urdf"
+URDF_6700 = "../abb_irb6700/irb6700_200_260.urdf"
 
 
 def box(x0: float, x1: float, y0: float, y1: float, z0: float, z1: float) -> trimesh.Trimesh:
@@ -47,6 +48,18 @@ def robot(task: str, xyz, rpy, tool: str, home=(0, -30, 0, 0, 60, 0), **extra) -
         "jerk_limits_deg_s3": [3000, 3000, 3000, 8000, 8000, 10000],
     }
     doc.update(extra)
+    return doc
+
+
+def xgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
+    """``robot`` as the IRB 6700-200/2.60 (2.6 m reach) with a 110 kg servo X-gun on its
+    flange axis (450 mm, 220 mm across) and the 6700's axis limits."""
+    doc = robot(task, xyz, [0, 0, yaw], tool, home=(0, -25, 10, 0, 75, 0), urdf=URDF_6700,
+                accel_limits_deg_s2=[300, 300, 300, 700, 700, 900],
+                jerk_limits_deg_s3=[1500, 1500, 1500, 3500, 3500, 4500])
+    doc["tool"] = {"name": tool, "tcp": {"xyz_mm": [0, 0, 450]}, "mass_kg": 110, "cog_mm": [0, 0, 180],
+                   "geometry": [{"cylinder": {"radius_mm": 110, "length_mm": 260}, "pose": {"xyz_mm": [0, 0, 130]}},
+                                {"box": {"size_mm": [60, 60, 180]}, "pose": {"xyz_mm": [0, 0, 350]}}]}  # in its place
     return doc
 
 

@@ -20,10 +20,9 @@ import numpy as np
 import trimesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cellkit import Joints, T, box, robot, write  # noqa: E402
+from cellkit import Joints, T, box, robot, write, xgun_robot  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-URDF_6700 = "../abb_irb6700/irb6700_200_260.urdf"
 PART_RPY = [0, -3, 90]  # deg: leaning 3 deg about the panel's long axis (its top towards robot 1), then turned 90 deg
 
 
@@ -41,17 +40,6 @@ def cgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
                    "geometry": [{"cylinder": {"radius_mm": 70, "length_mm": 160}, "pose": {"xyz_mm": [0, 0, 80]}},
                                 {"box": {"size_mm": [40, 150, 40]}, "pose": {"xyz_mm": [0, -65, 180]}},
                                 {"box": {"size_mm": [40, 40, 100]}, "pose": {"xyz_mm": [0, -120, 230]}}]}
-    return doc
-
-
-def xgun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
-    """The IRB 6700-200/2.60 with a 110 kg X-gun on its flange axis (as the rear-floor cell)."""
-    doc = robot(task, xyz, [0, 0, yaw], tool, home=(0, -25, 10, 0, 75, 0), urdf=URDF_6700,
-                accel_limits_deg_s2=[300, 300, 300, 700, 700, 900],
-                jerk_limits_deg_s3=[1500, 1500, 1500, 3500, 3500, 4500])
-    doc["tool"] = {"name": tool, "tcp": {"xyz_mm": [0, 0, 450]}, "mass_kg": 110, "cog_mm": [0, 0, 180],
-                   "geometry": [{"cylinder": {"radius_mm": 110, "length_mm": 260}, "pose": {"xyz_mm": [0, 0, 130]}},
-                                {"box": {"size_mm": [60, 60, 180]}, "pose": {"xyz_mm": [0, 0, 350]}}]}
     return doc
 
 

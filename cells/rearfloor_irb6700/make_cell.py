@@ -13,23 +13,10 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from cellkit import Joints, T, box, robot, write  # noqa: E402
+from cellkit import Joints, T, box, write, xgun_robot  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-URDF = "../abb_irb6700/irb6700_200_260.urdf"
 MEMBERS = (-600.0, 0.0, 600.0)  # cross members' centre lines (x, mm)
-
-
-def gun_robot(task: str, xyz, yaw: float, tool: str) -> dict:
-    """``cellkit.robot`` with the IRB 6700, its X-gun and its axes' limits."""
-    gun = {"name": tool, "tcp": {"xyz_mm": [0, 0, 450]}, "mass_kg": 110, "cog_mm": [0, 0, 180],
-           "geometry": [{"cylinder": {"radius_mm": 110, "length_mm": 260}, "pose": {"xyz_mm": [0, 0, 130]}},
-                        {"box": {"size_mm": [60, 60, 180]}, "pose": {"xyz_mm": [0, 0, 350]}}]}
-    doc = robot(task, xyz, [0, 0, yaw], tool, home=(0, -25, 10, 0, 75, 0), urdf=URDF,
-                accel_limits_deg_s2=[300, 300, 300, 700, 700, 900],
-                jerk_limits_deg_s3=[1500, 1500, 1500, 3500, 3500, 4500])
-    doc["tool"] = gun  # in its place among the keys
-    return doc
 
 
 def parts():
@@ -64,8 +51,8 @@ def cell():
         "name": "rearfloor_irb6700",
         "seed": 1,
         "process": {"approach_distance_mm": 60, "clearance_margin_mm": 15},
-        "robots": [gun_robot("T_ROB1", [0, -1750, 0], 90, "tXGun1"),
-                   gun_robot("T_ROB2", [0, 1750, 0], -90, "tXGun2")],
+        "robots": [xgun_robot("T_ROB1", [0, -1750, 0], 90, "tXGun1"),
+                   xgun_robot("T_ROB2", [0, 1750, 0], -90, "tXGun2")],
         "workpiece": {"mesh": "part.stl", "mesh_units": "mm", "pose": {"xyz_mm": [0, 0, 800]}},
         "fixtures": [{"name": f"locator_{i + 1}", "box": {"size_mm": [100, 100, 798]},
                       "pose": {"xyz_mm": [x, y, 399]}}
