@@ -86,6 +86,16 @@ def inverse(t: np.ndarray) -> np.ndarray:
     return out
 
 
+def longest_step(points: np.ndarray) -> np.float64:
+    """The largest distance (m) between consecutive points (k >= 2, 3):
+    ``np.max(np.linalg.norm(np.diff(points, axis=0), axis=1))`` to the bit (the same
+    differences and sums of squares, the root of the largest taken once: the root is
+    monotonic), without its per-call overheads; a numpy float, so dividing by zero
+    gives inf as numpy does."""
+    steps = points[1:] - points[:-1]
+    return np.sqrt(np.max(np.add.reduce(steps * steps, axis=1)))
+
+
 def rotation_error(r_a: np.ndarray, r_b: np.ndarray) -> float:
     """Angle (rad) of the rotation between two rotation matrices, accurate near zero
     (atan2 of the skew and symmetric parts, not acos of the trace)."""

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from weldop.collision.arm import ArmCollision, Clearance, clearance_bound, pair_bounds, reach_per_axis, tip_pairs
+from weldop.geometry import longest_step
 from weldop.kinematics import tcp_points
 
 MAX_JOINT_STEP = math.radians(1.0)
@@ -38,8 +39,7 @@ def densify_tcp(robot, qs: list[np.ndarray]) -> tuple[list[np.ndarray], np.ndarr
             ts = np.linspace(0.0, 1.0, n + 1)[1:]
             seg = qa + ts[:, None] * (qb - qa)  # the same numbers as qa + t * (qb - qa), one row per t
             pts = tcp_points(robot, np.vstack([qa, seg]))
-            chords = pts[1:] - pts[:-1]  # np.linalg.norm(np.diff(pts)) to the bit: the root of the largest square
-            longest = float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1))))
+            longest = float(longest_step(pts))
             if longest <= MAX_TCP_STEP or n > 4096:
                 break
             # halving the steps i times splits each TCP chord into 2^i whose lengths sum to at

@@ -28,6 +28,7 @@ import numpy as np
 from numba import njit
 
 from weldop.errors import PlanningError
+from weldop.geometry import longest_step
 from weldop.kinematics import tcp_points
 from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_gap, chunk_boxes, first_close_pair,
                                    sweep)
@@ -92,7 +93,7 @@ def _move_samples(robot, qa: np.ndarray, qb: np.ndarray, options: InterlockOptio
     while True:
         dense = qa + np.linspace(0.0, 1.0, n + 1)[:, None] * delta
         tcp = tcp_points(robot, dense)
-        step = np.max(np.linalg.norm(np.diff(tcp, axis=0), axis=1))
+        step = longest_step(tcp)
         if step <= options.sweep_tcp_step + 1e-12 or n > 1 << 14:
             return dense[1:]
         n = 2 * n

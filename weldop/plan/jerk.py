@@ -22,6 +22,7 @@ from functools import cached_property
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, RuckigError, Trajectory
 
+from weldop.geometry import longest_step
 from weldop.kinematics import Robot, fk_tcp, tcp_points
 
 SAMPLES = 40  # TCP speed checks per segment
@@ -171,9 +172,9 @@ _SAMPLE_INDEX = np.arange(SAMPLES + 1, dtype=float)
 def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
     """The largest TCP speed (m/s) over the trajectory's SAMPLES chords: the times are
     ``np.linspace(0, duration, SAMPLES + 1)``'s to the bit (index times step, the last
-    the duration), the chord lengths ``np.linalg.norm``'s (the root of the largest
-    squared length: the root is monotonic), without their per-call overheads (the
-    fly-by search calls this some 10^5 times on a cell)."""
+    the duration), the chord lengths ``np.linalg.norm``'s (``geometry.longest_step``),
+    without their per-call overheads (the fly-by search calls this some 10^5 times on a
+    cell)."""
     step = duration / SAMPLES
     if step == 0.0:  # as linspace, for a denormal duration
         ts = np.linspace(0.0, duration, SAMPLES + 1)
@@ -181,8 +182,7 @@ def tcp_peak_speed(robot: Robot, seg_traj, duration: float) -> float:
         ts = _SAMPLE_INDEX * step
         ts[-1] = duration
     pts = tcp_points(robot, [seg_traj.at_time(t)[0] for t in ts.tolist()])
-    chords = pts[1:] - pts[:-1]
-    return float(np.sqrt(np.max(np.add.reduce(chords * chords, axis=1))) / step)  # numpy's division, as before
+    return float(longest_step(pts) / step)  # numpy's division, as before
 
 
 def ruckig_duration(robot: Robot, qa: np.ndarray, qb: np.ndarray, va: np.ndarray = ZERO,
