@@ -16,12 +16,11 @@ def _local(fixture: Fixture, points: np.ndarray) -> np.ndarray:
 
 def fixture_distance(fixture: Fixture, points: np.ndarray) -> np.ndarray:
     pts = np.atleast_2d(np.asarray(points, dtype=float))
-    if fixture.primitive is None:
+    p = _local(fixture, pts)
+    if fixture.primitive is None:  # in the mesh's own frame: the fixture's one mesh keeps its search tree
         import trimesh
 
-        mesh = fixture.world_mesh()
-        return -trimesh.proximity.signed_distance(mesh, pts)  # trimesh: positive inside
-    p = _local(fixture, pts)
+        return -trimesh.proximity.signed_distance(fixture.mesh, p)  # trimesh: positive inside
     prim = fixture.primitive
     if prim.kind == "box":
         q = np.abs(p) - np.asarray(prim.size) / 2.0
