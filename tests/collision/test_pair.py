@@ -75,52 +75,63 @@ def test_the_gap_bound_holds_for_nearly_parallel_edges():
 
 
 def test_the_sample_kernel_gives_the_array_tests_answers():
-    """``near_samples`` (one pass per sample pair) against ``box_gap`` and ``obb_apart``
-    (array passes) on random placements: the same gaps to the bit, the same pairs kept."""
-    from weldop.collision.pair import box_gap, near_samples
+    """``near_sample_pairs`` (one pass per sample pair) against ``box_gap`` and ``obb_apart``
+    (array passes) on random placements and chunks: the same rows, nearest first (ties in
+    row order, a's samples outer), the same pairs kept by the grown oriented boxes."""
+    from weldop.collision.pair import box_gap, near_sample_pairs
 
     rng = np.random.default_rng(11)
-    s, parts, n, margin = 40, 3, 4000, 0.05
+    s, parts, margin = 64, 3, 0.05
     centre = [rng.uniform(-0.3, 0.3, (s, parts, 3)) for _ in range(2)]
     rot = [random_rotations(rng, s * parts).reshape(s, parts, 3, 3) for _ in range(2)]
     half = [rng.uniform(0.01, 0.2, (parts, 3)) for _ in range(2)]
     ext = [np.einsum("spij,pj->spi", np.abs(r), h) for r, h in zip(rot, half)]
     lo = [c - e for c, e in zip(centre, ext)]
     hi = [c + e for c, e in zip(centre, ext)]
-    si, sj = rng.integers(0, s, n), rng.integers(0, s, n)
-    pi, pj = rng.integers(0, parts, n), rng.integers(0, parts, n)
-    gap, near = near_samples(si, sj, pi, pj, lo[0], hi[0], centre[0], rot[0], half[0], lo[1], hi[1], centre[1],
-                             rot[1], half[1], margin)
-    want = box_gap(lo[0][si, pi], hi[0][si, pi], lo[1][sj, pj], hi[1][sj, pj])
-    np.testing.assert_array_equal(gap, want)
-    close = want < margin
-    apart = obb_apart(centre[0][si, pi], rot[0][si, pi], half[0][pi] + 0.5 * margin,
-                      centre[1][sj, pj], rot[1][sj, pj], half[1][pj] + 0.5 * margin)
-    np.testing.assert_array_equal(near, close & ~apart)
-    assert 0.1 < near.mean() < close.mean() < 0.9  # both tests cull some pairs here
+    first = np.arange(0, s, 8)  # chunks of 8 samples, the last ones shorter
+    count = np.minimum(8, s - first) - np.array([0] * 6 + [3, 5])
+    cand = np.stack([rng.integers(0, 8, 40), rng.integers(0, parts, 40), rng.integers(0, 8, 40),
+                     rng.integers(0, parts, 40)], axis=1)
+    cand[5] = cand[4]  # a repeated row: ties in row order
+    want = np.array([(first[ka] + x, first[kb] + y, p, q) for ka, p, kb, q in cand[3:30]
+                     for x in range(count[ka]) for y in range(count[kb])])
+    gap = box_gap(lo[0][want[:, 0], want[:, 2]], hi[0][want[:, 0], want[:, 2]], lo[1][want[:, 1], want[:, 3]],
+                  hi[1][want[:, 1], want[:, 3]])
+    want, gap = want[gap < margin], gap[gap < margin]
+    want = want[np.argsort(gap, kind="stable")]
+    rows, meet = near_sample_pairs(cand, 3, 30, first, count, first, count, lo[0], hi[0], centre[0], rot[0], half[0],
+                                   lo[1], hi[1], centre[1], rot[1], half[1], margin)
+    np.testing.assert_array_equal(rows, want)
+    i, j, p, q = want.T
+    apart = obb_apart(centre[0][i, p], rot[0][i, p], half[0][p] + 0.5 * margin,
+                      centre[1][j, q], rot[1][j, q], half[1][q] + 0.5 * margin)
+    np.testing.assert_array_equal(meet, ~apart)
+    assert 0.1 < meet.mean() < 0.9 and len(rows) < sum(count[c[0]] * count[c[2]] for c in cand[3:30])
 
 
 def test_the_chunk_kernel_gives_the_array_gaps():
     """``near_chunks`` against ``box_gap`` over every (chunk, part, chunk, part): the same
-    rows below the margin, in the array's order, with the same gaps to the bit."""
+    rows below the margin, nearest first and ties in row order, with the same gaps to the
+    bit; only the part pairs asked for, in any order."""
     from weldop.collision.pair import box_gap, near_chunks
 
     rng = np.random.default_rng(12)
     for parts_a, parts_b in ((3, 4), (1, 2)):
         lo_a, lo_b = rng.uniform(-1, 1, (30, parts_a, 3)), rng.uniform(-1, 1, (25, parts_b, 3))
         hi_a, hi_b = lo_a + rng.uniform(0, 0.4, lo_a.shape), lo_b + rng.uniform(0, 0.4, lo_b.shape)
+        lo_a[3], hi_a[3] = lo_a[2], hi_a[2]  # equal gaps: ties
         gap = box_gap(lo_a[:, :, None, None], hi_a[:, :, None, None], lo_b[None, None], hi_b[None, None])
-        want = np.argwhere(gap < 0.3)  # (ka, pa, kb, pb)
+        want = np.argwhere(gap < 0.3)  # (ka, pa, kb, pb), in row order
+        want = want[np.argsort(gap[tuple(want.T)], kind="stable")]
         pairs = np.argwhere(np.ones((parts_a, parts_b), dtype=bool))
         rows, gaps = near_chunks(lo_a, hi_a, lo_b, hi_b, pairs[:, 0].copy(), pairs[:, 1].copy(), 0.3)
-        order = np.lexsort((rows[:, 3], rows[:, 1], rows[:, 2], rows[:, 0]))  # the kernel's rows run kb before pa
-        np.testing.assert_array_equal(rows[order], want[np.lexsort((want[:, 3], want[:, 1], want[:, 2],
-                                                                    want[:, 0]))])
-        np.testing.assert_array_equal(gaps[order], gap[tuple(rows[order].T)])
+        np.testing.assert_array_equal(rows, want)
+        np.testing.assert_array_equal(gaps, gap[tuple(want.T)])
         assert 0 < len(rows) < gap.size
-        some = pairs[::2]  # only some part pairs
+        some = pairs[::2][::-1]  # only some part pairs, in another order
         rows2, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, some[:, 0].copy(), some[:, 1].copy(), 0.3)
-        assert {tuple(r) for r in rows2} == {tuple(r) for r in rows if any((r[1], r[3]) == tuple(p) for p in some)}
+        kept = [tuple(r) for r in rows if any((r[1], r[3]) == tuple(p) for p in some)]
+        assert [tuple(r) for r in rows2] == kept
 
 
 def test_robot_distance_equals_every_part_pair_computed(tmp_path):

@@ -7,7 +7,7 @@ clock (``weldop.plan``) are built on these."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import coal
 import numpy as np
@@ -115,6 +115,7 @@ class Sweep:
     chunks: list[tuple]  # per unit: see chunk_boxes
     unit_lo: np.ndarray  # (U, P, 3)
     unit_hi: np.ndarray
+    transforms: dict = field(default_factory=dict)  # (sample, part) -> coal.Transform3s (``placed``)
 
 
 def chunk_boxes(sw: Sweep, idx: np.ndarray) -> tuple:
@@ -236,72 +237,66 @@ def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
 def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
     """The (chunk of a, part, chunk of b, part) rows, parts from the pairs (pa[k], pb[k]),
     whose boxes (lo, hi: (chunks, parts, 3)) are nearer than ``margin`` (m), and their
-    gaps (``box_gap``'s arithmetic)."""
+    gaps (``box_gap``'s arithmetic), nearest first, ties in row order."""
+    width = 1 + max(pb.max(), 0) if len(pb) else 1
+    by_part = np.argsort(pa * width + pb, kind="mergesort")  # the part pairs in (p, q) order
     rows = np.empty((lo_a.shape[0] * lo_b.shape[0] * len(pa), 4), dtype=np.int64)
     gaps = np.empty(len(rows))
     n = 0
     for ka in range(lo_a.shape[0]):
-        for kb in range(lo_b.shape[0]):
-            for k in range(len(pa)):
-                p, q = pa[k], pb[k]
-                g = _box_gap(lo_a, hi_a, ka, p, lo_b, hi_b, kb, q)
-                if g < margin:
-                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
-                    gaps[n] = g
-                    n += 1
-    return rows[:n].copy(), gaps[:n].copy()
+        first = 0
+        while first < len(by_part):  # the pairs of one part of a, then b's chunks, then its parts
+            last = first
+            while last < len(by_part) and pa[by_part[last]] == pa[by_part[first]]:
+                last += 1
+            for kb in range(lo_b.shape[0]):
+                for m in range(first, last):
+                    p, q = pa[by_part[m]], pb[by_part[m]]
+                    g = _box_gap(lo_a, hi_a, ka, p, lo_b, hi_b, kb, q)
+                    if g < margin:
+                        rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
+                        gaps[n] = g
+                        n += 1
+            first = last
+    order = np.argsort(gaps[:n], kind="mergesort")
+    return rows[order], gaps[order]
 
 
 @njit(cache=True)
-def near_samples(si, sj, pi, pj, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b, centre_b, rot_b, half_b, margin):
-    """Per sample pair k (samples si[k] of a and sj[k] of b, parts pi[k] and pj[k]): the
-    gap (m) of the parts' axis-aligned boxes (``box_gap``), and whether their oriented
-    boxes grown by half the margin each may come within it (not ``obb_apart``; only
-    looked at where the gap is under the margin, else False). One pass instead of the 15
-    array passes per call of ``obb_apart``, on the arithmetic of ``_separating_axes``."""
-    n = len(si)
-    gap = np.empty(n)
-    near = np.zeros(n, dtype=np.bool_)
-    r = np.empty((3, 3))
-    ar = np.empty((3, 3))
-    t = np.empty(3)
-    tb = np.empty(3)
-    for k in range(n):
-        i, j, p, q = si[k], sj[k], pi[k], pj[k]
-        gap[k] = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
-        if gap[k] >= margin:
-            continue
-        ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin
-        hb0, hb1, hb2 = half_b[q, 0] + 0.5 * margin, half_b[q, 1] + 0.5 * margin, half_b[q, 2] + 0.5 * margin
-        ha = (ha0, ha1, ha2)
-        hb = (hb0, hb1, hb2)
-        for x in range(3):
-            for y in range(3):
-                r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
-                    + rot_a[i, p, 2, x] * rot_b[j, q, 2, y]
-                ar[x, y] = abs(r[x, y]) + 1e-9
-        for x in range(3):
-            t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
-                + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
-                + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
-        apart = False
-        for x in range(3):  # a's faces
-            if abs(t[x]) > ha[x] + (ar[x, 0] * hb0 + ar[x, 1] * hb1 + ar[x, 2] * hb2):
-                apart = True
-        for y in range(3):  # b's faces
-            tb[y] = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
-            if abs(tb[y]) > (ha0 * ar[0, y] + ha1 * ar[1, y] + ha2 * ar[2, y]) + hb[y]:
-                apart = True
-        for x in range(3):  # edge pairs
-            x1, x2 = (x + 1) % 3, (x + 2) % 3
-            for y in range(3):
-                y1, y2 = (y + 1) % 3, (y + 2) % 3
-                lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
-                rhs = ha[x1] * ar[x2, y] + ha[x2] * ar[x1, y] + hb[y1] * ar[x, y2] + hb[y2] * ar[x, y1]
-                if lhs > rhs:
-                    apart = True
-        near[k] = not apart
-    return gap, near
+def _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, margin, r, ar, t, tb):
+    """Whether the oriented boxes of part p of a at sample i and part q of b at sample j,
+    grown by half the margin each, meet (not ``obb_apart``); r, ar (3, 3), t, tb (3):
+    scratch. One pass instead of the 15 array passes per call of ``obb_apart``, on the
+    arithmetic of ``_separating_axes``."""
+    ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin
+    hb0, hb1, hb2 = half_b[q, 0] + 0.5 * margin, half_b[q, 1] + 0.5 * margin, half_b[q, 2] + 0.5 * margin
+    ha = (ha0, ha1, ha2)
+    hb = (hb0, hb1, hb2)
+    for x in range(3):
+        for y in range(3):
+            r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
+                + rot_a[i, p, 2, x] * rot_b[j, q, 2, y]
+            ar[x, y] = abs(r[x, y]) + 1e-9
+    for x in range(3):
+        t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
+            + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
+            + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
+    for x in range(3):  # a's faces
+        if abs(t[x]) > ha[x] + (ar[x, 0] * hb0 + ar[x, 1] * hb1 + ar[x, 2] * hb2):
+            return False
+    for y in range(3):  # b's faces
+        tb[y] = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
+        if abs(tb[y]) > (ha0 * ar[0, y] + ha1 * ar[1, y] + ha2 * ar[2, y]) + hb[y]:
+            return False
+    for x in range(3):  # edge pairs
+        x1, x2 = (x + 1) % 3, (x + 2) % 3
+        for y in range(3):
+            y1, y2 = (y + 1) % 3, (y + 2) % 3
+            lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
+            rhs = ha[x1] * ar[x2, y] + ha[x2] * ar[x1, y] + hb[y1] * ar[x, y2] + hb[y2] * ar[x, y1]
+            if lhs > rhs:
+                return False
+    return True
 
 
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
@@ -314,53 +309,77 @@ def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, ch
     lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
     if parts is None:
         parts = np.argwhere(np.ones((lo_a.shape[1], lo_b.shape[1]), dtype=bool))
-    cand, gap = near_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
-    cand = cand[np.lexsort((cand[:, 3], cand[:, 2], cand[:, 1], cand[:, 0], gap))]  # nearest first, then in order
+    cand, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
     start, size = 0, 16
+    req = coal.DistanceRequest()
+    geoms_a, geoms_b = [g for _, g, _, _ in pair.parts[0]], [g for _, g, _, _ in pair.parts[1]]
+
+    def first_hit(rows):
+        first, step = 0, 16
+        while first < len(rows):  # in growing runs: most conflicts show among the first
+            for i, j, pa, pb in rows[first:first + step].tolist():
+                d = coal.distance(geoms_a[pa], placed(a, i, pa), geoms_b[pb], placed(b, j, pb), req,
+                                  coal.DistanceResult())
+                if d < margin:
+                    return float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]
+            first, step = first + step, step * 4
+        return None
+
     while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
-        hit = _close_samples(pair, a, chunks_a, b, chunks_b, cand[start:start + size], margin)
+        rows, meet = near_sample_pairs(cand, start, min(start + size, len(cand)), chunks_a[0], chunks_a[1],
+                                       chunks_b[0], chunks_b[1], a.lo, a.hi, a.obb_centre, a.rot, a.half, b.lo, b.hi,
+                                       b.obb_centre, b.rot, b.half, margin)
+        hit = first_hit(rows[:PROBES])  # the nearest few first: most conflicts show there
+        if hit is None:
+            hit = first_hit(rows[PROBES:][meet[PROBES:]])
         if hit is not None:
             return hit
         start, size = start + size, size * 4
     return None
 
 
-def _close_samples(pair, a, chunks_a, b, chunks_b, cand, margin):
-    """Every sample pair of the candidate (chunk of a, part, chunk of b, part) rows, in
-    row order and, within a row, a's samples outer: culled, then coal, nearest first."""
-    ka, pa, kb, pb = cand.T
-    na, nb = chunks_a[1][ka], chunks_b[1][kb]
-    sizes = na * nb
-    row = np.repeat(np.arange(len(cand)), sizes)
-    offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
-    si = chunks_a[0][ka][row] + offset // nb[row]
-    sj = chunks_b[0][kb][row] + offset % nb[row]
-    pi, pj = pa[row], pb[row]
-    g, near = near_samples(si, sj, pi, pj, a.lo, a.hi, a.obb_centre, a.rot, a.half, b.lo, b.hi, b.obb_centre, b.rot,
-                           b.half, margin)
-    keep = g < margin
-    si, sj, pi, pj, g, near = si[keep], sj[keep], pi[keep], pj[keep], g[keep], near[keep]
-    if len(g) == 0:
-        return None
-    req = coal.DistanceRequest()
+def placed(sw: Sweep, i: int, part: int) -> coal.Transform3s:
+    """coal's placement of ``part`` at sample ``i`` of the sweep, made once (a sample's
+    parts meet many of the other robot's units)."""
+    key = (i, part)
+    tf = sw.transforms.get(key)
+    if tf is None:
+        tf = sw.transforms[key] = coal.Transform3s(sw.rot[i, part], sw.pos[i, part])
+    return tf
 
-    def first_hit(ks):
-        for k in ks:
-            i, j, pa, pb = si[k], sj[k], pi[k], pj[k]
-            res = coal.DistanceResult()
-            d = coal.distance(pair.parts[0][pa][1], coal.Transform3s(a.rot[i, pa], a.pos[i, pa]), pair.parts[1][pb][1],
-                              coal.Transform3s(b.rot[j, pb], b.pos[j, pb]), req, res)
-            if d < margin:
-                return float(d), pair.arms[0].robot_names[pa], pair.arms[1].robot_names[pb]
-        return None
 
-    probe = np.argsort(g, kind="stable")[:PROBES]  # the nearest few first: most conflicts show there
-    hit = first_hit(probe)
-    if hit is not None:
-        return hit
-    keep = near.copy()
-    keep[probe] = False
-    return first_hit(np.nonzero(keep)[0][np.argsort(g[keep], kind="stable")])
+@njit(cache=True)
+def near_sample_pairs(cand, start, stop, first_a, count_a, first_b, count_b, lo_a, hi_a, centre_a, rot_a, half_a,
+                      lo_b, hi_b, centre_b, rot_b, half_b, margin):
+    """The (sample of a, sample of b, part of a, part of b) rows of the candidate (chunk of
+    a, part, chunk of b, part) rows ``cand[start:stop]`` (chunks: first sample and number
+    of samples) whose boxes (``box_gap``) come nearer than the margin, nearest first, ties
+    in row order with a's samples outer; and per row whether the parts' oriented boxes,
+    grown by half the margin each, meet (``_grown_boxes_meet``). Both tests run in row
+    order, where the samples lie together in memory: on the 240-joint cell that is a
+    third quicker than testing the oriented boxes in the nearest-first order."""
+    total = 0
+    for r in range(start, stop):
+        total += count_a[cand[r, 0]] * count_b[cand[r, 2]]
+    rows = np.empty((total, 4), dtype=np.int64)
+    gaps = np.empty(total)
+    meet = np.empty(total, dtype=np.bool_)
+    m, ar, t, tb = np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
+    n = 0
+    for r in range(start, stop):
+        ka, p, kb, q = cand[r, 0], cand[r, 1], cand[r, 2], cand[r, 3]
+        for x in range(count_a[ka]):
+            for y in range(count_b[kb]):
+                i, j = first_a[ka] + x, first_b[kb] + y
+                g = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
+                if g < margin:
+                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = i, j, p, q
+                    gaps[n] = g
+                    meet[n] = _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, margin,
+                                                m, ar, t, tb)
+                    n += 1
+    order = np.argsort(gaps[:n], kind="mergesort")
+    return rows[order], meet[order]
 
 
 def standing_sample(sw: Sweep, code: int) -> np.ndarray:
@@ -419,8 +438,8 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
                     break
                 n, r = divmod(int(k), CHUNK * CHUNK)
                 i, j, qa, qb = si[n, r // CHUNK], sj[n, r % CHUNK], pa[n], pb[n]
-                d = coal.distance(pair.parts[0][qa][1], coal.Transform3s(a.rot[i, qa], a.pos[i, qa]),
-                                  pair.parts[1][qb][1], coal.Transform3s(b.rot[j, qb], b.pos[j, qb]), req,
+                d = coal.distance(pair.parts[0][qa][1], placed(a, int(i), int(qa)),
+                                  pair.parts[1][qb][1], placed(b, int(j), int(qb)), req,
                                   coal.DistanceResult())
                 if d < best[0]:
                     best = [float(d), pair.arms[0].robot_names[qa], pair.arms[1].robot_names[qb]]
