@@ -96,6 +96,7 @@ CHUNK = 8  # consecutive samples bounded together by one box per part
 
 
 NEAR_BATCH = 512  # chunk pairs whose sample pairs are bounded together (any_timing_minimum)
+TOUCHING = 5e-324  # m, the least positive float: a box gap under it is 0 (boxes that touch)
 PROBES = 4  # sample pairs with the nearest boxes checked with coal before the separating-axis test
 
 
@@ -310,7 +311,7 @@ def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, ch
     if parts is None:
         parts = np.argwhere(np.ones((lo_a.shape[1], lo_b.shape[1]), dtype=bool))
     cand, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
-    start, size = 0, 16
+    start, size = 0, 2  # chunk pairs: 2, 8, 32, ... (2 was the quickest of 1, 2, 4 and 16 on the 240-joint cell)
     req = coal.DistanceRequest()
     geoms_a, geoms_b = [g for _, g, _, _ in pair.parts[0]], [g for _, g, _, _ in pair.parts[1]]
 
@@ -406,6 +407,7 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
         gap = gap.min(axis=(2, 3))  # (units of a, units of b): their nearest parts' boxes
         pairs += [(float(gap[i, j]), ca[i], cb[j]) for i in range(len(ca)) for j in range(len(cb))]
     pairs.sort(key=lambda g: g[0])
+    every = np.argwhere(np.ones((a.lo.shape[1], b.lo.shape[1]), dtype=bool)).T.copy()  # all part pairs
 
     def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
         return gap >= best[0] if best[0] > 0.0 else gap > 0.0
@@ -413,13 +415,13 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
     for gap, ca, cb in pairs:
         if beyond(gap):
             break
-        chunk_gap = box_gap(ca[2][:, :, None, None], ca[3][:, :, None, None], cb[2][None, None], cb[3][None, None])
-        cand = np.argwhere(~beyond(chunk_gap))
-        cand = cand[np.argsort(chunk_gap[tuple(cand.T)], kind="stable")]
+        # the chunk pairs not beyond the best so far (under it; touching where it is a contact), nearest first
+        cand, cand_gap = near_chunks(ca[2], ca[3], cb[2], cb[3], every[0], every[1],
+                                     best[0] if best[0] > 0.0 else TOUCHING)
         off = np.arange(CHUNK)
         for start in range(0, len(cand), NEAR_BATCH):  # chunk pairs, nearest boxes first
             part = cand[start:start + NEAR_BATCH]
-            if beyond(chunk_gap[tuple(part[0])]):
+            if beyond(cand_gap[start]):
                 break
             ka, pa, kb, pb = part.T
             si = np.minimum(ca[0][ka][:, None] + off, len(a.lo) - 1)  # (n, CHUNK) sample indices
