@@ -265,6 +265,37 @@ def test_flyby_never_carries_an_axis_past_its_limit(sample_robots):
     assert flew >= 9
 
 
+def test_the_cost_matrix_is_each_legs_own_estimate_both_ways(sample_cell, sample_robots):
+    """Every leg of a cost matrix (straight legs timed a row at a time, each once for both
+    directions) against ``ruckig_leg`` of that leg alone, to the bit; a straight leg and
+    its way back cost the same float, a routed one the same to rounding."""
+    from weldop.avoid.route import air_path, make_context
+    from weldop.collision.arm import build_arm_collision
+    from weldop.plan.costs import approach_point, cost_problem, piece_lengths, ruckig_leg
+    from weldop.plan.pipeline import candidates_of, reach
+
+    robot = sample_robots[0]
+    candidates = candidates_of(reach(sample_cell, [robot], [build_arm_collision(sample_cell, robot)]))
+    ids = [j.id for j in sample_cell.joints if candidates[(robot.task, j.id)]][:12]
+    ctx = make_context(sample_cell)
+    p = cost_problem(sample_cell, robot, ctx, ids, {}, candidates)
+    pts = {j: approach_point(sample_cell, j) for j in ids}
+    qs = {j: np.array([c.approach_q for c in candidates[(robot.task, j)]]) for j in ids}
+    methods = {}
+    for i, a in enumerate(ids):
+        for k, b in enumerate(ids):
+            if i != k:
+                air = air_path(ctx, pts[a], pts[b], None)
+                methods[(i, k)] = air.method
+                speed = sample_cell.process.tcp_speed
+                want = ruckig_leg(robot, qs[a], qs[b], piece_lengths(air, pts[a], pts[b]), speed)
+                assert p.cost[i, k] == want, (a, b, air.method)
+    straight = [ik for ik, m in methods.items() if m == "straight"]
+    assert straight and len(straight) < len(methods)  # straight legs and routed ones
+    assert all(p.cost[i, k] == p.cost[k, i] for i, k in straight)  # the same float both ways
+    np.testing.assert_allclose(p.cost, p.cost.T, rtol=1e-12)  # a route's pieces summed the other way round
+
+
 def test_the_straight_legs_kernel_gives_numpys_closed_form_to_the_bit():
     """The cost matrix's straight legs: the kernel's shortlist, timed by numpy, equals the
     numpy closed form over every candidate pair (bit for bit, so plans do not change)."""

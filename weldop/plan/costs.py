@@ -131,12 +131,27 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
         qb = home_q if b is None else qs[b]
         return ruckig_leg(robot, qa, qb, piece_lengths(air, pa, pb), v)
 
-    if model == "ruckig" and n > 1:
-        _straight_legs(robot, ctx, joint_ids, pts, qs, exact, memo, v, [pt_keys[j] for j in joint_ids])
+    # the legs with no route found yet either way: the quick route of b -> a is that of
+    # a -> b reversed (the same method and length), so one air_path gives both memo keys
+    quick = {}
     for i, a in enumerate(joint_ids):
-        for k, b in enumerate(joint_ids):
-            if i != k:
-                cost[i, k] = leg(a, b, pts[i], pts[k])
+        for k in range(i + 1, n):
+            b = joint_ids[k]
+            if (a, b) not in exact and (b, a) not in exact:
+                air = air_path(ctx, pts[i], pts[k], None, keys=(pt_keys[a], pt_keys[b]))
+                length = round(air.length, 9)
+                quick[(i, k)] = (air.method, (model, a, b, air.method, length), (model, b, a, air.method, length))
+    if model == "ruckig" and n > 1:
+        _straight_legs(robot, pts, [qs[j] for j in joint_ids], quick, memo, v)
+    for i, a in enumerate(joint_ids):
+        for k in range(i + 1, n):
+            b = joint_ids[k]
+            if (i, k) in quick:
+                _, there, back = quick[(i, k)]
+                cost[i, k] = memo[there] if there in memo else leg(a, b, pts[i], pts[k])
+                cost[k, i] = memo[back] if back in memo else leg(b, a, pts[k], pts[i])
+            else:
+                cost[i, k], cost[k, i] = leg(a, b, pts[i], pts[k]), leg(b, a, pts[k], pts[i])
     start = np.array([leg(None, b, home_p, pts[k]) for k, b in enumerate(joint_ids)])
     end = np.array([leg(a, None, pts[i], home_p) for i, a in enumerate(joint_ids)])
     if measured:
@@ -159,28 +174,27 @@ def apply_measured(joint_ids: list[int], cost: np.ndarray, start: np.ndarray, en
             cost[i, k], cost[k, i] = max(cost[i, k], t), max(cost[k, i], t)
 
 
-def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: list[np.ndarray], qs: dict,
-                   exact: dict, memo: dict, tcp_speed: float, point_keys: list[tuple]) -> None:
-    """``ruckig_leg`` of every straight joint-to-joint leg not yet in ``memo``, one row of
-    the matrix at a time (numpy over the other joints and all candidate pairs): the
-    cost matrix of a few hundred joints is otherwise seconds of Python calls."""
-    width = max(len(q) for q in qs.values())
+def _straight_legs(robot: Robot, pts: list[np.ndarray], qs: list[np.ndarray], quick: dict, memo: dict,
+                   tcp_speed: float) -> None:
+    """``ruckig_leg`` of every straight joint-to-joint leg of ``quick`` ((i, k), i < k ->
+    (the quick route's method, the memo keys of i -> k and k -> i)) not yet in ``memo``,
+    one row of the matrix at a time (numpy over the other joints and all candidate
+    pairs): the cost matrix of a few hundred joints is otherwise seconds of Python calls.
+    A leg and its way back are one time (the same route reversed, the same |joint
+    moves|, the same floats), so each row times only the joints after it and fills both
+    directions. ``qs``: each joint's candidates' approach configurations (rad)."""
+    width = max(len(q) for q in qs)
     # candidates padded to one width by repeating the first (the minimum is unchanged)
-    big_q = np.array([np.vstack([qs[j], np.repeat(qs[j][:1], width - len(qs[j]), axis=0)]) for j in joint_ids])
+    big_q = np.array([np.vstack([q, np.repeat(q[:1], width - len(q), axis=0)]) for q in qs])
     p = np.array(pts)
     v, a, jerk = robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits
-    for i, ja in enumerate(joint_ids):
-        ks, keys = [], []
-        for k, jb in enumerate(joint_ids):
-            if k == i or (ja, jb) in exact or (jb, ja) in exact:
-                continue
-            air = air_path(ctx, p[i], p[k], None, keys=(point_keys[i], point_keys[k]))
-            key = ("ruckig", ja, jb, air.method, round(air.length, 9))
-            if air.method in ("straight", "direct") and key not in memo:
-                ks.append(k)
-                keys.append(key)
-        if not ks:
-            continue
+    rows: dict[int, list] = {}
+    for (i, k), (method, key, back) in quick.items():
+        if method in ("straight", "direct") and (key not in memo or back not in memo):
+            rows.setdefault(i, []).append((k, key, back))
+    for i, row in rows.items():
+        ks = [k for k, _, _ in row]
+        keys = [(key, back) for _, key, back in row]
         length = np.linalg.norm(p[ks] - p[i], axis=1)
         ks = np.array(ks, dtype=np.int64)
         # the kernel shortlists each joint's quickest candidate pairs (its cube root is not
@@ -190,7 +204,8 @@ def _straight_legs(robot: Robot, ctx: AvoidContext, joint_ids: list[int], pts: l
         best = np.full(len(ks), np.inf)
         np.minimum.at(best, near[:, 0], rest_to_rest_time(dq, v, a, jerk))
         t = np.maximum(best, TCP_PEAK_RATIO * length / tcp_speed)
-        memo.update(zip(keys, t.tolist()))
+        for (key, back), time in zip(keys, t.tolist()):
+            memo[key] = memo[back] = time
 
 
 SHORTLIST = 1e-9  # relative: candidate pairs this close to the quickest are timed exactly
