@@ -15,19 +15,24 @@ def sol(q, conf=(0, 0, 0, 0)):
     return IKSolution(np.radians(q), conf)
 
 
+def rows(layers):
+    """The layers as ``_track`` takes them: each layer's solutions' joint values as rows."""
+    return [np.array([s.q for s in layer]) for layer in layers]
+
+
 def test_tracking_follows_continuity_not_confdata():
     start = sol([1.2, 10, 20, 0, 30, 0], (0, 0, 0, 0))
     layers = [[sol([0.2, 10, 20, 0, 30, 0], (0, 0, 0, 0)), sol([180.2, 10, 20, 0, 30, 0], (2, 0, 0, 0))],
               [sol([-0.8, 10, 20, 0, 30, 0], (-1, -1, 0, 0)), sol([179.2, 10, 20, 0, 30, 0], (1, 0, 0, 0))],
               [sol([-1.8, 10, 20, 0, 30, 0], (-1, -1, 0, 0))]]
-    path, done = _track(layers, start, math.radians(5))
+    path, done = _track(rows(layers), start, math.radians(5))
     assert done == 3 and abs(np.degrees(path[-1][0]) + 1.8) < 1e-9
 
 
 def test_tracking_stops_at_a_jump():
     start = sol([0, 10, 20, 0, 30, 0])
     layers = [[sol([1, 10, 20, 0, 30, 0])], [sol([1, 10, 20, 40, 30, -40])]]
-    path, done = _track(layers, start, math.radians(5))
+    path, done = _track(rows(layers), start, math.radians(5))
     assert done == 1 and len(path) == 2
 
 

@@ -65,15 +65,15 @@ def limit_margin(robot: Robot, q: np.ndarray) -> tuple[float, int]:
     return float(margins[i]), i
 
 
-def _track(layers: list[list[IKSolution]], start: IKSolution, max_step: float) -> tuple[list[np.ndarray], int]:
-    """Follow ``start`` through the sampled IK layers by joint continuity: the nearest
-    solution of each layer, if no joint moves more than ``max_step``. Returns the joint
-    path and the number of layers followed (== len(layers) when complete)."""
+def _track(layers: list[np.ndarray], start: IKSolution, max_step: float) -> tuple[list[np.ndarray], int]:
+    """Follow ``start`` through the sampled IK layers (each layer's solutions as rows of
+    joint values, rad) by joint continuity: the nearest solution of each layer, if no
+    joint moves more than ``max_step``. Returns the joint path and the number of layers
+    followed (== len(layers) when complete)."""
     path = [start.q]
-    for k, sols in enumerate(layers):
-        if not sols:
+    for k, qs in enumerate(layers):
+        if not len(qs):
             return path, k
-        qs = np.array([s.q for s in sols])
         steps = np.max(np.abs(qs - path[-1]), axis=1)
         best = int(np.argmin(steps))
         if steps[best] > max_step:
@@ -99,13 +99,19 @@ def joint_reach(cell: Cell, robot: Robot, arm: ArmCollision, joint: WeldJoint,
     out = []
     for tong in allowed_poses(joint):
         # samples from the weld point out to the approach point (the retract path)
-        poses = [wobj @ weld_tcp_pose(joint, tong, d * k / n) for k in range(n + 1)]
+        at_weld = weld_tcp_pose(joint, tong)  # the TCP keeps its orientation along the line
+        poses = []
+        for k in range(n + 1):
+            pose = at_weld.copy()
+            pose[:3, 3] = joint.position + (d * k / n) * joint.normal  # as weld_tcp_pose(joint, tong, d * k / n)
+            poses.append(wobj @ pose)
         layers = [ik_all(robot, p) for p in poses]
+        layer_qs = [np.array([s.q for s in sols]) for sols in layers[1:]]
         cands: list[Candidate] = []
         reason, furthest, worst = "", -1, None
         seen: dict[tuple, object] = {}
         for w in layers[0]:
-            path, done = _track(layers[1:], w, options.max_joint_step)
+            path, done = _track(layer_qs, w, options.max_joint_step)
             if done < n:
                 furthest = max(furthest, done)
                 continue
