@@ -1,8 +1,8 @@
 """The oriented-box bounds the robot-robot distance searches cull with, against coal's
 exact box distances on random boxes: the separating-axis test never calls boxes apart
 that are nearer, and the projection gap never exceeds the distance; the sample and
-chunk kernels against the array code; the robot-robot distance against coal on every
-part pair."""
+chunk kernels against array code; the robot-robot distance against coal on every part
+pair."""
 
 import copy
 
@@ -14,7 +14,24 @@ from conftest import BASE, write_cell
 from weldop.cell import load_cell
 from weldop.collision.arm import build_arm_collision
 from weldop.kinematics import load_robot
-from weldop.collision.pair import PairDistance, obb_apart, obb_gap
+from weldop.collision.pair import PairDistance, _grown_boxes_meet, _obb_gap
+
+
+def obb_gap(ca, ra, ha, cb, rb, hb):
+    """The kernels' oriented-box gap (``_obb_gap``) of box pairs k (centres (N, 3), axes as
+    the columns of (N, 3, 3), half extents (N, 3)), one pair at a time."""
+    r, ar, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
+    return np.array([_obb_gap(0, 0, 0, 0, ca[k][None, None], ra[k][None, None], ha[k][None], cb[k][None, None],
+                              rb[k][None, None], hb[k][None], r, ar, t) for k in range(len(ca))])
+
+
+def obb_apart(ca, ra, ha, cb, rb, hb):
+    """The kernels' separating-axis test (``_grown_boxes_meet`` grown by nothing): True where
+    an axis parts the boxes."""
+    r, ar, t, tb = np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
+    return np.array([not _grown_boxes_meet(0, 0, 0, 0, ca[k][None, None], ra[k][None, None], ha[k][None],
+                                           cb[k][None, None], rb[k][None, None], hb[k][None], 0.0, r, ar, t, tb)
+                     for k in range(len(ca))])
 
 
 def random_rotations(rng, n):
@@ -107,6 +124,60 @@ def test_the_sample_kernel_gives_the_array_tests_answers():
                       centre[1][j, q], rot[1][j, q], half[1][q] + 0.5 * margin)
     np.testing.assert_array_equal(meet, ~apart)
     assert 0.1 < meet.mean() < 0.9 and len(rows) < sum(count[c[0]] * count[c[2]] for c in cand[3:30])
+
+
+def test_the_bound_kernel_keeps_the_rows_under_the_best_nearest_bound_first():
+    """``sample_bounds``: the sample pairs whose boxes are under the best so far (touching
+    where it is 0), each bounded by the larger of the boxes' gap and the oriented boxes'
+    (never above coal's distance of the two boxes), nearest bound first, ties in row order."""
+    from weldop.collision.pair import box_gap, sample_bounds
+
+    rng = np.random.default_rng(13)
+    s, parts = 32, 2
+    centre = [rng.uniform(-0.4, 0.4, (s, parts, 3)) for _ in range(2)]
+    rot = [random_rotations(rng, s * parts).reshape(s, parts, 3, 3) for _ in range(2)]
+    half = [rng.uniform(0.01, 0.15, (parts, 3)) for _ in range(2)]
+    ext = [np.einsum("spij,pj->spi", np.abs(r), h) for r, h in zip(rot, half)]
+    lo = [c - e for c, e in zip(centre, ext)]
+    hi = [c + e for c, e in zip(centre, ext)]
+    first, count = np.arange(0, s, 8), np.array([8, 8, 5, 8])
+    cand = np.array([(ka, p, kb, q) for ka in range(4) for p in range(parts) for kb in range(4) for q in range(parts)])
+    req = coal.DistanceRequest()
+    for best in (np.inf, 0.2, 0.0):
+        rows, bound = sample_bounds(cand, first, count, first, count, lo[0], hi[0], centre[0], rot[0], half[0],
+                                    lo[1], hi[1], centre[1], rot[1], half[1], best)
+        want = np.array([(first[ka] + x, first[kb] + y, p, q) for ka, p, kb, q in cand
+                         for x in range(count[ka]) for y in range(count[kb])])
+        i, j, p, q = want.T
+        gap = box_gap(lo[0][i, p], hi[0][i, p], lo[1][j, q], hi[1][j, q])
+        keep = gap < best if best > 0 else gap <= 0
+        want, gap = want[keep], gap[keep]
+        i, j, p, q = want.T
+        obb = obb_gap(centre[0][i, p], rot[0][i, p], half[0][p], centre[1][j, q], rot[1][j, q], half[1][q])
+        want_bound = np.maximum(gap, obb)
+        order = np.argsort(want_bound, kind="stable")
+        np.testing.assert_array_equal(rows, want[order])
+        np.testing.assert_array_equal(bound, want_bound[order])
+        assert len(rows) > 10 and (best == np.inf or len(rows) < s * s * parts * parts)
+        for (i, j, p, q), g in zip(rows[:200], bound[:200]):
+            exact = coal.distance(coal.Box(*(2 * half[0][p])), coal.Transform3s(rot[0][i, p], centre[0][i, p]),
+                                  coal.Box(*(2 * half[1][q])), coal.Transform3s(rot[1][j, q], centre[1][j, q]), req,
+                                  coal.DistanceResult())
+            assert g <= max(exact, 0.0) + 1e-9
+
+
+def test_the_nearest_part_boxes_kernel_gives_the_array_minimum():
+    """``nearest_part_boxes`` against ``box_gap`` over every part pair, the minimum taken
+    by numpy: the same gaps to the bit."""
+    from weldop.collision.pair import box_gap, nearest_part_boxes
+
+    rng = np.random.default_rng(14)
+    lo_a, lo_b = rng.uniform(-1, 1, (9, 3, 3)), rng.uniform(-1, 1, (7, 4, 3))
+    hi_a, hi_b = lo_a + rng.uniform(0, 0.5, lo_a.shape), lo_b + rng.uniform(0, 0.5, lo_b.shape)
+    want = box_gap(lo_a[:, None, :, None], hi_a[:, None, :, None], lo_b[None, :, None], hi_b[None, :, None])
+    got = nearest_part_boxes(lo_a, hi_a, lo_b, hi_b)
+    np.testing.assert_array_equal(got, want.min(axis=(2, 3)))
+    assert (got == 0).any() and (got > 0).any()
 
 
 def test_the_chunk_kernel_gives_the_array_gaps():

@@ -178,51 +178,6 @@ def box_gap(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:
     return np.sqrt(np.sum(d * d, axis=-1))
 
 
-def _separating_axes(ca, ra, ha, cb, rb, hb):
-    """The 15 separating axes of pairs of oriented boxes (centres (N, 3), axes as the
-    columns of (N, 3, 3), half extents (N, 3)): per axis (centre offset projected,
-    the boxes' projected radii summed, the axis's length), the lengths those two use
-    (face axes 1, edge axes |a_i x b_j| as computed); rounding is counted against a gap."""
-    rat = ra.transpose(0, 2, 1)
-    r = rat @ rb  # a_i . b_j
-    t = (rat @ (cb - ca)[:, :, None])[:, :, 0]  # centre offset in a's axes
-    ar = np.abs(r) + 1e-9
-    one = np.ones(len(t))
-    for i in range(3):  # a's faces
-        yield np.abs(t[:, i]), ha[:, i] + (ar[:, i, :] * hb).sum(axis=1), one
-    tb = (t[:, None, :] @ r)[:, 0, :]
-    rb_sum = (ha[:, None, :] @ ar)[:, 0, :]
-    for j in range(3):  # b's faces
-        yield np.abs(tb[:, j]), rb_sum[:, j] + hb[:, j], one
-    for i in range(3):  # edge pairs
-        i1, i2 = (i + 1) % 3, (i + 2) % 3
-        for j in range(3):
-            j1, j2 = (j + 1) % 3, (j + 2) % 3
-            lhs = np.abs(t[:, i2] * r[:, i1, j] - t[:, i1] * r[:, i2, j])
-            rhs = (ha[:, i1] * ar[:, i2, j] + ha[:, i2] * ar[:, i1, j]
-                   + hb[:, j1] * ar[:, i, j2] + hb[:, j2] * ar[:, i, j1])
-            yield lhs, rhs, np.hypot(r[:, i1, j], r[:, i2, j])
-
-
-def obb_apart(ca, ra, ha, cb, rb, hb) -> np.ndarray:
-    """Separating-axis test of oriented boxes (as ``_separating_axes``): True where one
-    of the 15 axes finds them apart."""
-    apart = np.zeros(len(ca), dtype=bool)
-    for lhs, rhs, _ in _separating_axes(ca, ra, ha, cb, rb, hb):
-        apart |= lhs > rhs
-    return apart
-
-
-def obb_gap(ca, ra, ha, cb, rb, hb) -> np.ndarray:
-    """A lower bound (m) of the distance between oriented boxes: the largest gap between
-    their projections on the 15 separating axes (0 where none separates them; edge axes
-    of nearly parallel edges, under 1e-6 long, left out)."""
-    gap = np.zeros(len(ca))
-    for lhs, rhs, length in _separating_axes(ca, ra, ha, cb, rb, hb):
-        gap = np.maximum(gap, np.where(length > 1e-6, (lhs - rhs) / np.maximum(length, 1e-6), 0.0))
-    return gap
-
-
 @njit(cache=True)
 def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
     """``box_gap`` of box (i, p) of a and box (j, q) of b ((boxes, parts, 3) bounds), the
@@ -232,6 +187,21 @@ def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
         d = max(0.0, max(lo_b[j, q, x] - hi_a[i, p, x], lo_a[i, p, x] - hi_b[j, q, x]))
         acc += d * d
     return np.sqrt(acc)
+
+
+@njit(cache=True)
+def nearest_part_boxes(lo_a, hi_a, lo_b, hi_b):
+    """(A, B): the smallest ``box_gap`` (m, its arithmetic) between any part's box of a's
+    set k (lo, hi: (A, parts, 3)) and any of b's set m."""
+    out = np.empty((lo_a.shape[0], lo_b.shape[0]))
+    for k in range(lo_a.shape[0]):
+        for m in range(lo_b.shape[0]):
+            best = np.inf
+            for p in range(lo_a.shape[1]):
+                for q in range(lo_b.shape[1]):
+                    best = min(best, _box_gap(lo_a, hi_a, k, p, lo_b, hi_b, m, q))
+            out[k, m] = best
+    return out
 
 
 @njit(cache=True)
@@ -266,9 +236,9 @@ def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
 @njit(cache=True)
 def _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, margin, r, ar, t, tb):
     """Whether the oriented boxes of part p of a at sample i and part q of b at sample j,
-    grown by half the margin each, meet (not ``obb_apart``); r, ar (3, 3), t, tb (3):
-    scratch. One pass instead of the 15 array passes per call of ``obb_apart``, on the
-    arithmetic of ``_separating_axes``."""
+    grown by half the margin each, meet: no one of the 15 separating axes (the 3 face
+    normals of each, the 9 cross products of an edge of each) parts them; r, ar (3, 3),
+    t, tb (3): scratch. |a_i . b_j| carries 1e-9 more, so rounding is counted against a gap."""
     ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin
     hb0, hb1, hb2 = half_b[q, 0] + 0.5 * margin, half_b[q, 1] + 0.5 * margin, half_b[q, 2] + 0.5 * margin
     ha = (ha0, ha1, ha2)
@@ -383,6 +353,73 @@ def near_sample_pairs(cand, start, stop, first_a, count_a, first_b, count_b, lo_
     return rows[order], meet[order]
 
 
+@njit(cache=True)
+def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar, t):
+    """A lower bound (m) of the distance between the oriented boxes of part p of a at
+    sample i and part q of b at sample j (r, ar (3, 3) and t (3): scratch): the largest
+    gap between their projections on the 15 separating axes of ``_grown_boxes_meet``
+    (0 where none parts them; edge axes of nearly parallel edges, under 1e-6 long, left
+    out: there the computed cross product is mostly rounding)."""
+    for x in range(3):
+        for y in range(3):
+            r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
+                + rot_a[i, p, 2, x] * rot_b[j, q, 2, y]
+            ar[x, y] = abs(r[x, y]) + 1e-9
+    for x in range(3):
+        t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
+            + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
+            + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
+    gap = 0.0
+    for x in range(3):  # a's faces
+        gap = max(gap, abs(t[x]) - (half_a[p, x] + (ar[x, 0] * half_b[q, 0] + ar[x, 1] * half_b[q, 1]
+                                                     + ar[x, 2] * half_b[q, 2])))
+    for y in range(3):  # b's faces
+        tb = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
+        rb = half_a[p, 0] * ar[0, y] + half_a[p, 1] * ar[1, y] + half_a[p, 2] * ar[2, y]
+        gap = max(gap, abs(tb) - (rb + half_b[q, y]))
+    for x in range(3):  # edge pairs
+        x1, x2 = (x + 1) % 3, (x + 2) % 3
+        for y in range(3):
+            y1, y2 = (y + 1) % 3, (y + 2) % 3
+            length = math.hypot(r[x1, y], r[x2, y])
+            if length > 1e-6:
+                lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
+                rhs = half_a[p, x1] * ar[x2, y] + half_a[p, x2] * ar[x1, y] + half_b[q, y1] * ar[x, y2] \
+                    + half_b[q, y2] * ar[x, y1]
+                gap = max(gap, (lhs - rhs) / length)
+    return gap
+
+
+@njit(cache=True)
+def sample_bounds(cand, first_a, count_a, first_b, count_b, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b, centre_b,
+                  rot_b, half_b, best):
+    """The (sample of a, sample of b, part of a, part of b) rows of the candidate (chunk of
+    a, part, chunk of b, part) rows ``cand`` whose boxes (``box_gap``) are not beyond
+    ``best`` (m: under it, or touching where it is not positive), with a lower bound of
+    their distance (the boxes' gap, or the oriented boxes' ``_obb_gap`` where larger),
+    nearest bound first, ties in row order with a's samples outer."""
+    total = 0
+    for r in range(len(cand)):
+        total += count_a[cand[r, 0]] * count_b[cand[r, 2]]
+    rows = np.empty((total, 4), dtype=np.int64)
+    bound = np.empty(total)
+    m, ar, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
+    n = 0
+    for r in range(len(cand)):
+        ka, p, kb, q = cand[r, 0], cand[r, 1], cand[r, 2], cand[r, 3]
+        for x in range(count_a[ka]):
+            for y in range(count_b[kb]):
+                i, j = first_a[ka] + x, first_b[kb] + y
+                g = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
+                if (g >= best) if best > 0.0 else (g > 0.0):
+                    continue
+                rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = i, j, p, q
+                bound[n] = max(g, _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, m, ar, t))
+                n += 1
+    order = np.argsort(bound[:n], kind="mergesort")
+    return rows[order], bound[order]
+
+
 def standing_sample(sw: Sweep, code: int) -> np.ndarray:
     """The sample index of a robot standing at the start of unit -1 - code (at its end if past the last)."""
     k = -1 - code
@@ -403,8 +440,7 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
         cb = [b.chunks[j] if j >= 0 else chunk_boxes(b, standing_sample(b, j)) for j in ub]
         lo_a, hi_a = np.array([c[2].min(axis=0) for c in ca]), np.array([c[3].max(axis=0) for c in ca])
         lo_b, hi_b = np.array([c[2].min(axis=0) for c in cb]), np.array([c[3].max(axis=0) for c in cb])
-        gap = box_gap(lo_a[:, None, :, None], hi_a[:, None, :, None], lo_b[None, :, None], hi_b[None, :, None])
-        gap = gap.min(axis=(2, 3))  # (units of a, units of b): their nearest parts' boxes
+        gap = nearest_part_boxes(lo_a, hi_a, lo_b, hi_b)  # (units of a, units of b)
         pairs += [(float(gap[i, j]), ca[i], cb[j]) for i in range(len(ca)) for j in range(len(cb))]
     pairs.sort(key=lambda g: g[0])
     every = np.argwhere(np.ones((a.lo.shape[1], b.lo.shape[1]), dtype=bool)).T.copy()  # all part pairs
@@ -418,33 +454,21 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
         # the chunk pairs not beyond the best so far (under it; touching where it is a contact), nearest first
         cand, cand_gap = near_chunks(ca[2], ca[3], cb[2], cb[3], every[0], every[1],
                                      best[0] if best[0] > 0.0 else TOUCHING)
-        off = np.arange(CHUNK)
         for start in range(0, len(cand), NEAR_BATCH):  # chunk pairs, nearest boxes first
-            part = cand[start:start + NEAR_BATCH]
             if beyond(cand_gap[start]):
                 break
-            ka, pa, kb, pb = part.T
-            si = np.minimum(ca[0][ka][:, None] + off, len(a.lo) - 1)  # (n, CHUNK) sample indices
-            sj = np.minimum(cb[0][kb][:, None] + off, len(b.lo) - 1)
-            valid = (off < ca[1][ka][:, None])[:, :, None] & (off < cb[1][kb][:, None])[:, None, :]
-            g = box_gap(a.lo[si, pa[:, None]][:, :, None], a.hi[si, pa[:, None]][:, :, None],
-                        b.lo[sj, pb[:, None]][:, None], b.hi[sj, pb[:, None]][:, None])
-            g = np.where(valid, g, np.inf).reshape(-1)
-            near = np.nonzero(~beyond(g))[0]  # the parts' oriented boxes bound the distance more tightly
-            n, r = divmod(near, CHUNK * CHUNK)
-            i, j, qa, qb = si[n, r // CHUNK], sj[n, r % CHUNK], pa[n], pb[n]
-            g[near] = np.maximum(g[near], obb_gap(a.obb_centre[i, qa], a.rot[i, qa], a.half[qa],
-                                                  b.obb_centre[j, qb], b.rot[j, qb], b.half[qb]))
-            for k in np.argsort(g, kind="stable"):
-                if beyond(g[k]):
-                    break
-                n, r = divmod(int(k), CHUNK * CHUNK)
-                i, j, qa, qb = si[n, r // CHUNK], sj[n, r % CHUNK], pa[n], pb[n]
-                d = coal.distance(pair.parts[0][qa][1], placed(a, int(i), int(qa)),
-                                  pair.parts[1][qb][1], placed(b, int(j), int(qb)), req,
-                                  coal.DistanceResult())
-                if d < best[0]:
-                    best = [float(d), pair.arms[0].robot_names[qa], pair.arms[1].robot_names[qb]]
+            rows, bounds = sample_bounds(cand[start:start + NEAR_BATCH], ca[0], ca[1], cb[0], cb[1], a.lo, a.hi,
+                                         a.obb_centre, a.rot, a.half, b.lo, b.hi, b.obb_centre, b.rot, b.half, best[0])
+            first, step = 0, 64
+            while first < len(rows) and not beyond(bounds[first]):  # nearest bounds first, in growing runs
+                for (i, j, qa, qb), g in zip(rows[first:first + step].tolist(), bounds[first:first + step].tolist()):
+                    if beyond(g):
+                        break
+                    d = coal.distance(pair.parts[0][qa][1], placed(a, i, qa), pair.parts[1][qb][1], placed(b, j, qb),
+                                      req, coal.DistanceResult())
+                    if d < best[0]:
+                        best = [float(d), pair.arms[0].robot_names[qa], pair.arms[1].robot_names[qb]]
+                first, step = first + step, step * 4
     if not best[1]:
         return math.inf, "", ""
     return best[0], best[1], best[2]
