@@ -93,25 +93,21 @@ def _late_kernels() -> list:
     from weldop.collision import pair
     from weldop.plan import interlock
 
-    return [pair.near_chunks, pair.near_sample_pairs, pair.nearest_part_boxes, pair.sample_bounds,
-            interlock._rendezvous_dp]
+    return [pair.near_chunks, pair.near_sample_pairs, interlock._rendezvous_dp]
 
 
 def compile_late() -> None:
     """The coordination's kernels, through one sample pair and a one-unit rendezvous."""
     import numpy as np
 
-    from weldop.collision.pair import near_chunks, near_sample_pairs, nearest_part_boxes, sample_bounds
+    from weldop.collision.pair import near_chunks, near_sample_pairs
     from weldop.plan.interlock import Conflicts, schedule_syncs
 
     one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))
     rot = np.eye(3)[None, None].copy()
     rows, _ = near_chunks(box, box, box, box, one, one, 0.01)
     near_sample_pairs(rows, 0, 1, one, one + 1, one, one + 1, box, box, box, rot, np.ones((1, 3)), box, box, box, rot,
-                      np.ones((1, 3)), 0.01)
-    nearest_part_boxes(box, box, box, box)
-    sample_bounds(rows, one, one + 1, one, one + 1, box, box, box, rot, np.ones((1, 3)), box, box, box, rot,
-                  np.ones((1, 3)), 0.01)
+                      np.ones((1, 3)), 0.01, 0.01)
     conf = Conflicts(np.array([[True]]), np.zeros((2, 1), bool), np.zeros((1, 2), bool), {})
     schedule_syncs(conf, np.array([1.0]), np.array([1.0]))
 

@@ -14,7 +14,7 @@ from conftest import BASE, write_cell
 from weldop.cell import load_cell
 from weldop.collision.arm import build_arm_collision
 from weldop.kinematics import load_robot
-from weldop.collision.pair import PairDistance, _grown_boxes_meet, _obb_gap
+from weldop.collision.pair import PairDistance, _obb_gap
 
 
 def obb_gap(ca, ra, ha, cb, rb, hb):
@@ -22,16 +22,7 @@ def obb_gap(ca, ra, ha, cb, rb, hb):
     the columns of (N, 3, 3), half extents (N, 3)), one pair at a time."""
     r, ar, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
     return np.array([_obb_gap(0, 0, 0, 0, ca[k][None, None], ra[k][None, None], ha[k][None], cb[k][None, None],
-                              rb[k][None, None], hb[k][None], r, ar, t) for k in range(len(ca))])
-
-
-def obb_apart(ca, ra, ha, cb, rb, hb):
-    """The kernels' separating-axis test (``_grown_boxes_meet`` grown by nothing): True where
-    an axis parts the boxes."""
-    r, ar, t, tb = np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
-    return np.array([not _grown_boxes_meet(0, 0, 0, 0, ca[k][None, None], ra[k][None, None], ha[k][None],
-                                           cb[k][None, None], rb[k][None, None], hb[k][None], 0.0, r, ar, t, tb)
-                     for k in range(len(ca))])
+                              rb[k][None, None], hb[k][None], r, ar, t, np.inf) for k in range(len(ca))])
 
 
 def random_rotations(rng, n):
@@ -56,8 +47,6 @@ def test_oriented_box_bounds_against_exact_distances():
     assert 0.2 < apart.mean() < 0.8  # both cases occur
     assert np.all(gap[~apart] == 0.0)
     assert np.median(gap[apart] / exact[apart]) > 0.5  # a useful bound, not just zero
-    # the test is exact for touching/penetrating boxes: never "apart" when they overlap
-    assert not np.any(obb_apart(ca, ra, ha, cb, rb, hb) & ~apart)
 
 
 def rotation(axis, angle):
@@ -92,9 +81,10 @@ def test_the_gap_bound_holds_for_nearly_parallel_edges():
 
 
 def test_the_sample_kernel_gives_the_array_tests_answers():
-    """``near_sample_pairs`` (one pass per sample pair) against ``box_gap`` and ``obb_apart``
-    (array passes) on random placements and chunks: the same rows, nearest first (ties in
-    row order, a's samples outer), the same pairs kept by the grown oriented boxes."""
+    """``near_sample_pairs`` (one pass per sample pair) against ``box_gap`` (array passes)
+    on random placements and chunks: the same rows in row order (a's samples outer) and
+    gaps to the bit; each bound the larger of the gap and the oriented boxes' gap, never
+    above coal's distance of the two boxes."""
     from weldop.collision.pair import box_gap, near_sample_pairs
 
     rng = np.random.default_rng(11)
@@ -109,66 +99,34 @@ def test_the_sample_kernel_gives_the_array_tests_answers():
     count = np.minimum(8, s - first) - np.array([0] * 6 + [3, 5])
     cand = np.stack([rng.integers(0, 8, 40), rng.integers(0, parts, 40), rng.integers(0, 8, 40),
                      rng.integers(0, parts, 40)], axis=1)
-    cand[5] = cand[4]  # a repeated row: ties in row order
     want = np.array([(first[ka] + x, first[kb] + y, p, q) for ka, p, kb, q in cand[3:30]
                      for x in range(count[ka]) for y in range(count[kb])])
     gap = box_gap(lo[0][want[:, 0], want[:, 2]], hi[0][want[:, 0], want[:, 2]], lo[1][want[:, 1], want[:, 3]],
                   hi[1][want[:, 1], want[:, 3]])
     want, gap = want[gap < margin], gap[gap < margin]
-    want = want[np.argsort(gap, kind="stable")]
-    rows, meet = near_sample_pairs(cand, 3, 30, first, count, first, count, lo[0], hi[0], centre[0], rot[0], half[0],
-                                   lo[1], hi[1], centre[1], rot[1], half[1], margin)
+    rows, gaps, bounds = near_sample_pairs(cand, 3, 30, first, count, first, count, lo[0], hi[0], centre[0], rot[0],
+                                           half[0], lo[1], hi[1], centre[1], rot[1], half[1], margin, np.inf)
     np.testing.assert_array_equal(rows, want)
+    np.testing.assert_array_equal(gaps, gap)
     i, j, p, q = want.T
-    apart = obb_apart(centre[0][i, p], rot[0][i, p], half[0][p] + 0.5 * margin,
-                      centre[1][j, q], rot[1][j, q], half[1][q] + 0.5 * margin)
-    np.testing.assert_array_equal(meet, ~apart)
-    assert 0.1 < meet.mean() < 0.9 and len(rows) < sum(count[c[0]] * count[c[2]] for c in cand[3:30])
-
-
-def test_the_bound_kernel_keeps_the_rows_under_the_best_nearest_bound_first():
-    """``sample_bounds``: the sample pairs whose boxes are under the best so far (touching
-    where it is 0), each bounded by the larger of the boxes' gap and the oriented boxes'
-    (never above coal's distance of the two boxes), nearest bound first, ties in row order."""
-    from weldop.collision.pair import box_gap, sample_bounds
-
-    rng = np.random.default_rng(13)
-    s, parts = 32, 2
-    centre = [rng.uniform(-0.4, 0.4, (s, parts, 3)) for _ in range(2)]
-    rot = [random_rotations(rng, s * parts).reshape(s, parts, 3, 3) for _ in range(2)]
-    half = [rng.uniform(0.01, 0.15, (parts, 3)) for _ in range(2)]
-    ext = [np.einsum("spij,pj->spi", np.abs(r), h) for r, h in zip(rot, half)]
-    lo = [c - e for c, e in zip(centre, ext)]
-    hi = [c + e for c, e in zip(centre, ext)]
-    first, count = np.arange(0, s, 8), np.array([8, 8, 5, 8])
-    cand = np.array([(ka, p, kb, q) for ka in range(4) for p in range(parts) for kb in range(4) for q in range(parts)])
+    np.testing.assert_array_equal(bounds, np.maximum(gap, obb_gap(centre[0][i, p], rot[0][i, p], half[0][p],
+                                                                 centre[1][j, q], rot[1][j, q], half[1][q])))
+    assert 0.1 < (bounds < margin).mean() < 0.9 and len(rows) < sum(count[c[0]] * count[c[2]] for c in cand[3:30])
+    _, _, enough = near_sample_pairs(cand, 3, 30, first, count, first, count, lo[0], hi[0], centre[0], rot[0], half[0],
+                                     lo[1], hi[1], centre[1], rot[1], half[1], margin, margin)
+    np.testing.assert_array_equal(enough < margin, bounds < margin)  # stopped at the margin: the same pairs kept
+    np.testing.assert_array_equal(enough[bounds < margin], bounds[bounds < margin])
     req = coal.DistanceRequest()
-    for best in (np.inf, 0.2, 0.0):
-        rows, bound = sample_bounds(cand, first, count, first, count, lo[0], hi[0], centre[0], rot[0], half[0],
-                                    lo[1], hi[1], centre[1], rot[1], half[1], best)
-        want = np.array([(first[ka] + x, first[kb] + y, p, q) for ka, p, kb, q in cand
-                         for x in range(count[ka]) for y in range(count[kb])])
-        i, j, p, q = want.T
-        gap = box_gap(lo[0][i, p], hi[0][i, p], lo[1][j, q], hi[1][j, q])
-        keep = gap < best if best > 0 else gap <= 0
-        want, gap = want[keep], gap[keep]
-        i, j, p, q = want.T
-        obb = obb_gap(centre[0][i, p], rot[0][i, p], half[0][p], centre[1][j, q], rot[1][j, q], half[1][q])
-        want_bound = np.maximum(gap, obb)
-        order = np.argsort(want_bound, kind="stable")
-        np.testing.assert_array_equal(rows, want[order])
-        np.testing.assert_array_equal(bound, want_bound[order])
-        assert len(rows) > 10 and (best == np.inf or len(rows) < s * s * parts * parts)
-        for (i, j, p, q), g in zip(rows[:200], bound[:200]):
-            exact = coal.distance(coal.Box(*(2 * half[0][p])), coal.Transform3s(rot[0][i, p], centre[0][i, p]),
-                                  coal.Box(*(2 * half[1][q])), coal.Transform3s(rot[1][j, q], centre[1][j, q]), req,
-                                  coal.DistanceResult())
-            assert g <= max(exact, 0.0) + 1e-9
+    for (i, j, p, q), g in zip(rows[:300], bounds[:300]):
+        exact = coal.distance(coal.Box(*(2 * half[0][p])), coal.Transform3s(rot[0][i, p], centre[0][i, p]),
+                              coal.Box(*(2 * half[1][q])), coal.Transform3s(rot[1][j, q], centre[1][j, q]), req,
+                              coal.DistanceResult())
+        assert g <= max(exact, 0.0) + 1e-9
 
 
-def test_the_nearest_part_boxes_kernel_gives_the_array_minimum():
-    """``nearest_part_boxes`` against ``box_gap`` over every part pair, the minimum taken
-    by numpy: the same gaps to the bit."""
+def test_the_nearest_part_boxes_are_the_minimum_over_every_part_pair():
+    """``nearest_part_boxes`` (one part pair at a time) against ``box_gap`` over every part
+    pair at once: the same gaps to the bit."""
     from weldop.collision.pair import box_gap, nearest_part_boxes
 
     rng = np.random.default_rng(14)
@@ -181,10 +139,10 @@ def test_the_nearest_part_boxes_kernel_gives_the_array_minimum():
 
 
 def test_the_chunk_kernel_gives_the_array_gaps():
-    """``near_chunks`` against ``box_gap`` over every (chunk, part, chunk, part): the same
-    rows below the margin, nearest first and ties in row order, with the same gaps to the
-    bit; only the part pairs asked for, in any order."""
-    from weldop.collision.pair import box_gap, near_chunks
+    """``nearest_chunks`` (the kernel's rows, sorted) against ``box_gap`` over every (chunk,
+    part, chunk, part): the same rows below the margin, nearest first and ties in row
+    order, with the same gaps to the bit; only the part pairs asked for."""
+    from weldop.collision.pair import box_gap, nearest_chunks
 
     rng = np.random.default_rng(12)
     for parts_a, parts_b in ((3, 4), (1, 2)):
@@ -195,12 +153,12 @@ def test_the_chunk_kernel_gives_the_array_gaps():
         want = np.argwhere(gap < 0.3)  # (ka, pa, kb, pb), in row order
         want = want[np.argsort(gap[tuple(want.T)], kind="stable")]
         pairs = np.argwhere(np.ones((parts_a, parts_b), dtype=bool))
-        rows, gaps = near_chunks(lo_a, hi_a, lo_b, hi_b, pairs[:, 0].copy(), pairs[:, 1].copy(), 0.3)
+        rows, gaps = nearest_chunks(lo_a, hi_a, lo_b, hi_b, pairs[:, 0].copy(), pairs[:, 1].copy(), 0.3)
         np.testing.assert_array_equal(rows, want)
         np.testing.assert_array_equal(gaps, gap[tuple(want.T)])
         assert 0 < len(rows) < gap.size
-        some = pairs[::2][::-1]  # only some part pairs, in another order
-        rows2, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, some[:, 0].copy(), some[:, 1].copy(), 0.3)
+        some = pairs[::2]  # only some part pairs
+        rows2, _ = nearest_chunks(lo_a, hi_a, lo_b, hi_b, some[:, 0].copy(), some[:, 1].copy(), 0.3)
         kept = [tuple(r) for r in rows if any((r[1], r[3]) == tuple(p) for p in some)]
         assert [tuple(r) for r in rows2] == kept
 

@@ -189,18 +189,14 @@ def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
     return np.sqrt(acc)
 
 
-@njit(cache=True)
-def nearest_part_boxes(lo_a, hi_a, lo_b, hi_b):
-    """(A, B): the smallest ``box_gap`` (m, its arithmetic) between any part's box of a's
-    set k (lo, hi: (A, parts, 3)) and any of b's set m."""
-    out = np.empty((lo_a.shape[0], lo_b.shape[0]))
-    for k in range(lo_a.shape[0]):
-        for m in range(lo_b.shape[0]):
-            best = np.inf
-            for p in range(lo_a.shape[1]):
-                for q in range(lo_b.shape[1]):
-                    best = min(best, _box_gap(lo_a, hi_a, k, p, lo_b, hi_b, m, q))
-            out[k, m] = best
+def nearest_part_boxes(lo_a, hi_a, lo_b, hi_b) -> np.ndarray:
+    """(A, B): the smallest ``box_gap`` (m) between any part's box of a's set k (lo, hi:
+    (A, parts, 3)) and any of b's set m; one part pair at a time (an array over every
+    part pair at once is hundreds of MB on a few hundred units)."""
+    out = np.full((lo_a.shape[0], lo_b.shape[0]), np.inf)
+    for p in range(lo_a.shape[1]):
+        for q in range(lo_b.shape[1]):
+            np.minimum(out, box_gap(lo_a[:, None, p], hi_a[:, None, p], lo_b[None, :, q], hi_b[None, :, q]), out=out)
     return out
 
 
@@ -208,41 +204,40 @@ def nearest_part_boxes(lo_a, hi_a, lo_b, hi_b):
 def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
     """The (chunk of a, part, chunk of b, part) rows, parts from the pairs (pa[k], pb[k]),
     whose boxes (lo, hi: (chunks, parts, 3)) are nearer than ``margin`` (m), and their
-    gaps (``box_gap``'s arithmetic), nearest first, ties in row order."""
-    width = 1 + max(pb.max(), 0) if len(pb) else 1
-    by_part = np.argsort(pa * width + pb, kind="mergesort")  # the part pairs in (p, q) order
+    gaps (``box_gap``'s arithmetic); ``nearest_chunks`` puts them in order."""
     rows = np.empty((lo_a.shape[0] * lo_b.shape[0] * len(pa), 4), dtype=np.int64)
     gaps = np.empty(len(rows))
     n = 0
     for ka in range(lo_a.shape[0]):
-        first = 0
-        while first < len(by_part):  # the pairs of one part of a, then b's chunks, then its parts
-            last = first
-            while last < len(by_part) and pa[by_part[last]] == pa[by_part[first]]:
-                last += 1
-            for kb in range(lo_b.shape[0]):
-                for m in range(first, last):
-                    p, q = pa[by_part[m]], pb[by_part[m]]
-                    g = _box_gap(lo_a, hi_a, ka, p, lo_b, hi_b, kb, q)
-                    if g < margin:
-                        rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
-                        gaps[n] = g
-                        n += 1
-            first = last
-    order = np.argsort(gaps[:n], kind="mergesort")
+        for kb in range(lo_b.shape[0]):
+            for k in range(len(pa)):
+                p, q = pa[k], pb[k]
+                g = _box_gap(lo_a, hi_a, ka, p, lo_b, hi_b, kb, q)
+                if g < margin:
+                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = ka, p, kb, q
+                    gaps[n] = g
+                    n += 1
+    return rows[:n].copy(), gaps[:n].copy()
+
+
+def nearest_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin) -> tuple[np.ndarray, np.ndarray]:
+    """``near_chunks``' rows and gaps, nearest first, ties in (chunk of a, part, chunk of
+    b, part) order (sorted here: a sort in the kernel took it from 1 to 5 s to compile)."""
+    rows, gaps = near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin)
+    order = np.lexsort((rows[:, 3], rows[:, 2], rows[:, 1], rows[:, 0], gaps))
     return rows[order], gaps[order]
 
 
 @njit(cache=True)
-def _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, margin, r, ar, t, tb):
-    """Whether the oriented boxes of part p of a at sample i and part q of b at sample j,
-    grown by half the margin each, meet: no one of the 15 separating axes (the 3 face
-    normals of each, the 9 cross products of an edge of each) parts them; r, ar (3, 3),
-    t, tb (3): scratch. |a_i . b_j| carries 1e-9 more, so rounding is counted against a gap."""
-    ha0, ha1, ha2 = half_a[p, 0] + 0.5 * margin, half_a[p, 1] + 0.5 * margin, half_a[p, 2] + 0.5 * margin
-    hb0, hb1, hb2 = half_b[q, 0] + 0.5 * margin, half_b[q, 1] + 0.5 * margin, half_b[q, 2] + 0.5 * margin
-    ha = (ha0, ha1, ha2)
-    hb = (hb0, hb1, hb2)
+def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar, t, enough):
+    """A lower bound (m) of the distance between the oriented boxes of part p of a at
+    sample i and part q of b at sample j (r, ar (3, 3) and t (3): scratch): the largest
+    gap between their projections on the 15 separating axes (the 3 face normals of each,
+    the 9 cross products of an edge of each; |a_i . b_j| carries 1e-9 more, so rounding
+    is counted against a gap; 0 where none parts them; edge axes of nearly parallel
+    edges, under 1e-6 long, left out: there the computed cross product is mostly rounding).
+    Once an axis gives at least ``enough`` (m) the rest are not looked at: the bound is
+    then only known to be at least that."""
     for x in range(3):
         for y in range(3):
             r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
@@ -252,35 +247,44 @@ def _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half
         t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
             + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
             + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
+    gap = 0.0
     for x in range(3):  # a's faces
-        if abs(t[x]) > ha[x] + (ar[x, 0] * hb0 + ar[x, 1] * hb1 + ar[x, 2] * hb2):
-            return False
+        gap = max(gap, abs(t[x]) - (half_a[p, x] + (ar[x, 0] * half_b[q, 0] + ar[x, 1] * half_b[q, 1]
+                                                     + ar[x, 2] * half_b[q, 2])))
+        if gap >= enough:
+            return gap
     for y in range(3):  # b's faces
-        tb[y] = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
-        if abs(tb[y]) > (ha0 * ar[0, y] + ha1 * ar[1, y] + ha2 * ar[2, y]) + hb[y]:
-            return False
+        tb = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
+        rb = half_a[p, 0] * ar[0, y] + half_a[p, 1] * ar[1, y] + half_a[p, 2] * ar[2, y]
+        gap = max(gap, abs(tb) - (rb + half_b[q, y]))
+        if gap >= enough:
+            return gap
     for x in range(3):  # edge pairs
         x1, x2 = (x + 1) % 3, (x + 2) % 3
         for y in range(3):
             y1, y2 = (y + 1) % 3, (y + 2) % 3
-            lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
-            rhs = ha[x1] * ar[x2, y] + ha[x2] * ar[x1, y] + hb[y1] * ar[x, y2] + hb[y2] * ar[x, y1]
-            if lhs > rhs:
-                return False
-    return True
+            length = math.hypot(r[x1, y], r[x2, y])
+            if length > 1e-6:
+                lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
+                rhs = half_a[p, x1] * ar[x2, y] + half_a[p, x2] * ar[x1, y] + half_b[q, y1] * ar[x, y2] \
+                    + half_b[q, y2] * ar[x, y1]
+                gap = max(gap, (lhs - rhs) / length)
+                if gap >= enough:
+                    return gap
+    return gap
 
 
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
                      margin: float, parts: np.ndarray | None = None) -> tuple[float, str, str] | None:
     """The first pair of samples and parts of the two chunked sample sets found closer
     than the margin, as (distance, part of a, part of b), or None if none is: the
-    chunks' boxes, the samples' boxes, the parts' oriented boxes grown by half the margin
-    each (apart: at least the margin apart), then coal on what is left, nearest first.
+    chunks' boxes, the samples' boxes, the parts' oriented boxes (``_obb_gap``: at least
+    the margin apart), then coal on what is left, nearest first.
     ``parts`` (K, 2): the only part pairs whose boxes may come that close (all by default)."""
     lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
     if parts is None:
         parts = np.argwhere(np.ones((lo_a.shape[1], lo_b.shape[1]), dtype=bool))
-    cand, _ = near_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
+    cand, _ = nearest_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
     start, size = 0, 2  # chunk pairs: 2, 8, 32, ... (2 was the quickest of 1, 2, 4 and 16 on the 240-joint cell)
     req = coal.DistanceRequest()
     geoms_a, geoms_b = [g for _, g, _, _ in pair.parts[0]], [g for _, g, _, _ in pair.parts[1]]
@@ -297,12 +301,14 @@ def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, ch
         return None
 
     while start < len(cand):  # nearest chunk pairs first, in growing batches: a conflict is found early
-        rows, meet = near_sample_pairs(cand, start, min(start + size, len(cand)), chunks_a[0], chunks_a[1],
-                                       chunks_b[0], chunks_b[1], a.lo, a.hi, a.obb_centre, a.rot, a.half, b.lo, b.hi,
-                                       b.obb_centre, b.rot, b.half, margin)
+        rows, gaps, bounds = near_sample_pairs(cand, start, min(start + size, len(cand)), chunks_a[0], chunks_a[1],
+                                               chunks_b[0], chunks_b[1], a.lo, a.hi, a.obb_centre, a.rot, a.half,
+                                               b.lo, b.hi, b.obb_centre, b.rot, b.half, margin, margin)
+        order = np.argsort(gaps, kind="stable")  # nearest first (sorted here: in the kernel it compiled 1.4 s longer)
+        rows, bounds = rows[order], bounds[order]
         hit = first_hit(rows[:PROBES])  # the nearest few first: most conflicts show there
-        if hit is None:
-            hit = first_hit(rows[PROBES:][meet[PROBES:]])
+        if hit is None:  # the others the oriented boxes do not keep the margin apart
+            hit = first_hit(rows[PROBES:][bounds[PROBES:] < margin])
         if hit is not None:
             return hit
         start, size = start + size, size * 4
@@ -321,103 +327,36 @@ def placed(sw: Sweep, i: int, part: int) -> coal.Transform3s:
 
 @njit(cache=True)
 def near_sample_pairs(cand, start, stop, first_a, count_a, first_b, count_b, lo_a, hi_a, centre_a, rot_a, half_a,
-                      lo_b, hi_b, centre_b, rot_b, half_b, margin):
+                      lo_b, hi_b, centre_b, rot_b, half_b, below, enough):
     """The (sample of a, sample of b, part of a, part of b) rows of the candidate (chunk of
     a, part, chunk of b, part) rows ``cand[start:stop]`` (chunks: first sample and number
-    of samples) whose boxes (``box_gap``) come nearer than the margin, nearest first, ties
-    in row order with a's samples outer; and per row whether the parts' oriented boxes,
-    grown by half the margin each, meet (``_grown_boxes_meet``). Both tests run in row
-    order, where the samples lie together in memory: on the 240-joint cell that is a
-    third quicker than testing the oriented boxes in the nearest-first order."""
+    of samples) whose boxes (``box_gap``) are nearer than ``below`` (m), in row order with
+    a's samples outer; their gaps; and a lower bound of their distance: the larger of
+    the gap and the oriented boxes' (``_obb_gap``; where it reaches ``enough``, only
+    known to be at least that). Both run in row order, where the
+    samples lie together in memory (on the 240-joint cell a third quicker than in the
+    nearest-first order); one kernel serves the conflict search and the any-timing
+    minimum (each its own: 2 s more to compile on a first run)."""
     total = 0
     for r in range(start, stop):
         total += count_a[cand[r, 0]] * count_b[cand[r, 2]]
     rows = np.empty((total, 4), dtype=np.int64)
-    gaps = np.empty(total)
-    meet = np.empty(total, dtype=np.bool_)
-    m, ar, t, tb = np.empty((3, 3)), np.empty((3, 3)), np.empty(3), np.empty(3)
-    n = 0
-    for r in range(start, stop):
-        ka, p, kb, q = cand[r, 0], cand[r, 1], cand[r, 2], cand[r, 3]
-        for x in range(count_a[ka]):
-            for y in range(count_b[kb]):
-                i, j = first_a[ka] + x, first_b[kb] + y
-                g = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
-                if g < margin:
-                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = i, j, p, q
-                    gaps[n] = g
-                    meet[n] = _grown_boxes_meet(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, margin,
-                                                m, ar, t, tb)
-                    n += 1
-    order = np.argsort(gaps[:n], kind="mergesort")
-    return rows[order], meet[order]
-
-
-@njit(cache=True)
-def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar, t):
-    """A lower bound (m) of the distance between the oriented boxes of part p of a at
-    sample i and part q of b at sample j (r, ar (3, 3) and t (3): scratch): the largest
-    gap between their projections on the 15 separating axes of ``_grown_boxes_meet``
-    (0 where none parts them; edge axes of nearly parallel edges, under 1e-6 long, left
-    out: there the computed cross product is mostly rounding)."""
-    for x in range(3):
-        for y in range(3):
-            r[x, y] = rot_a[i, p, 0, x] * rot_b[j, q, 0, y] + rot_a[i, p, 1, x] * rot_b[j, q, 1, y] \
-                + rot_a[i, p, 2, x] * rot_b[j, q, 2, y]
-            ar[x, y] = abs(r[x, y]) + 1e-9
-    for x in range(3):
-        t[x] = rot_a[i, p, 0, x] * (centre_b[j, q, 0] - centre_a[i, p, 0]) \
-            + rot_a[i, p, 1, x] * (centre_b[j, q, 1] - centre_a[i, p, 1]) \
-            + rot_a[i, p, 2, x] * (centre_b[j, q, 2] - centre_a[i, p, 2])
-    gap = 0.0
-    for x in range(3):  # a's faces
-        gap = max(gap, abs(t[x]) - (half_a[p, x] + (ar[x, 0] * half_b[q, 0] + ar[x, 1] * half_b[q, 1]
-                                                     + ar[x, 2] * half_b[q, 2])))
-    for y in range(3):  # b's faces
-        tb = t[0] * r[0, y] + t[1] * r[1, y] + t[2] * r[2, y]
-        rb = half_a[p, 0] * ar[0, y] + half_a[p, 1] * ar[1, y] + half_a[p, 2] * ar[2, y]
-        gap = max(gap, abs(tb) - (rb + half_b[q, y]))
-    for x in range(3):  # edge pairs
-        x1, x2 = (x + 1) % 3, (x + 2) % 3
-        for y in range(3):
-            y1, y2 = (y + 1) % 3, (y + 2) % 3
-            length = math.hypot(r[x1, y], r[x2, y])
-            if length > 1e-6:
-                lhs = abs(t[x2] * r[x1, y] - t[x1] * r[x2, y])
-                rhs = half_a[p, x1] * ar[x2, y] + half_a[p, x2] * ar[x1, y] + half_b[q, y1] * ar[x, y2] \
-                    + half_b[q, y2] * ar[x, y1]
-                gap = max(gap, (lhs - rhs) / length)
-    return gap
-
-
-@njit(cache=True)
-def sample_bounds(cand, first_a, count_a, first_b, count_b, lo_a, hi_a, centre_a, rot_a, half_a, lo_b, hi_b, centre_b,
-                  rot_b, half_b, best):
-    """The (sample of a, sample of b, part of a, part of b) rows of the candidate (chunk of
-    a, part, chunk of b, part) rows ``cand`` whose boxes (``box_gap``) are not beyond
-    ``best`` (m: under it, or touching where it is not positive), with a lower bound of
-    their distance (the boxes' gap, or the oriented boxes' ``_obb_gap`` where larger),
-    nearest bound first, ties in row order with a's samples outer."""
-    total = 0
-    for r in range(len(cand)):
-        total += count_a[cand[r, 0]] * count_b[cand[r, 2]]
-    rows = np.empty((total, 4), dtype=np.int64)
-    bound = np.empty(total)
+    gaps, bounds = np.empty(total), np.empty(total)
     m, ar, t = np.empty((3, 3)), np.empty((3, 3)), np.empty(3)
     n = 0
-    for r in range(len(cand)):
+    for r in range(start, stop):
         ka, p, kb, q = cand[r, 0], cand[r, 1], cand[r, 2], cand[r, 3]
         for x in range(count_a[ka]):
             for y in range(count_b[kb]):
                 i, j = first_a[ka] + x, first_b[kb] + y
                 g = _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q)
-                if (g >= best) if best > 0.0 else (g > 0.0):
-                    continue
-                rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = i, j, p, q
-                bound[n] = max(g, _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, m, ar, t))
-                n += 1
-    order = np.argsort(bound[:n], kind="mergesort")
-    return rows[order], bound[order]
+                if g < below:
+                    rows[n, 0], rows[n, 1], rows[n, 2], rows[n, 3] = i, j, p, q
+                    gaps[n] = g
+                    bounds[n] = max(g, _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, m, ar,
+                                                t, enough))
+                    n += 1
+    return rows[:n], gaps[:n], bounds[:n]
 
 
 def standing_sample(sw: Sweep, code: int) -> np.ndarray:
@@ -452,13 +391,17 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
         if beyond(gap):
             break
         # the chunk pairs not beyond the best so far (under it; touching where it is a contact), nearest first
-        cand, cand_gap = near_chunks(ca[2], ca[3], cb[2], cb[3], every[0], every[1],
-                                     best[0] if best[0] > 0.0 else TOUCHING)
+        cand, cand_gap = nearest_chunks(ca[2], ca[3], cb[2], cb[3], every[0], every[1],
+                                        best[0] if best[0] > 0.0 else TOUCHING)
         for start in range(0, len(cand), NEAR_BATCH):  # chunk pairs, nearest boxes first
             if beyond(cand_gap[start]):
                 break
-            rows, bounds = sample_bounds(cand[start:start + NEAR_BATCH], ca[0], ca[1], cb[0], cb[1], a.lo, a.hi,
-                                         a.obb_centre, a.rot, a.half, b.lo, b.hi, b.obb_centre, b.rot, b.half, best[0])
+            rows, _, bounds = near_sample_pairs(cand, start, min(start + NEAR_BATCH, len(cand)), ca[0], ca[1], cb[0],
+                                                cb[1], a.lo, a.hi, a.obb_centre, a.rot, a.half, b.lo, b.hi,
+                                                b.obb_centre, b.rot, b.half, best[0] if best[0] > 0.0 else TOUCHING,
+                                                math.inf)
+            order = np.argsort(bounds, kind="stable")
+            rows, bounds = rows[order], bounds[order]
             first, step = 0, 64
             while first < len(rows) and not beyond(bounds[first]):  # nearest bounds first, in growing runs
                 for (i, j, qa, qb), g in zip(rows[first:first + step].tolist(), bounds[first:first + step].tolist()):
