@@ -97,7 +97,7 @@ CHUNK = 8  # consecutive samples bounded together by one box per part
 
 NEAR_BATCH = 512  # chunk pairs whose sample pairs are bounded together (any_timing_minimum)
 TOUCHING = 5e-324  # m, the least positive float: a box gap under it is 0 (boxes that touch)
-PROBES = 4  # sample pairs with the nearest boxes checked with coal before the separating-axis test
+PROBES = 4  # sample pairs with the nearest boxes checked with coal before the oriented-box bound culls
 
 
 @dataclass
