@@ -137,8 +137,10 @@ def cost_problem(cell: Cell, robot: Robot, ctx: AvoidContext, joint_ids: list[in
     for i, a in enumerate(joint_ids):
         for k in range(i + 1, n):
             b = joint_ids[k]
-            if (a, b) not in exact and (b, a) not in exact:
-                air = air_path(ctx, pts[i], pts[k], None, keys=(pt_keys[a], pt_keys[b]))
+            if (a, b) not in exact and (b, a) not in exact:  # asked in air_path's own order: nothing reversed
+                ka, kb = pt_keys[a], pt_keys[b]
+                air = air_path(ctx, pts[i], pts[k], None, keys=(ka, kb)) if ka <= kb else \
+                    air_path(ctx, pts[k], pts[i], None, keys=(kb, ka))
                 length = round(air.length, 9)
                 quick[(i, k)] = (air.method, (model, a, b, air.method, length), (model, b, a, air.method, length))
     if model == "ruckig" and n > 1:
