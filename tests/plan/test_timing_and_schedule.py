@@ -240,11 +240,11 @@ def test_a_rendezvous_wait_counts_to_the_target_the_robot_waits_at():
 def test_ruckig_failures_stop_at_the_point_or_are_named(sample_robots):
     """A fly-by state Ruckig cannot reach (faster than the joint may move) gives no segment, so
     the caller stops there; a rest-to-rest move it cannot time raises, naming Ruckig."""
-    from weldop.plan.jerk import ZERO, _limits, _ruckig
+    from weldop.plan.jerk import ZERO, _ruckig
 
     robot = sample_robots[0]
     qa, qb = robot.spec.home, robot.spec.home + np.radians([30, 0, 0, 0, 0, 0])
-    v, a, j = _limits(robot)
+    v, a, j = robot.ruckig_limits
     too_fast = np.array(v) * 3.0
     assert _ruckig(qa, qb, None, ZERO, too_fast, v, a, j) is None
     with pytest.raises(RuntimeError, match="Ruckig could not time a segment"):

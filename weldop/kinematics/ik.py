@@ -178,7 +178,17 @@ def tcp_orientation(normal: np.ndarray, tong_pose: int, tong_x: np.ndarray | Non
 def weld_tcp_pose(joint: WeldJoint, tong_pose: int, offset: float = 0.0) -> np.ndarray:
     """TCP pose (4x4, workpiece frame) at a weld joint, ``offset`` m back along the normal
     (the approach/retract point for offset > 0)."""
-    t = np.eye(4)
-    t[:3, :3] = tcp_orientation(joint.normal, tong_pose, joint.tong_x)
-    t[:3, 3] = joint.position + offset * joint.normal
-    return t
+    return weld_tcp_poses(joint, tong_pose, [offset])[0]
+
+
+def weld_tcp_poses(joint: WeldJoint, tong_pose: int, offsets) -> list[np.ndarray]:
+    """``weld_tcp_pose`` at each of ``offsets`` (m) along the normal: the orientation,
+    the same along the line, computed once."""
+    rot = tcp_orientation(joint.normal, tong_pose, joint.tong_x)
+    out = []
+    for offset in offsets:
+        t = np.eye(4)
+        t[:3, :3] = rot
+        t[:3, 3] = joint.position + offset * joint.normal
+        out.append(t)
+    return out

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -64,6 +65,12 @@ class Robot:
     @property
     def task(self) -> str:
         return self.spec.task
+
+    @cached_property
+    def ruckig_limits(self) -> tuple:
+        """The axis velocity, acceleration and jerk limits as Ruckig takes them (tuples of
+        floats), made once: every Ruckig call asks."""
+        return tuple(tuple(map(float, x)) for x in (self.velocity, self.spec.accel_limits, self.spec.jerk_limits))
 
 
 def load_robot(spec: RobotSpec) -> Robot:

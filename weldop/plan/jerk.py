@@ -120,21 +120,8 @@ def _rebuild(qa, qb, duration, inputs) -> Segment:
     return Segment(qa, qb, duration, traj, inputs)
 
 
-_LIMITS: dict[int, tuple] = {}  # id(robot) -> (robot, its limits): the entry keeps the robot, so its id is not reused
-
-
-def _limits(robot: Robot) -> tuple:
-    """The axis velocity, acceleration and jerk limits as Ruckig takes them (tuples of
-    floats; made once per robot: every Ruckig call asks)."""
-    entry = _LIMITS.get(id(robot))
-    if entry is None or entry[0] is not robot:
-        limits = tuple(tuple(map(float, x)) for x in (robot.velocity, robot.spec.accel_limits, robot.spec.jerk_limits))
-        entry = _LIMITS[id(robot)] = (robot, limits)
-    return entry[1]
-
-
 def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO, aa=ZERO, ab=ZERO):
-    return _ruckig(qa, qb, minimum, va, vb, *_limits(robot), aa, ab)
+    return _ruckig(qa, qb, minimum, va, vb, *robot.ruckig_limits, aa, ab)
 
 
 def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
@@ -219,7 +206,7 @@ def time_segment(robot: Robot, qa: np.ndarray, qb: np.ndarray, tcp_limit: float,
     traj = _calculate(robot, qa, qb, None, va, vb, aa, ab) if unstretched is None else unstretched
     if traj is None:
         return None
-    lim = _limits(robot)
+    lim = robot.ruckig_limits
     limit = tcp_limit * TCP_TOLERANCE
     peak = tcp_peak_speed(robot, traj, traj.duration)
     if peak <= limit:

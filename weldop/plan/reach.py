@@ -20,8 +20,8 @@ import numpy as np
 from weldop.cell.model import Cell, WeldJoint
 from weldop.collision.arm import ArmCollision, clearance
 from weldop.collision.motion import MotionCheck, check_motion
-from weldop.kinematics import IKSolution, Robot, ik_all, weld_tcp_pose
-from weldop.kinematics.ik import unreachable_reason
+from weldop.kinematics import IKSolution, Robot, ik_all
+from weldop.kinematics.ik import unreachable_reason, weld_tcp_poses
 
 
 @dataclass(frozen=True)
@@ -99,12 +99,7 @@ def joint_reach(cell: Cell, robot: Robot, arm: ArmCollision, joint: WeldJoint,
     out = []
     for tong in allowed_poses(joint):
         # samples from the weld point out to the approach point (the retract path)
-        at_weld = weld_tcp_pose(joint, tong)  # the TCP keeps its orientation along the line
-        poses = []
-        for k in range(n + 1):
-            pose = at_weld.copy()
-            pose[:3, 3] = joint.position + (d * k / n) * joint.normal  # as weld_tcp_pose(joint, tong, d * k / n)
-            poses.append(wobj @ pose)
+        poses = [wobj @ p for p in weld_tcp_poses(joint, tong, [d * k / n for k in range(n + 1)])]
         layers = [ik_all(robot, p) for p in poses]
         layer_qs = [np.array([s.q for s in sols]) for sols in layers[1:]]
         cands: list[Candidate] = []
