@@ -857,8 +857,8 @@ def move_slack(robot: Robot, raws: list, timeline: Timeline, start: int, end: in
     return move_time(timeline, start, end) - float(bound)
 
 
-def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple | None]:
-    """Per air move (start target, end target, seeds, direct): the quickest of the
+def _alternatives_job(env: Stages, legs: list[tuple]) -> list[tuple | None]:
+    """Per air move (robot index, start target, end target, seeds, direct): the quickest of the
     ``program.detours`` quickest structured detours (``detour_moves``; not pulled taut for
     a ``direct`` move, whose fly-by round the midpoint is what they offer) or, where none
     clears, of the whole-arm joint-space planner's paths, one per seed, timed as the
@@ -866,11 +866,11 @@ def _alternatives_job(env: Stages, index: int, legs: list[tuple]) -> list[tuple 
     where none was found. With detours found, the planner's paths gained 2-21 ms on 3 of
     the side frame's 10 moves and nothing on the sample's 5, and cost a fifth of the
     planning time."""
-    robot, cell, arm = env.robots[index], env.cell, env.arms[index]
-    options = env.options.program
+    cell, options = env.cell, env.options.program
     taut = TightenOptions(passes=options.tighten_passes)
     out = []
-    for a, b, seeds, direct in legs:
+    for index, a, b, seeds, direct in legs:
+        robot, arm = env.robots[index], env.arms[index]
         best = None
         paths = []
         if options.detours > 0:
@@ -933,26 +933,22 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
     count = env.options.program.alternative_seeds
     if count <= 0 or run.error is not None:
         return run
+    # every robot is tried once, on the program it has now (only its own turn replaces it),
+    # so all robots' moves are looked at in one batch shared out between the two processes
+    # (a batch per robot left one process idle while the other did that robot's slowest)
+    done = _alternatives(env, [(index, *_slow_moves(env, run, index)) for index in range(len(run.programs))])
     tried: set[int] = set()
     while (pick := _next_to_quicken(run, tried)) is not None:
         index, shortens = pick
         tried.add(index)
-        program, timeline = run.programs[index], run.timelines[index]
-        robot = env.robots[index]
-        slow = [(i, e) for i, e in via_legs(program.raws)
-                if move_slack(robot, program.raws, timeline, i, e) > env.options.program.alternative_from]
-        direct = ([(i, e) for i, e in direct_legs(program.raws)
-                   if move_slack(robot, program.raws, timeline, i, e) > env.options.program.alternative_from]
-                  if env.options.program.detours > 0 else [])  # held back by the TCP speed
-        legs = sorted(slow + direct)
+        program, timeline, robot = run.programs[index], run.timelines[index], env.robots[index]
+        legs, jobs = _slow_moves(env, run, index)
         if not legs:
             continue
-        jobs = [(program.raws[i], program.raws[e],  # a clear direct move: only detours can be quicker
-                 [] if (i, e) in direct else [seed_for(env.seed, program.raws[i].joint_id, program.raws[e].joint_id)
-                                              + 1 + k for k in range(count)], (i, e) in direct)
-                for i, e in legs]
-        found: list = [None] * len(jobs)
-        found[0::2], found[1::2] = env.side_by_side(_alternatives_job, [(index, jobs[0::2]), (index, jobs[1::2])])
+        keys = [(index, id(a), id(b)) for a, b, _, _ in jobs]
+        if any(key not in done for key in keys):  # its program changed (not so far): looked at again
+            done = _alternatives(env, [(index, legs, jobs)])
+        found = [done[key][1] for key in keys]
         quicker = [(move_time(timeline, i, e) - alt[0], i, e, alt) for (i, e), alt in zip(legs, found)
                    if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3]
         base, tried_moves = run, {}
@@ -978,6 +974,40 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
             if any(t[3] for t in tries):
                 break
     return run
+
+
+def _slow_moves(env: Stages, run: Coordinated, index: int) -> tuple[list[tuple[int, int]], list[tuple]]:
+    """Robot ``index``'s air moves ``quicker_air_moves`` looks at, as (start target, end
+    target) indices, and their ``_alternatives_job`` jobs: the moves through via points
+    with more than ``program.alternative_from`` of ``move_slack`` and, with detours on,
+    the direct moves held back that much by the TCP speed."""
+    program, timeline, robot = run.programs[index], run.timelines[index], env.robots[index]
+    limit, count = env.options.program.alternative_from, env.options.program.alternative_seeds
+    slow = [(i, e) for i, e in via_legs(program.raws) if move_slack(robot, program.raws, timeline, i, e) > limit]
+    direct = ([(i, e) for i, e in direct_legs(program.raws) if move_slack(robot, program.raws, timeline, i, e) > limit]
+              if env.options.program.detours > 0 else [])
+    legs = sorted(slow + direct)
+    jobs = [(program.raws[i], program.raws[e],  # a clear direct move: only detours can be quicker
+             [] if (i, e) in direct else [seed_for(env.seed, program.raws[i].joint_id, program.raws[e].joint_id)
+                                          + 1 + k for k in range(count)], (i, e) in direct)
+            for i, e in legs]
+    return legs, jobs
+
+
+def _alternatives(env: Stages, batches: list[tuple[int, list, list]]) -> dict[tuple, tuple]:
+    """``_alternatives_job``'s answer for every job of ``batches`` ((robot index, legs,
+    jobs) each), every other job in the helper: (robot index, id of the move's start
+    target, id of its end target) -> (the targets, the answer), the targets kept so that
+    their ids stay theirs."""
+    flat = [(index, *job) for index, _, jobs in batches for job in jobs]
+    if not flat:
+        return {}
+    halves = [flat[0::2], flat[1::2]]
+    out = {}
+    for half, found in zip(halves, env.side_by_side(_alternatives_job, [(half,) for half in halves])):
+        for (index, a, b, _, _), alt in zip(half, found):
+            out[(index, id(a), id(b))] = ((a, b), alt)
+    return out
 
 
 def plan_ends_earlier(alt: Coordinated, run: Coordinated) -> bool:
