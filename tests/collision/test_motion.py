@@ -51,7 +51,7 @@ def test_densify_gives_the_samples_of_halving_one_at_a_time(sample_robots):
     for _ in range(400):
         scale = rng.choice([0.001, 0.05, 0.5, 2.0, 6.0])  # rad: from no halving to several skipped
         qs = [rng.uniform(robot.lower, robot.upper)]
-        for _ in range(int(rng.integers(1, 4))):
+        for _ in range(int(rng.choice([1, 2, 3, 15]))):  # one piece, a few, an approach line's layers
             qs.append(np.clip(qs[-1] + rng.normal(0.0, scale, 6), robot.lower, robot.upper))
         got, got_tcp = densify_tcp(robot, qs)
         want, want_tcp = reference_densify(robot, qs)
