@@ -188,6 +188,16 @@ def _sphere_box_gap(c: np.ndarray, lo: np.ndarray, hi: np.ndarray, radius: np.nd
     return np.linalg.norm(np.maximum(0.0, np.maximum(lo - c, c - hi)), axis=-1) - radius
 
 
+def _tip_lists(ac: ArmCollision) -> tuple[list[int], list[bool]]:
+    """The tool tip's pairs against the workpiece (``tip_pairs``) as a list of pair indices
+    and a list of flags per pair (cached): read one element at a time, Python lists are
+    quicker than numpy arrays."""
+    if "tip_lists" not in ac.extra:
+        mask = tip_pairs(ac)
+        ac.extra["tip_lists"] = (np.nonzero(mask)[0].tolist(), mask.tolist())
+    return ac.extra["tip_lists"]
+
+
 def tip_pairs(ac: ArmCollision) -> np.ndarray:
     """Per collision pair, whether it is the tool tip against the workpiece (the pair a
     weld may touch)."""
@@ -245,18 +255,20 @@ def clearance_bound(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool =
         # the robot parts' placements come first in oMg: zip stops at the last part
         c = np.array([placement.act(local) for placement, local in zip(ac.gdata.oMg, centre)])[ac.pair_robot]
         gap = _sphere_box_gap(c, lo, hi, radius)
-    tip_d = float(gap[tip_mask].min()) if tip_mask.any() else np.inf
+    tips, is_tip = _tip_lists(ac)
+    bound = gap.tolist()  # Python floats: the loop below compares them one by one
+    tip_d = min(bound[k] for k in tips) if tips else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
-        tip_d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(np.nonzero(tip_mask)[0][0])).min_distance)
+        tip_d = pin.computeDistance(ac.gmodel, ac.gdata, tips[0]).min_distance
     best, best_k, lower = np.inf, -1, None
-    for k in np.argsort(gap, kind="stable"):
-        if tip_contact_allowed and tip_mask[k]:
+    for k in np.argsort(gap, kind="stable").tolist():
+        if tip_contact_allowed and is_tip[k]:
             continue
-        if gap[k] > max(min(best, below), 0.0):  # sorted: no further pair can be nearer (a pair in
-            lower = min(best, float(gap[k]))  # contact has gap <= 0, and a penetration deeper than the
+        if bound[k] > max(min(best, below), 0.0):  # sorted: no further pair can be nearer (a pair in
+            lower = min(best, bound[k])  # contact has gap <= 0, and a penetration deeper than the
             break  # best so far must be found); the pairs left are at least their bound away
-        d = float(pin.computeDistance(ac.gmodel, ac.gdata, int(k)).min_distance)
-        if tip_mask[k]:
+        d = pin.computeDistance(ac.gmodel, ac.gdata, k).min_distance
+        if is_tip[k]:
             tip_d = d
         if d < best or (d == best and k < best_k):
             best, best_k = d, int(k)
