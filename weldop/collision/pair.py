@@ -6,6 +6,7 @@ clock (``weldop.plan``) are built on these."""
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -274,6 +275,14 @@ def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar
     return gap
 
 
+@functools.lru_cache(maxsize=64)
+def _all_part_pairs(parts_a: int, parts_b: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every (part of a, part of b) as two index arrays, a's part major (made once per
+    shape: the standing poses ask for them thousands of times; writeable, as numba's
+    compiled signature has them, and never written)."""
+    return np.divmod(np.arange(parts_a * parts_b, dtype=np.int64), parts_b)
+
+
 def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, chunks_b: tuple,
                      margin: float, parts: np.ndarray | None = None) -> tuple[float, str, str] | None:
     """The first pair of samples and parts of the two chunked sample sets found closer
@@ -282,9 +291,9 @@ def first_close_pair(pair: PairDistance, a: Sweep, chunks_a: tuple, b: Sweep, ch
     the margin apart), then coal on what is left, nearest first.
     ``parts`` (K, 2): the only part pairs whose boxes may come that close (all by default)."""
     lo_a, hi_a, lo_b, hi_b = chunks_a[2], chunks_a[3], chunks_b[2], chunks_b[3]
-    if parts is None:
-        parts = np.argwhere(np.ones((lo_a.shape[1], lo_b.shape[1]), dtype=bool))
-    cand, _ = nearest_chunks(lo_a, hi_a, lo_b, hi_b, parts[:, 0].copy(), parts[:, 1].copy(), margin)
+    pa, pb = _all_part_pairs(lo_a.shape[1], lo_b.shape[1]) if parts is None else (parts[:, 0].copy(),
+                                                                                   parts[:, 1].copy())
+    cand, _ = nearest_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin)
     start, size = 0, 2  # chunk pairs: 2, 8, 32, ... (2 was the quickest of 1, 2, 4 and 16 on the 240-joint cell)
     req = coal.DistanceRequest()
     geoms_a, geoms_b = [g for _, g, _, _ in pair.parts[0]], [g for _, g, _, _ in pair.parts[1]]

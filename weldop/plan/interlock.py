@@ -153,11 +153,15 @@ def find_conflicts(pair: PairDistance, a: Sweep, b: Sweep, margin: float,
                         b.unit_lo[cj][:, None], b.unit_hi[cj][:, None])  # (candidates, parts of a, parts of b)
     units = np.zeros((ua, ub), dtype=bool)
     example = {}
-    for i, j, gaps in zip(ci, cj, part_gaps):
-        near = np.argwhere(gaps < margin)  # only these parts' chunks can come that close
-        if len(near) == 0:
+    # (candidate, part of a, part of b) of the part pairs nearer than the margin, in
+    # candidate order: each candidate's rows are its parts' np.argwhere
+    near = np.argwhere(part_gaps < margin)
+    ends = np.searchsorted(near[:, 0], np.arange(len(ci) + 1)).tolist()
+    for c, (i, j) in enumerate(zip(ci.tolist(), cj.tolist())):
+        if ends[c] == ends[c + 1]:
             continue
-        hit = close(keys and ("units", ka.units[i], kb.units[j]), a, a.chunks[i], b, b.chunks[j], margin, near)
+        parts = near[ends[c]:ends[c + 1], 1:]  # only these parts' chunks can come that close
+        hit = close(keys and ("units", ka.units[i], kb.units[j]), a, a.chunks[i], b, b.chunks[j], margin, parts)
         if hit is not None:
             units[i, j] = True
             example[(int(i), int(j))] = hit
