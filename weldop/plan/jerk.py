@@ -124,15 +124,19 @@ def _calculate(robot: Robot, qa, qb, minimum: float | None, va=ZERO, vb=ZERO, aa
     return _ruckig(qa, qb, minimum, va, vb, *robot.ruckig_limits, aa, ab)
 
 
+def _floats(x) -> list[float]:
+    """A joint vector as Python floats for Ruckig (``tolist``: the values of
+    ``list(map(float, x))``, a sixth of its time)."""
+    return np.asarray(x, dtype=float).tolist()
+
+
 def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
     otg = Ruckig(6)
     inp = InputParameter(6)
-    inp.current_position = list(map(float, qa))
-    inp.current_velocity = list(map(float, va))
-    inp.current_acceleration = list(map(float, aa))
-    inp.target_position = list(map(float, qb))
-    inp.target_velocity = list(map(float, vb))
-    inp.target_acceleration = list(map(float, ab))
+    boundary = [_floats(x) for x in (va, aa, vb, ab)]
+    inp.current_position = _floats(qa)
+    inp.current_velocity, inp.current_acceleration, inp.target_velocity, inp.target_acceleration = boundary
+    inp.target_position = _floats(qb)
     inp.max_velocity = list(v_max)
     inp.max_acceleration = list(a_max)
     inp.max_jerk = list(j_max)
@@ -143,7 +147,7 @@ def _ruckig(qa, qb, minimum, va, vb, v_max, a_max, j_max, aa=ZERO, ab=ZERO):
         res = otg.calculate(inp, traj)
     except RuckigError as exc:  # input Ruckig refuses (e.g. a state beyond the limits): a failure like the others
         res = str(exc).strip()
-    flyby = np.any(va) or np.any(vb) or np.any(aa) or np.any(ab)
+    flyby = any(map(any, boundary))  # a non-zero (or NaN) boundary value, as np.any finds
     if res not in (Result.Working, Result.Finished):
         if flyby:
             return None  # a fly-by state Ruckig cannot join: the caller stops there instead
