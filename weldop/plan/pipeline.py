@@ -936,7 +936,7 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
     # every robot is tried once, on the program it has now (only its own turn replaces it),
     # so all robots' moves are looked at in one batch shared out between the two processes
     # (a batch per robot left one process idle while the other did that robot's slowest)
-    done = _alternatives(env, [(index, *_slow_moves(env, run, index)) for index in range(len(run.programs))])
+    done = _alternatives(env, [(index, _slow_moves(env, run, index)[1]) for index in range(len(run.programs))])
     tried: set[int] = set()
     while (pick := _next_to_quicken(run, tried)) is not None:
         index, shortens = pick
@@ -946,8 +946,8 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
         if not legs:
             continue
         keys = [(index, id(a), id(b)) for a, b, _, _ in jobs]
-        if any(key not in done for key in keys):  # its program changed (not so far): looked at again
-            done = _alternatives(env, [(index, legs, jobs)])
+        if any(key not in done for key in keys):  # should its program have changed since: looked at again
+            done = _alternatives(env, [(index, jobs)])
         found = [done[key][1] for key in keys]
         quicker = [(move_time(timeline, i, e) - alt[0], i, e, alt) for (i, e), alt in zip(legs, found)
                    if alt is not None and alt[0] < move_time(timeline, i, e) - 1e-3]
@@ -994,12 +994,12 @@ def _slow_moves(env: Stages, run: Coordinated, index: int) -> tuple[list[tuple[i
     return legs, jobs
 
 
-def _alternatives(env: Stages, batches: list[tuple[int, list, list]]) -> dict[tuple, tuple]:
-    """``_alternatives_job``'s answer for every job of ``batches`` ((robot index, legs,
-    jobs) each), every other job in the helper: (robot index, id of the move's start
-    target, id of its end target) -> (the targets, the answer), the targets kept so that
-    their ids stay theirs."""
-    flat = [(index, *job) for index, _, jobs in batches for job in jobs]
+def _alternatives(env: Stages, batches: list[tuple[int, list]]) -> dict[tuple, tuple]:
+    """``_alternatives_job``'s answer for every job of ``batches`` ((robot index, its
+    ``_slow_moves`` jobs) each), every other job in the helper: (robot index, id of the
+    move's start target, id of its end target) -> (the targets, the answer), the targets
+    kept so that their ids stay theirs."""
+    flat = [(index, *job) for index, jobs in batches for job in jobs]
     if not flat:
         return {}
     halves = [flat[0::2], flat[1::2]]
