@@ -34,10 +34,10 @@ def densify_tcp(robot, qs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
 
     Each piece qa -> qb gets n = ceil(largest joint move / 1 degree) samples qa + t (qb -
     qa), t = ``np.linspace(0, 1, n + 1)[1:]``; where a TCP chord of the piece (from qa's
-    TCP on) is over 5 mm, n is doubled until none would be (``_more_samples``). A path of
-    several pieces has the pieces still short of it sampled and measured in one FK pass
-    (``_piece_samples``: the samples and chords of one piece at a time, to the bit)
-    instead of a pass per piece: 0.2 against 1.1 ms for 14 pieces of 4 mrad."""
+    TCP on) is over 5 mm, n is doubled until none would be (``_more_samples``). On a path
+    of several pieces, the pieces not yet sampled finely enough are sampled and measured
+    together, in one FK pass (``_piece_samples``: the samples and chords of one piece at a
+    time, to the bit), not a pass per piece: 0.2 against 1.1 ms for 14 pieces of 4 mrad."""
     qa, qb = np.array(qs[:-1], dtype=float), np.array(qs[1:], dtype=float)
     if len(qa) == 0:
         return np.zeros((0, len(qs[0]) if len(qs) else 0)), tcp_points(robot, qs[:1])
