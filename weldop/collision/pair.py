@@ -277,9 +277,10 @@ def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar
 
 @functools.lru_cache(maxsize=64)
 def _all_part_pairs(parts_a: int, parts_b: int) -> tuple[np.ndarray, np.ndarray]:
-    """Every (part of a, part of b) as two index arrays, a's part major (made once per
-    shape: the standing poses ask for them thousands of times; writeable, as numba's
-    compiled signature has them, and never written)."""
+    """Every (part of a, part of b) as two index arrays, a's part major, as
+    ``np.argwhere`` of all pairs gives them (made once per shape: the conflict search's
+    standing poses and the any-timing minimum ask thousands of times; writeable, as
+    numba's compiled signature has them, and never written)."""
     return np.divmod(np.arange(parts_a * parts_b, dtype=np.int64), parts_b)
 
 
@@ -391,7 +392,7 @@ def any_timing_minimum(pair: PairDistance, a: Sweep, b: Sweep, blocks: list[tupl
         gap = nearest_part_boxes(lo_a, hi_a, lo_b, hi_b)  # (units of a, units of b)
         pairs += [(float(gap[i, j]), ca[i], cb[j]) for i in range(len(ca)) for j in range(len(cb))]
     pairs.sort(key=lambda g: g[0])
-    every = np.argwhere(np.ones((a.lo.shape[1], b.lo.shape[1]), dtype=bool)).T.copy()  # all part pairs
+    every = _all_part_pairs(a.lo.shape[1], b.lo.shape[1])
 
     def beyond(gap):  # boxes this far apart cannot hold a nearer pair (touching boxes may hide a penetration)
         return gap >= best[0] if best[0] > 0.0 else gap > 0.0
