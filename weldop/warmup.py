@@ -22,6 +22,8 @@ from __future__ import annotations
 import multiprocessing as mp
 from pathlib import Path
 
+from weldop.compiled import ahead_of_time
+
 
 def _kernels() -> list:
     """Every top-level kernel the planner calls, in the order a plan first needs them."""
@@ -43,9 +45,12 @@ def _early_kernels() -> list:
 
 def cold(kernels: list | None = None) -> bool:
     """Whether some kernel (default: every one) has no cache file yet (it would be
-    compiled on its first call)."""
+    compiled on its first call). Never when the kernels were compiled at install."""
+    kernels = kernels or _kernels()
+    if all(ahead_of_time(k.__module__) for k in kernels):
+        return False
     try:
-        return any(not Path(k._cache._cache_file._index_path).exists() for k in kernels or _kernels())
+        return any(not Path(k._cache._cache_file._index_path).exists() for k in kernels)
     except AttributeError:  # another numba's cache layout: just compile as the plan goes
         return False
 
@@ -90,17 +95,17 @@ def compile_grid() -> None:
 def _late_kernels() -> list:
     """The kernels a plan needs only when it coordinates the robots (the conflict search
     and the rendezvous' dynamic programme)."""
-    from weldop.collision import pair
-    from weldop.plan import interlock
+    from weldop.collision import pair_kernels
+    from weldop.plan import kernels
 
-    return [pair.near_chunks, pair.near_sample_pairs, interlock._rendezvous_dp]
+    return [pair_kernels.near_chunks, pair_kernels.near_sample_pairs, kernels.rendezvous_dp]
 
 
 def compile_late() -> None:
     """The coordination's kernels, through one sample pair and a one-unit rendezvous."""
     import numpy as np
 
-    from weldop.collision.pair import near_chunks, near_sample_pairs
+    from weldop.collision.pair_kernels import near_chunks, near_sample_pairs
     from weldop.plan.interlock import Conflicts, schedule_syncs
 
     one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 1, 3))

@@ -14,7 +14,8 @@ from conftest import BASE, write_cell
 from weldop.cell import load_cell
 from weldop.collision.arm import build_arm_collision
 from weldop.kinematics import load_robot
-from weldop.collision.pair import PairDistance, _obb_gap
+from weldop.collision.pair import PairDistance
+from weldop.collision.pair_kernels import _obb_gap
 
 
 def obb_gap(ca, ra, ha, cb, rb, hb):
@@ -85,7 +86,8 @@ def test_the_sample_kernel_gives_the_array_tests_answers():
     on random placements and chunks: the same rows in row order (a's samples outer) and
     gaps to the bit; each bound the larger of the gap and the oriented boxes' gap, never
     above coal's distance of the two boxes."""
-    from weldop.collision.pair import box_gap, near_sample_pairs
+    from weldop.collision.pair import box_gap
+    from weldop.collision.pair_kernels import near_sample_pairs
 
     rng = np.random.default_rng(11)
     s, parts, margin = 64, 3, 0.05

@@ -31,6 +31,7 @@ def test_the_library_covers_the_cell_classes():
 def planned(tmp_path_factory):
     """Plans a bundled cell on first use (once per module): (cell, robots, plan, output folder)."""
     import postprocessors
+    from weldop import compiled
     from weldop.plan.pipeline import plan_cell
     from weldop.report import write_reports
 
@@ -39,7 +40,9 @@ def planned(tmp_path_factory):
     def get(name):
         if name not in done:
             cell, robots = load(name)
+            before = sum(compiled.fallbacks.values())
             plan = plan_cell(cell, robots)
+            assert sum(compiled.fallbacks.values()) == before, dict(compiled.fallbacks)  # every kernel as compiled
             out = tmp_path_factory.mktemp(name)
             postprocessors.get("abb_rapid").write(plan, out)
             write_reports(plan, out, "abb_rapid")

@@ -18,7 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from weldop.compiled import kernel
 
 OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1) if (i, j, k) != (0, 0, 0)],
                    dtype=np.int64)
@@ -74,7 +75,8 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     return np.stack([best // (ny * nz), (best // nz) % ny, best % nz], axis=1), curve, ran
 
 
-@njit(cache=True)
+@kernel("UniTuple(i8, 2)(f8[:], i8, i8, i8[:], i8[:], f8, f8, f8, i8, i8, f8, i8, i8, i8, f8[:], i8[:], "
+        "i4[:], f4[:, :], i4[:], i8[:, :], i8[:, :], i8[:], f8[:], f8[:], f8[:])")
 def _colony(flat, ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up, step_len,
             step_id, slot, tau, stamp, walk, all_moves, all_n, all_len, weights, curve):
     """The colony of ``_aco`` in the arrays it made (``flat``: its ``attract`` flattened,
@@ -224,7 +226,7 @@ def _astar(free, start, goal, offsets):
     return out
 
 
-@njit(cache=True)
+@kernel("i8(b1[:, :, :], i8[:], i8[:], i8[:, :], u1[:], f8[:], i8[:], f8[:], i8[:], f8[:])")
 def _astar_search(free, start, goal, offsets, state, g, parent, heap_f, heap_i, steps):
     """The search of ``_astar`` in the arrays it made: the path's cube count (0: none),
     its cubes the goal's chain in ``parent``."""
@@ -310,7 +312,7 @@ def shortest_grid_path(free: np.ndarray, start: np.ndarray, goal: np.ndarray) ->
                   OFFSETS)
 
 
-@njit(cache=True)
+@kernel("i8(b1[:, :, :], i8[:], f8[:], f8, f8[:], f8[:], f8)")
 def segment_mask_check(free, lo, origin, pitch, a, b, step):
     """Sample the segment a-b every ``step``; return 0 if a sample inside the mask is blocked,
     1 if all samples are inside the mask and free, 2 if all inside ones are free but some lie

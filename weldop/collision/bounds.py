@@ -10,10 +10,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from weldop.compiled import kernel
 
 
-@njit(cache=True)
+@kernel("f8[:, :](f8[:, :], i8[:], i8[:], f8[:, :, :], f8[:, :], f8[:, :], i8[:], f8[:, :], i8[:], "
+        "f8[:, :], f8[:, :], f8[:])")
 def sphere_box_gaps(qs, parent, iq, place_rot, place_pos, axis, part_joint, part_local, pair_part, lo, hi,
                     radius):
     """Gaps (k, pairs), m, at the configurations ``qs`` (k, nq): per joint j (frame j + 1;

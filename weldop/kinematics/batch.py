@@ -6,10 +6,11 @@ for 41 configurations, where the timing's TCP speed check takes 41 a segment).""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from weldop.compiled import kernel
 
 
-@njit(cache=True)
+@kernel("f8[:, :](f8[:, :], i8[:], f8[:, :, :], f8[:, :], f8[:, :], i8[:, :], f8[:], f8[:, :], f8[:])")
 def chain_points(qs, iq, rot, trans, axis, turned, start, base_rot, base_pos):
     """World points (k, 3), m, of the point ``start`` (flange frame) at the configurations
     ``qs`` (k, nq) of a serial chain: per joint, last to first, its index in q ``iq``,

@@ -23,13 +23,13 @@ estimate.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from weldop.avoid.route import AirPath, AvoidContext, air_path, point_key
 from weldop.cell.model import Cell
 from weldop.kinematics import Robot
 from weldop.plan.configs import Candidate
 from weldop.plan.jerk import rest_to_rest_time
+from weldop.plan.kernels import quickest_pairs
 from weldop.plan.program import home_pose
 from weldop.sequence import Problem
 
@@ -208,39 +208,3 @@ def _straight_legs(robot: Robot, pts: list[np.ndarray], qs: list[np.ndarray], qu
         t = np.maximum(best, TCP_PEAK_RATIO * length / tcp_speed)
         for (key, back), time in zip(keys, t.tolist()):
             memo[key] = memo[back] = time
-
-
-SHORTLIST = 1e-9  # relative: candidate pairs this close to the quickest are timed exactly
-
-
-@njit(cache=True)
-def quickest_pairs(big_q, i, ks, v, a, j):
-    """(len(ks), width, width) bool: per joint ks[m], the candidate pairs (big_q[i, ca],
-    big_q[ks[m], cb]) whose ``rest_to_rest_time`` (the same closed form, axis by axis, the
-    slowest axis) is within SHORTLIST of the quickest pair's."""
-    width, axes = big_q.shape[1], big_q.shape[2]
-    times = np.empty((width, width))
-    out = np.zeros((len(ks), width, width), dtype=np.bool_)
-    for m in range(len(ks)):
-        best = np.inf
-        for ca in range(width):
-            for cb in range(width):
-                worst = 0.0
-                for x in range(axes):
-                    d = abs(big_q[ks[m], cb, x] - big_q[i, ca, x])
-                    a_v = min(a[x], np.sqrt(v[x] * j[x]))
-                    ramp = v[x] / a_v + a_v / j[x]
-                    if d >= v[x] * ramp:
-                        t = d / v[x] + ramp
-                    else:
-                        r = a[x] * a[x] / j[x]
-                        vp = 0.5 * (-r + np.sqrt(r * r + 4.0 * a[x] * d))
-                        t = 2.0 * (vp / a[x] + a[x] / j[x]) if vp >= r else 4.0 * np.cbrt(d / (2.0 * j[x]))
-                    worst = max(worst, t)
-                times[ca, cb] = worst
-                best = min(best, worst)
-        limit = best * (1.0 + SHORTLIST) + 1e-12
-        for ca in range(width):
-            for cb in range(width):
-                out[m, ca, cb] = times[ca, cb] <= limit
-    return out

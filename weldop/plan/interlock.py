@@ -25,7 +25,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from weldop.errors import PlanningError
 from weldop.geometry import longest_step
@@ -33,6 +32,7 @@ from weldop.kinematics import tcp_points
 from weldop.collision.pair import (PairDistance, Sweep, any_timing_minimum, box_gap, chunk_boxes, first_close_pair,
                                    sweep)
 from weldop.plan import rendezvous
+from weldop.plan.kernels import rendezvous_dp
 from weldop.plan.schedule import Timeline, apply_meets, clock_clearance
 
 
@@ -191,100 +191,6 @@ def _first_true(row: np.ndarray) -> np.ndarray:
     return np.minimum.accumulate(idx[::-1])[::-1]
 
 
-@njit(cache=True)
-def _least(table, i, lo, hi):
-    """The least value of row i over columns lo..hi (lo <= hi) from its sparse table."""
-    level = 0
-    while (2 << level) <= hi - lo + 1:
-        level += 1
-    return min(table[level, i, lo], table[level, i, hi - (1 << level) + 1])
-
-
-@njit(cache=True)
-def _fill_table(table, i, values):
-    """Row i of a sparse table: its minima over runs of 2^level columns."""
-    n = len(values)
-    for j in range(n):
-        table[0, i, j] = values[j]
-    for level in range(1, table.shape[0]):
-        for j in range(n + 1 - (1 << level)):
-            table[level, i, j] = min(table[level - 1, i, j], table[level - 1, i, j + (1 << (level - 1))])
-
-
-@njit(cache=True)
-def _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt, least_f, least_g, reach, g):
-    """Fills f (inf) and nxt (-1), which the caller makes with the scratch arrays least_f,
-    least_g (levels, Ua + 1, Ub + 1), reach (Ua + 1) and g (Ub + 1) (numba would compile
-    each numpy allocation in the kernel). f[i, j]: the shortest rest of the plan from the rendezvous
-    (i, j) (inf where ``allowed`` is False: a rendezvous that would close a cycle with
-    other robots'); nxt: the next one.
-    Blocks from (i, j) to (i2, j2): both run (every unit pair in the block conflict-free:
-    j2 <= the first conflict of each of a's rows i..i2-1 from j), or one stands while the
-    other runs (its standing pose conflict-free with the other's units). Ties: the first
-    in the order both-run (rows, then columns), a stands, b stands.
-    A both-run block into row i2 costs its a side plus f where b's side is shorter, else
-    b's side plus f: the columns of each kind are skipped where the least f (``least_f``,
-    sparse tables of the finished rows), or the least pb + f (``least_g``, less a rounding
-    allowance), cannot beat the best so far; the largest blocks are looked at first. The
-    same result as looking at every block."""
-    ua, ub = first_in_row.shape
-    f[ua, ub] = 0.0
-    for i in range(ua, -1, -1):
-        for j in range(ub, -1, -1):
-            if i == ua and j == ub:
-                continue
-            best, bi, bj = np.inf, -1, -1
-            if i < ua and j < ub:  # both run: units i..i2-1 and j..j2-1
-                rows, r = 0, ub
-                for i2 in range(i + 1, ua + 1):
-                    r = min(r, first_in_row[i2 - 1, j])
-                    if r <= j:
-                        break
-                    reach[rows] = r
-                    rows += 1
-                for k in range(rows - 1, -1, -1):
-                    i2, r = i + 1 + k, reach[k]
-                    da = pa[i2] - pa[i]
-                    lo, hi = j + 1, r  # the last column where b's side is at most a's: a's side counts
-                    while lo <= hi:
-                        mid = (lo + hi) // 2
-                        if pb[mid] - pb[j] <= da:
-                            lo = mid + 1
-                        else:
-                            hi = mid - 1
-                    split = hi  # columns j + 1 .. split: a's side; split + 1 .. r: b's
-                    if split < r:
-                        low = _least(least_g, i2, split + 1, r)
-                        slack = 1e-12 * (abs(low) + pb[ub] + 1.0)
-                        if low - pb[j] - slack + sync_cost <= best:
-                            for j2 in range(r, split, -1):
-                                c = max(da, pb[j2] - pb[j]) + f[i2, j2] + sync_cost
-                                if c < best or (c == best and (i2 < bi or (i2 == bi and j2 < bj))):
-                                    best, bi, bj = c, i2, j2
-                    if split > j and da + _least(least_f, i2, j + 1, split) + sync_cost <= best:
-                        for j2 in range(split, j, -1):
-                            c = max(da, pb[j2] - pb[j]) + f[i2, j2] + sync_cost
-                            if c < best or (c == best and (i2 < bi or (i2 == bi and j2 < bj))):
-                                best, bi, bj = c, i2, j2
-            if j < ub:  # a stands at the start of unit i, b runs j..j2-1
-                for j2 in range(j + 1, first_a[i, j] + 1):
-                    c = pb[j2] - pb[j] + f[i, j2] + sync_cost
-                    if c < best:
-                        best, bi, bj = c, i, j2
-            if i < ua:  # b stands, a runs
-                for i2 in range(i + 1, first_b[j, i] + 1):
-                    c = pa[i2] - pa[i] + f[i2, j] + sync_cost
-                    if c < best:
-                        best, bi, bj = c, i2, j
-            f[i, j] = best if allowed[i, j] or (i == 0 and j == 0) else np.inf
-            nxt[i, j, 0] = bi
-            nxt[i, j, 1] = bj
-        _fill_table(least_f, i, f[i])  # row i is final
-        for j in range(ub + 1):
-            g[j] = pb[j] + f[i, j]
-        _fill_table(least_g, i, g)
-
-
 def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
                    sync_cost: float = InterlockOptions.sync_cost,
                    allowed: np.ndarray | None = None) -> list[tuple[int, int]] | None:
@@ -301,8 +207,8 @@ def schedule_syncs(conf: Conflicts, ta: np.ndarray, tb: np.ndarray,
     first_b = np.array([_first_true(c) for c in conf.stand_b.T], dtype=np.int64).reshape(ub + 1, ua)
     f, nxt = np.full((ua + 1, ub + 1), np.inf), np.full((ua + 1, ub + 1, 2), -1, dtype=np.int64)
     levels = (max(1, (ub + 1).bit_length()), ua + 1, ub + 1)
-    _rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt, np.full(levels, np.inf),
-                   np.full(levels, np.inf), np.zeros(ua + 1, dtype=np.int64), np.empty(ub + 1))
+    rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt, np.full(levels, np.inf),
+                  np.full(levels, np.inf), np.zeros(ua + 1, dtype=np.int64), np.empty(ub + 1))
     if not math.isfinite(f[0, 0]):
         return None
     out, state = [], (0, 0)

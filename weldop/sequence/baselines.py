@@ -70,7 +70,7 @@ def pso(problem: Problem, options: PSOOptions = PSOOptions(), seed=0, name: str 
         u = rng.random((P, 3, n))
         gbest = s.best
         for p in range(P):
-            K.move_toward(s.xs, p, None, s.vi, s.vj, s.vlen, w, c1[p], c2[p], s.pbest[p], gbest, u[p],
+            K.move_toward(s.xs, p, s.vi, s.vj, s.vlen, w, c1[p], c2[p], s.pbest[p], gbest, u[p],
                           mark, ti, tj, cur, pos, nvi, nvj)
         if options.crossover > 0.0 or options.mutation > 0.0:
             cross = rng.random(P) < options.crossover

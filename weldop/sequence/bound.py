@@ -16,7 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from weldop.compiled import kernel
 
 
 @dataclass(frozen=True)
@@ -27,7 +28,7 @@ class BoundOptions:
     lambda_end: float = 1e-5  # stop once lambda falls below this
 
 
-@njit(cache=True)
+@kernel("f8(f8[:, :], f8[:], i8[:])")
 def one_tree(c, pi, degree):
     """Cost of the cheapest 1-tree on c_ij + pi_i + pi_j (Prim on nodes 1 .. n-1, O(n^2)),
     less 2 sum(pi); ``degree`` receives each node's degree in it."""

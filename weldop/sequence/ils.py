@@ -25,7 +25,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from weldop.compiled import helper, kernel
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,7 @@ def neighbour_lists(c: np.ndarray, k: int) -> np.ndarray:
     return np.ascontiguousarray(np.argsort(s, axis=1, kind="stable")[:, :k], dtype=np.int64)
 
 
-@njit(cache=True)
+@helper
 def _push(queue, inq, head, size, city):
     """Append ``city`` to the circular queue if it is not queued; returns the new size."""
     if inq[city]:
@@ -64,7 +65,7 @@ def _push(queue, inq, head, size, city):
     return size + 1
 
 
-@njit(cache=True)
+@helper
 def _push6(queue, inq, head, size, c1, c2, c3, c4, c5, c6):
     """_push of six nodes (explicit calls: a loop over a tuple compiles slowly)."""
     size = _push(queue, inq, head, size, c1)
@@ -75,7 +76,7 @@ def _push6(queue, inq, head, size, c1, c2, c3, c4, c5, c6):
     return _push(queue, inq, head, size, c6)
 
 
-@njit(cache=True)
+@helper
 def _reverse(t, pos, i, j):
     """Reverse the cyclic positions i .. j (forward, inclusive), or the complement when
     that is shorter (the same cyclic tour, walked the other way)."""
@@ -99,7 +100,7 @@ def _reverse(t, pos, i, j):
             j = n - 1
 
 
-@njit(cache=True)
+@helper
 def _move_segment(t, pos, i, seg, x, rev, buf):
     """Move the segment at cyclic positions i .. i + seg - 1 (reversed if ``rev``) to
     between node ``x`` (outside it) and x's successor, shifting the shorter side."""
@@ -129,7 +130,7 @@ def _move_segment(t, pos, i, seg, x, rev, buf):
         pos[buf[k]] = p
 
 
-@njit(cache=True)
+@helper
 def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size, eps):
     """The first improving 2-opt move with a new edge (a, neighbour); returns (delta, size).
     Edges (a, b) and (cc, d) with b, d both successors or both predecessors become
@@ -160,7 +161,7 @@ def _try_two_opt(a, t, pos, c, neigh, queue, inq, head, size, eps):
     return 0.0, size
 
 
-@njit(cache=True)
+@helper
 def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps):
     """The first improving move of a segment of 1-3 nodes starting or ending at ``a`` to
     beside one of its end nodes' neighbours, either way round; returns (delta, size)."""
@@ -207,7 +208,7 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps):
     return 0.0, size
 
 
-@njit(cache=True)
+@kernel("f8(i8[:], f8[:, :])")
 def tour_length(t, c):
     n = t.shape[0]
     if n == 0:
@@ -228,7 +229,7 @@ def local_optimum(t: np.ndarray, c: np.ndarray, neigh: np.ndarray, eps: float | 
     return iterated_local_search(t, c, neigh, _NO_KICKS, _NO_KICKS, _NO_KICKS, eps)
 
 
-@njit(cache=True)
+@kernel("f8(i8[:], f8[:, :], i8[:, :], i8[:], i8[:], i8[:], f8)")
 def iterated_local_search(t, c, neigh, at, len1, len2, eps):
     """ILS from tour ``t`` (in place): first a local optimum, then kick k swaps the
     segments of len1[k] and len2[k] nodes that follow position at[k] and re-optimises

@@ -1,0 +1,79 @@
+"""The kernels compiled at install (``weldop._kernels``): the install compiled every kernel
+module, the guards send arguments off a kernel's signature to numba (the same answers),
+strided arrays are read as such, and a module edited since the install runs numba's
+compile instead of the stale extension."""
+
+import importlib
+import os
+
+import numpy as np
+import pytest
+
+from weldop import compiled
+
+AOT = os.environ.get("WELDOP_AOT", "1") != "0"
+
+
+def test_the_signatures_argument_types_are_parsed():
+    assert compiled.parse_arguments("f8(i8[:], f8[:, :], f8)") == [("i8", 1), ("f8", 2), ("f8", 0)]
+    assert compiled.parse_arguments("UniTuple(i8, 2)(f8[:], b1, u1[:, :, :])") == [("f8", 1), ("b1", 0), ("u1", 3)]
+    assert compiled.parse_arguments("Tuple((i8[:, :], f8[:]))(f8[:, :, :, :], i4[:])") == [("f8", 4), ("i4", 1)]
+    assert compiled.parse_arguments("void()") == []
+
+
+def test_every_kernels_signature_names_each_argument():
+    for module in compiled.KERNEL_MODULES:
+        importlib.import_module(module)
+    assert len(compiled._kernels) >= 20
+    for entry in compiled._kernels.values():
+        assert len(compiled.parse_arguments(entry.signature)) == entry.py_func.__code__.co_argcount, entry.export
+
+
+@pytest.mark.skipif(not AOT, reason="WELDOP_AOT=0: numba compiles every kernel")
+def test_the_install_compiled_every_kernel_module_ahead_of_time():
+    """The README's install builds the extension (a C compiler is on the machine); each
+    module's kernels are the extension's, as their source is now."""
+    for module in compiled.KERNEL_MODULES:
+        importlib.import_module(module)
+        assert compiled.ahead_of_time(module), module
+
+
+def tour_length_oracle(t, c):
+    return sum(float(c[t[k], t[(k + 1) % len(t)]]) for k in range(len(t)))
+
+
+def test_arguments_off_the_signature_go_to_numba_with_the_same_answer():
+    from weldop.sequence import ils, kernels
+
+    rng = np.random.default_rng(3)
+    c = rng.random((9, 9))
+    t = rng.permutation(9).astype(np.int64)
+    before = compiled.fallbacks["tour_length"]
+    assert ils.tour_length(t, c) == pytest.approx(tour_length_oracle(t, c), rel=1e-15)
+    # strided views and Fortran order are read as such by the compiled kernel (any layout)
+    big = np.zeros(18, dtype=np.int64)
+    big[::2] = t
+    assert ils.tour_length(big[::2], np.asfortranarray(c)) == ils.tour_length(t, c)
+    assert compiled.fallbacks["tour_length"] == before
+    # int32 tours are off the signature (i8[:]): numba compiles them, to the same answer
+    assert ils.tour_length(t.astype(np.int32), c) == ils.tour_length(t, c)
+    assert compiled.fallbacks["tour_length"] == before + AOT
+    # a scalar of another type: an int where the signature has a bool
+    start, end = rng.random(9), rng.random(9)
+    before = compiled.fallbacks["path_cost"]
+    assert kernels.path_cost(t, c, start, end, 1) == kernels.path_cost(t, c, start, end, True)
+    assert compiled.fallbacks["path_cost"] == before + AOT
+    from numba.core.errors import TypingError
+
+    with pytest.raises(TypingError):  # a list is no array: numba refuses it (pycc would read it as one)
+        ils.tour_length(list(t), c)
+
+
+def test_a_module_edited_since_the_install_is_compiled_by_numba(monkeypatch):
+    """The extension holds a digest of each kernel module's source; another digest (the
+    file edited after the install) leaves that module to numba."""
+    importlib.import_module("weldop.sequence.bound")
+    monkeypatch.setattr(compiled, "_fresh", {})
+    monkeypatch.setattr(compiled, "_source_digest", lambda module: -1)
+    assert compiled._compiled_for("weldop.sequence.bound") is None
+    assert not compiled.ahead_of_time("weldop.sequence.bound")
