@@ -1,7 +1,7 @@
 """The kernels compiled at install (``weldop._kernels``): the install compiled every kernel
-module, the guards send arguments off a kernel's signature to numba (the same answers),
-strided arrays are read as such, and a module edited since the install runs numba's
-compile instead of the stale extension."""
+module, the guards send arguments off a kernel's signature (dtype, dimensions, C order)
+to numba (the same answers), a kernel of any layout reads strided arrays as such, and a
+module edited since the install runs numba's compile instead of the stale extension."""
 
 import importlib
 import os
@@ -15,10 +15,11 @@ AOT = os.environ.get("WELDOP_AOT", "1") != "0"
 
 
 def test_the_signatures_argument_types_are_parsed():
-    assert compiled.parse_arguments("f8(i8[:], f8[:, :], f8)") == [("i8", 1), ("f8", 2), ("f8", 0)]
-    assert compiled.parse_arguments("UniTuple(i8, 2)(f8[:], b1, u1[:, :, :])") == [("f8", 1), ("b1", 0), ("u1", 3)]
-    assert compiled.parse_arguments("Tuple((i8[:, :], f8[:]))(f8[:, :, :, :], i4[:])") == [("f8", 4), ("i4", 1)]
-    assert compiled.parse_arguments("void()") == []
+    parse = compiled.parse_arguments
+    assert parse("f8(i8[::1], f8[:, :], f8)") == [("i8", 1, True), ("f8", 2, False), ("f8", 0, False)]
+    assert parse("UniTuple(i8, 2)(f8[:], b1, u1[:, :, ::1])") == [("f8", 1, False), ("b1", 0, False), ("u1", 3, True)]
+    assert parse("Tuple((i8[:, :], f8[:]))(f8[:, :, :, ::1], i4[:])") == [("f8", 4, True), ("i4", 1, False)]
+    assert parse("void()") == []
 
 
 def test_every_kernels_signature_names_each_argument():
@@ -50,14 +51,14 @@ def test_arguments_off_the_signature_go_to_numba_with_the_same_answer():
     t = rng.permutation(9).astype(np.int64)
     before = compiled.fallbacks["tour_length"]
     assert ils.tour_length(t, c) == pytest.approx(tour_length_oracle(t, c), rel=1e-15)
-    # strided views and Fortran order are read as such by the compiled kernel (any layout)
+    assert compiled.fallbacks["tour_length"] == before
+    # int32 tours (the signature has i8[::1]), a strided view, Fortran order: numba
+    # compiles them, to the same answer
     big = np.zeros(18, dtype=np.int64)
     big[::2] = t
-    assert ils.tour_length(big[::2], np.asfortranarray(c)) == ils.tour_length(t, c)
-    assert compiled.fallbacks["tour_length"] == before
-    # int32 tours are off the signature (i8[:]): numba compiles them, to the same answer
-    assert ils.tour_length(t.astype(np.int32), c) == ils.tour_length(t, c)
-    assert compiled.fallbacks["tour_length"] == before + AOT
+    for tour, cost in ((t.astype(np.int32), c), (big[::2], c), (t, np.asfortranarray(c))):
+        assert ils.tour_length(tour, cost) == ils.tour_length(t, c)
+    assert compiled.fallbacks["tour_length"] == before + 3 * AOT
     # a scalar of another type: an int where the signature has a bool
     start, end = rng.random(9), rng.random(9)
     before = compiled.fallbacks["path_cost"]
@@ -67,6 +68,26 @@ def test_arguments_off_the_signature_go_to_numba_with_the_same_answer():
 
     with pytest.raises(TypingError):  # a list is no array: numba refuses it (pycc would read it as one)
         ils.tour_length(list(t), c)
+
+
+def test_a_kernel_of_any_layout_reads_a_strided_view_as_such():
+    """``segment_mask_check`` takes arrays of any layout: a view of every other cube of a
+    larger mask gives the answer of the same mask copied, without numba."""
+    from weldop.avoid.aco import segment_mask_check
+
+    rng = np.random.default_rng(5)
+    free = rng.random((16, 16, 16)) < 0.97
+    view = np.repeat(free, 2, axis=2)[:, :, ::2]
+    lo, origin = np.zeros(3, dtype=np.int64), np.zeros(3)
+    before = compiled.fallbacks["segment_mask_check"]
+    answers = set()
+    for _ in range(30):
+        a, b = rng.uniform(0.0, 0.08, 3), rng.uniform(0.0, 0.08, 3)
+        want = segment_mask_check(np.ascontiguousarray(view), lo, origin, 0.005, a, b, 0.0025)
+        assert segment_mask_check(view, lo, origin, 0.005, a, b, 0.0025) == want
+        answers.add(want)
+    assert compiled.fallbacks["segment_mask_check"] == before
+    assert len(answers) >= 2  # blocked and free segments both seen
 
 
 def test_a_module_edited_since_the_install_is_compiled_by_numba(monkeypatch):

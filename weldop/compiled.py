@@ -13,10 +13,13 @@ edited since), numba compiles the kernels on their first call and caches them
 
 pycc's functions do not check their arguments (an array of the wrong dtype is read as
 that dtype: a segfault), so each is called through a guard that checks every argument
-against the signature's type, dtype and number of dimensions. Other arguments go to
-numba's compile of the same function, and are counted in ``fallbacks``: the same code,
-so the same results, only slower on its first call. Array arguments are declared with
-any layout (``f8[:, :]``), so a strided view is read as such."""
+against the signature's type, dtype, number of dimensions and, where the signature
+says C order (``f8[:, ::1]``), contiguity. Other arguments go to numba's compile of the
+same function, and are counted in ``fallbacks``: the same code, so the same results,
+only slower on its first call. The kernels take C-ordered arrays, as every caller
+passes them (the compiled code is 5-15 % quicker than for any layout, measured call by
+call on the sample's recorded calls), but for ``segment_mask_check``, 35 000 calls a
+plan and no quicker in C order, which takes any layout without the contiguity checks."""
 
 from __future__ import annotations
 
@@ -145,9 +148,10 @@ def _jit(entry: Kernel):
     return scope[entry.name]
 
 
-def parse_arguments(signature: str) -> list[tuple[str, int]]:
-    """The (element type, dimensions) of each argument of a signature in numba's
-    notation: "f8(i8[:], f8[:, :], f8)" -> [("i8", 1), ("f8", 2), ("f8", 0)]."""
+def parse_arguments(signature: str) -> list[tuple[str, int, bool]]:
+    """The (element type, dimensions, C-contiguous) of each argument of a signature in
+    numba's notation: "f8(i8[::1], f8[:, :], f8)" -> [("i8", 1, True), ("f8", 2, False),
+    ("f8", 0, False)]."""
     depth, start = 0, None
     for k in range(len(signature) - 1, -1, -1):  # the argument list: the last top-level parentheses
         ch = signature[k]
@@ -163,7 +167,8 @@ def parse_arguments(signature: str) -> list[tuple[str, int]]:
             token = token.strip()
             if token:
                 base, _, dims = token.partition("[")
-                args.append((base.strip(), dims.count(":") and dims.count(",") + 1))
+                ndim = dims.count(",") + 1 if ":" in dims else 0
+                args.append((base.strip(), ndim, dims.rstrip("] ").endswith("::1")))
             token = ""
             continue
         depth += ch in "[("
@@ -178,12 +183,12 @@ def _guarded(entry: Kernel, compiled):
     args = parse_arguments(entry.signature)
     names = ", ".join(f"a{k}" for k in range(len(args)))
     tests, scope = [], {"ndarray": np.ndarray, "int64": np.int64, "bool_": np.bool_, "compiled": compiled}
-    for k, (base, ndim) in enumerate(args):
+    for k, (base, ndim, contiguous) in enumerate(args):
         a = f"a{k}"
         if ndim:
             scope[f"d{k}"] = _DTYPES[base]
             tests.append(f"{a}.__class__ is ndarray and ({a}.dtype is d{k} or {a}.dtype == d{k})"
-                         f" and {a}.ndim == {ndim}")
+                         f" and {a}.ndim == {ndim}" + (f" and {a}.flags.c_contiguous" if contiguous else ""))
         else:
             tests.append(_SCALAR_TEST[base].format(a=a))
     source = (f"def {entry.name}({names}):\n"

@@ -75,8 +75,9 @@ def _aco(attract, start, goal, offsets, alpha, rho, q, iterations, ants, tau0, m
     return np.stack([best // (ny * nz), (best // nz) % ny, best % nz], axis=1), curve, ran
 
 
-@kernel("UniTuple(i8, 2)(f8[:], i8, i8, i8[:], i8[:], f8, f8, f8, i8, i8, f8, i8, i8, i8, f8[:], i8[:], "
-        "i4[:], f4[:, :], i4[:], i8[:, :], i8[:, :], i8[:], f8[:], f8[:], f8[:])")
+@kernel("UniTuple(i8, 2)(f8[::1], i8, i8, i8[::1], i8[::1], f8, f8, f8, i8, i8, f8, i8, i8, i8, f8[::1], "
+        "i8[::1], i4[::1], f4[:, ::1], i4[::1], i8[:, ::1], i8[:, ::1], i8[::1], f8[::1], f8[::1], "
+        "f8[::1])")
 def _colony(flat, ny, nz, start, goal, alpha, rho, q, iterations, ants, tau0, max_steps, seed, give_up, step_len,
             step_id, slot, tau, stamp, walk, all_moves, all_n, all_len, weights, curve):
     """The colony of ``_aco`` in the arrays it made (``flat``: its ``attract`` flattened,
@@ -226,7 +227,8 @@ def _astar(free, start, goal, offsets):
     return out
 
 
-@kernel("i8(b1[:, :, :], i8[:], i8[:], i8[:, :], u1[:], f8[:], i8[:], f8[:], i8[:], f8[:])")
+@kernel("i8(b1[:, :, ::1], i8[::1], i8[::1], i8[:, ::1], u1[::1], f8[::1], i8[::1], f8[::1], i8[::1], "
+        "f8[::1])")
 def _astar_search(free, start, goal, offsets, state, g, parent, heap_f, heap_i, steps):
     """The search of ``_astar`` in the arrays it made: the path's cube count (0: none),
     its cubes the goal's chain in ``parent``."""

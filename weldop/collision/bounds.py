@@ -14,8 +14,8 @@ import numpy as np
 from weldop.compiled import kernel
 
 
-@kernel("f8[:, :](f8[:, :], i8[:], i8[:], f8[:, :, :], f8[:, :], f8[:, :], i8[:], f8[:, :], i8[:], "
-        "f8[:, :], f8[:, :], f8[:])")
+@kernel("f8[:, :](f8[:, ::1], i8[::1], i8[::1], f8[:, :, ::1], f8[:, ::1], f8[:, ::1], i8[::1], "
+        "f8[:, ::1], i8[::1], f8[:, ::1], f8[:, ::1], f8[::1])")
 def sphere_box_gaps(qs, parent, iq, place_rot, place_pos, axis, part_joint, part_local, pair_part, lo, hi,
                     radius):
     """Gaps (k, pairs), m, at the configurations ``qs`` (k, nq): per joint j (frame j + 1;

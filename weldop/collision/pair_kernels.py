@@ -22,7 +22,8 @@ def _box_gap(lo_a, hi_a, i, p, lo_b, hi_b, j, q):
     return np.sqrt(acc)
 
 
-@kernel("Tuple((i8[:, :], f8[:]))(f8[:, :, :], f8[:, :, :], f8[:, :, :], f8[:, :, :], i8[:], i8[:], f8)")
+@kernel("Tuple((i8[:, :], f8[:]))(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[::1], "
+        "i8[::1], f8)")
 def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
     """The (chunk of a, part, chunk of b, part) rows, parts from the pairs (pa[k], pb[k]),
     whose boxes (lo, hi: (chunks, parts, 3)) are nearer than ``margin`` (m), and their
@@ -42,8 +43,8 @@ def near_chunks(lo_a, hi_a, lo_b, hi_b, pa, pb, margin):
     return rows[:n].copy(), gaps[:n].copy()
 
 
-@kernel("f8(i8, i8, i8, i8, f8[:, :, :], f8[:, :, :, :], f8[:, :], f8[:, :, :], f8[:, :, :, :], f8[:, :], "
-        "f8[:, :], f8[:, :], f8[:], f8)")
+@kernel("f8(i8, i8, i8, i8, f8[:, :, ::1], f8[:, :, :, ::1], f8[:, ::1], f8[:, :, ::1], f8[:, :, :, ::1], "
+        "f8[:, ::1], f8[:, ::1], f8[:, ::1], f8[::1], f8)")
 def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar, t, enough):
     """A lower bound (m) of the distance between the oriented boxes of part p of a at
     sample i and part q of b at sample j (r, ar (3, 3) and t (3): scratch): the largest
@@ -89,9 +90,9 @@ def _obb_gap(i, p, j, q, centre_a, rot_a, half_a, centre_b, rot_b, half_b, r, ar
     return gap
 
 
-@kernel("Tuple((i8[:, :], f8[:], f8[:]))(i8[:, :], i8, i8, i8[:], i8[:], i8[:], i8[:], f8[:, :, :], "
-        "f8[:, :, :], f8[:, :, :], f8[:, :, :, :], f8[:, :], f8[:, :, :], f8[:, :, :], f8[:, :, :], "
-        "f8[:, :, :, :], f8[:, :], f8, f8)")
+@kernel("Tuple((i8[:, :], f8[:], f8[:]))(i8[:, ::1], i8, i8, i8[::1], i8[::1], i8[::1], i8[::1], "
+        "f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, :, :, ::1], f8[:, ::1], f8[:, :, ::1], "
+        "f8[:, :, ::1], f8[:, :, ::1], f8[:, :, :, ::1], f8[:, ::1], f8, f8)")
 def near_sample_pairs(cand, start, stop, first_a, count_a, first_b, count_b, lo_a, hi_a, centre_a, rot_a, half_a,
                       lo_b, hi_b, centre_b, rot_b, half_b, below, enough):
     """The (sample of a, sample of b, part of a, part of b) rows of the candidate (chunk of

@@ -10,7 +10,8 @@ import numpy as np
 from weldop.compiled import kernel
 
 
-@kernel("f8[:, :](f8[:, :], i8[:], f8[:, :, :], f8[:, :], f8[:, :], i8[:, :], f8[:], f8[:, :], f8[:])")
+@kernel("f8[:, :](f8[:, ::1], i8[::1], f8[:, :, ::1], f8[:, ::1], f8[:, ::1], i8[:, ::1], f8[::1], "
+        "f8[:, ::1], f8[::1])")
 def chain_points(qs, iq, rot, trans, axis, turned, start, base_rot, base_pos):
     """World points (k, 3), m, of the point ``start`` (flange frame) at the configurations
     ``qs`` (k, nq) of a serial chain: per joint, last to first, its index in q ``iq``,

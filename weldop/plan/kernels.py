@@ -12,7 +12,7 @@ from weldop.compiled import helper, kernel
 SHORTLIST = 1e-9  # relative: candidate pairs this close to the quickest are timed exactly
 
 
-@kernel("b1[:, :, :](f8[:, :, :], i8, i8[:], f8[:], f8[:], f8[:])")
+@kernel("b1[:, :, :](f8[:, :, ::1], i8, i8[::1], f8[::1], f8[::1], f8[::1])")
 def quickest_pairs(big_q, i, ks, v, a, j):
     """(len(ks), width, width) bool: per joint ks[m], the candidate pairs (big_q[i, ca],
     big_q[ks[m], cb]) whose ``rest_to_rest_time`` (the same closed form, axis by axis, the
@@ -65,8 +65,8 @@ def _fill_table(table, i, values):
             table[level, i, j] = min(table[level - 1, i, j], table[level - 1, i, j + (1 << (level - 1))])
 
 
-@kernel("void(i8[:, :], i8[:, :], i8[:, :], f8[:], f8[:], f8, b1[:, :], f8[:, :], i8[:, :, :], "
-        "f8[:, :, :], f8[:, :, :], i8[:], f8[:])")
+@kernel("void(i8[:, ::1], i8[:, ::1], i8[:, ::1], f8[::1], f8[::1], f8, b1[:, ::1], f8[:, ::1], "
+        "i8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[::1], f8[::1])")
 def rendezvous_dp(first_in_row, first_a, first_b, pa, pb, sync_cost, allowed, f, nxt, least_f, least_g, reach, g):
     """Fills f (inf) and nxt (-1), which the caller makes with the scratch arrays least_f,
     least_g (levels, Ua + 1, Ub + 1), reach (Ua + 1) and g (Ub + 1) (numba would compile

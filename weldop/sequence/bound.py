@@ -28,7 +28,7 @@ class BoundOptions:
     lambda_end: float = 1e-5  # stop once lambda falls below this
 
 
-@kernel("f8(f8[:, :], f8[:], i8[:])")
+@kernel("f8(f8[:, ::1], f8[::1], i8[::1])")
 def one_tree(c, pi, degree):
     """Cost of the cheapest 1-tree on c_ij + pi_i + pi_j (Prim on nodes 1 .. n-1, O(n^2)),
     less 2 sum(pi); ``degree`` receives each node's degree in it."""

@@ -208,7 +208,7 @@ def _try_or_opt(a, t, pos, c, neigh, queue, inq, head, size, buf, eps):
     return 0.0, size
 
 
-@kernel("f8(i8[:], f8[:, :])")
+@kernel("f8(i8[::1], f8[:, ::1])")
 def tour_length(t, c):
     n = t.shape[0]
     if n == 0:
@@ -229,7 +229,7 @@ def local_optimum(t: np.ndarray, c: np.ndarray, neigh: np.ndarray, eps: float | 
     return iterated_local_search(t, c, neigh, _NO_KICKS, _NO_KICKS, _NO_KICKS, eps)
 
 
-@kernel("f8(i8[:], f8[:, :], i8[:, :], i8[:], i8[:], i8[:], f8)")
+@kernel("f8(i8[::1], f8[:, ::1], i8[:, ::1], i8[::1], i8[::1], i8[::1], f8)")
 def iterated_local_search(t, c, neigh, at, len1, len2, eps):
     """ILS from tour ``t`` (in place): first a local optimum, then kick k swaps the
     segments of len1[k] and len2[k] nodes that follow position at[k] and re-optimises

@@ -14,7 +14,7 @@ import numpy as np
 from weldop.compiled import helper, kernel
 
 
-@kernel("i8(i8[:], i8[:], i8[:], i8[:], i8[:], i8[:])")
+@kernel("i8(i8[::1], i8[::1], i8[::1], i8[::1], i8[::1], i8[::1])")
 def minus_into(a, b, out_i, out_j, cur, pos):
     """Basic swap sequence turning b into a; returns its length. ``cur``/``pos`` are scratch."""
     n = a.shape[0]
@@ -37,7 +37,7 @@ def minus_into(a, b, out_i, out_j, cur, pos):
     return m
 
 
-@kernel("void(i8[:], i8[:], i8[:], i8)")
+@kernel("void(i8[::1], i8[::1], i8[::1], i8)")
 def apply_swaps(x, vi, vj, m):
     for k in range(m):
         i = vi[k]
@@ -47,7 +47,7 @@ def apply_swaps(x, vi, vj, m):
         x[j] = t
 
 
-@kernel("i8(i8[:], i8[:], i8, i8[:], i8[:], i8, f8, f8[:], b1[:, :], i8)")
+@kernel("i8(i8[::1], i8[::1], i8, i8[::1], i8[::1], i8, f8, f8[::1], b1[:, ::1], i8)")
 def union_scaled(dst_i, dst_j, dlen, src_i, src_j, slen, c, u, mark, cap):
     """Append to dst the swaps of src kept with probability c (u: one draw per swap) that
     dst does not hold yet; ``mark`` (n x n bool) records dst's swaps. Returns the new length."""
@@ -67,7 +67,7 @@ def union_scaled(dst_i, dst_j, dlen, src_i, src_j, slen, c, u, mark, cap):
     return dlen
 
 
-@kernel("void(b1[:, :], i8[:], i8[:], i8)")
+@kernel("void(b1[:, ::1], i8[::1], i8[::1], i8)")
 def clear_marks(mark, vi, vj, m):
     for k in range(m):
         i = vi[k]
@@ -78,7 +78,7 @@ def clear_marks(mark, vi, vj, m):
             mark[j, i] = False
 
 
-@kernel("f8(i8[:], f8[:, :], f8[:], f8[:], b1)")
+@kernel("f8(i8[::1], f8[:, ::1], f8[::1], f8[::1], b1)")
 def path_cost(x, cost, start, end, closed):
     n = x.shape[0]
     s = 0.0
@@ -91,7 +91,7 @@ def path_cost(x, cost, start, end, closed):
     return s
 
 
-@kernel("f8[:](i8[:, :], f8[:, :], f8[:], f8[:], b1)")
+@kernel("f8[:](i8[:, ::1], f8[:, ::1], f8[::1], f8[::1], b1)")
 def population_cost(xs, cost, start, end, closed):
     out = np.empty(xs.shape[0])
     for p in range(xs.shape[0]):
@@ -99,7 +99,7 @@ def population_cost(xs, cost, start, end, closed):
     return out
 
 
-@kernel("void(i8[:, :], i8[:, :], i8[:], i8[:], i8[:, :, :])")
+@kernel("void(i8[:, ::1], i8[:, ::1], i8[::1], i8[::1], i8[:, :, ::1])")
 def random_velocities(vi, vj, vlen, lengths, picks):
     """Initial velocities: lengths[p] random swaps, positions from picks (P, n, 2)."""
     for p in range(vi.shape[0]):
@@ -110,8 +110,8 @@ def random_velocities(vi, vj, vlen, lengths, picks):
         vlen[p] = m
 
 
-@kernel("void(i8[:, :], i8[:, :], i8[:, :], i8[:], i8[:, :], f8[:, :], f8[:], f8[:, :, :], b1[:, :], "
-        "i8[:], i8[:], i8[:], i8[:], i8[:], i8[:])")
+@kernel("void(i8[:, ::1], i8[:, ::1], i8[:, ::1], i8[::1], i8[:, ::1], f8[:, ::1], f8[::1], "
+        "f8[:, :, ::1], b1[:, ::1], i8[::1], i8[::1], i8[::1], i8[::1], i8[::1], i8[::1])")
 def move_particles(xs, vi, vj, vlen, attract, coeff, keep_w, u, mark, ti, tj, cur, pos, nvi, nvj):
     """One discrete PSO move for every particle p:
         v <- keep_w[p] (x) v  +  coeff[p, k] (x) (attract[p, k] - x)   for k = 0, 1
@@ -143,8 +143,8 @@ def _commit(xs, p, vi, vj, vlen, nvi, nvj, m, mark):
     apply_swaps(xs[p], vi[p], vj[p], m)
 
 
-@kernel("void(i8[:, :], i8, i8[:, :], i8[:, :], i8[:], f8, f8, f8, i8[:], i8[:], f8[:, :], b1[:, :], "
-        "i8[:], i8[:], i8[:], i8[:], i8[:], i8[:])")
+@kernel("void(i8[:, ::1], i8, i8[:, ::1], i8[:, ::1], i8[::1], f8, f8, f8, i8[::1], i8[::1], f8[:, ::1], "
+        "b1[:, ::1], i8[::1], i8[::1], i8[::1], i8[::1], i8[::1], i8[::1])")
 def move_toward(xs, p, vi, vj, vlen, keep_w, c1, c2, t1, t2, u, mark, ti, tj, cur, pos, nvi, nvj):
     """PSO move of particle p toward two given permutations t1, t2 (pbest, gbest)."""
     n = xs.shape[1]
@@ -156,7 +156,7 @@ def move_toward(xs, p, vi, vj, vlen, keep_w, c1, c2, t1, t2, u, mark, ti, tj, cu
     _commit(xs, p, vi, vj, vlen, nvi, nvj, m, mark)
 
 
-@kernel("void(i8[:], i8[:], i8, i8, i8[:], b1[:])")
+@kernel("void(i8[::1], i8[::1], i8, i8, i8[::1], b1[::1])")
 def order_crossover(p1, p2, a, b, child, used):
     """OX: child keeps p1[a:b] in place, the other positions take p2's remaining
     elements in p2's order starting after b."""
