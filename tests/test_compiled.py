@@ -36,7 +36,7 @@ def test_the_install_compiled_every_kernel_module_ahead_of_time():
     module's kernels are the extension's, as their source is now."""
     for module in compiled.KERNEL_MODULES:
         importlib.import_module(module)
-        assert compiled.ahead_of_time(module), module
+        assert compiled.ahead_of_time(module), f"{module}: edited since the install? pip install -e . compiles it"
 
 
 def tour_length_oracle(t, c):

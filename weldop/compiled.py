@@ -19,7 +19,12 @@ same function, and are counted in ``fallbacks``: the same code, so the same resu
 only slower on its first call. The kernels take C-ordered arrays, as every caller
 passes them (the compiled code is 5-15 % quicker than for any layout, measured call by
 call on the sample's recorded calls), but for ``segment_mask_check``, 35 000 calls a
-plan and no quicker in C order, which takes any layout without the contiguity checks."""
+plan and no quicker in C order, which takes any layout without the contiguity checks.
+
+The extension is compiled for the CPU of the machine installing it (``host``, as numba's
+own compile is: the same code as the JIT's; the ant colony took 15-20 % longer compiled
+for the generic x86-64 CPU). ``WELDOP_AOT_CPU`` (an LLVM CPU name such as ``generic`` or
+``x86-64-v2``) builds a wheel for other machines."""
 
 from __future__ import annotations
 
@@ -76,7 +81,7 @@ def _load_extension():
             try:
                 from weldop import _kernels as ext
                 _extension = ext
-            except ImportError:
+            except Exception:  # noqa: BLE001 - absent, or built for another numpy or Python: numba compiles
                 pass
     return _extension or None
 
@@ -234,6 +239,7 @@ def build(target: Path) -> None:
     cc = CC(EXTENSION.rpartition(".")[2])
     cc.output_dir, cc.output_file = str(target.parent), target.name
     cc.verbose = False
+    cc.target_cpu = os.environ.get("WELDOP_AOT_CPU", "host")
     for entry in _kernels.values():
         cc.export(entry.export, entry.signature)(entry.py_func)
     for module in KERNEL_MODULES:

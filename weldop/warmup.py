@@ -1,4 +1,7 @@
-"""Compile the numba kernels on two cores on the first run (they are cached after it).
+"""Compile the numba kernels on two cores on the first run (they are cached after it),
+where the install did not compile them ahead of time (``weldop.compiled``: no C
+compiler at install, ``WELDOP_AOT=0``, or a kernel module edited since); otherwise
+``cold`` is False and nothing here runs.
 
 numba compiles each kernel on its first call and caches the machine code on disk
 (``cache=True``: beside the module, or numba's per-user cache where that is not
