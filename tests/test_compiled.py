@@ -98,3 +98,12 @@ def test_a_module_edited_since_the_install_is_compiled_by_numba(monkeypatch):
     monkeypatch.setattr(compiled, "_source_digest", lambda module: -1)
     assert compiled._compiled_for("weldop.sequence.bound") is None
     assert not compiled.ahead_of_time("weldop.sequence.bound")
+    if AOT:  # --profile says which modules numba compiles, and why
+        assert "weldop.sequence.bound (edited since the install" in compiled.status()
+
+
+@pytest.mark.skipif(not AOT, reason="WELDOP_AOT=0: numba compiles every kernel")
+def test_the_profile_names_who_compiled_the_kernels():
+    for module in compiled.KERNEL_MODULES:
+        importlib.import_module(module)
+    assert compiled.status() == "compiled at install (weldop._kernels)"

@@ -56,6 +56,9 @@ def _print_profile(stages: list) -> None:
     for (t0, msg), (t1, _) in zip(stages[:-1], stages[1:]):
         print(f"  {t1 - t0:7.3f}  {msg}", file=sys.stderr)
     print(f"  {stages[-1][0]:7.3f}  total", file=sys.stderr)
+    from weldop.compiled import status
+
+    print(f"kernels: {status()}", file=sys.stderr)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:

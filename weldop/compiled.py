@@ -111,6 +111,20 @@ def ahead_of_time(module: str) -> bool:
     return _compiled_for(module) is not None
 
 
+def status() -> str:
+    """Who compiled the kernels this process has loaded, for ``--profile``: the install,
+    or numba (and why: a first run then compiles for some seconds)."""
+    loaded = [m for m in KERNEL_MODULES if m in sys.modules]
+    if os.environ.get("WELDOP_AOT", "1") == "0":
+        return "numba's JIT (WELDOP_AOT=0)"
+    if _load_extension() is None:
+        return "numba's JIT (no compiled extension: the install had no C compiler, or WELDOP_AOT=0 was set then)"
+    stale = [m for m in loaded if not ahead_of_time(m)]
+    if stale:
+        return f"numba's JIT for {', '.join(stale)} (edited since the install: pip install -e . compiles them)"
+    return f"compiled at install ({EXTENSION})"
+
+
 def helper(fn):
     """A function only kernels call: numba's (cached) when kernels are compiled by numba,
     the plain function when the extension holds them (numba compiles the module's
