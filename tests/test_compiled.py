@@ -5,6 +5,7 @@ module edited since the install runs numba's compile instead of the stale extens
 
 import importlib
 import os
+import sys
 
 import numpy as np
 import pytest
@@ -34,6 +35,8 @@ def test_every_kernels_signature_names_each_argument():
 def test_the_install_compiled_every_kernel_module_ahead_of_time():
     """The README's install builds the extension (a C compiler is on the machine); each
     module's kernels are the extension's, as their source is now."""
+    if sys.platform == "win32" and compiled._load_extension() is None:
+        pytest.skip("Windows without the MSVC build tools: numba compiles the kernels (docs/windows.md)")
     for module in compiled.KERNEL_MODULES:
         importlib.import_module(module)
         assert compiled.ahead_of_time(module), f"{module}: edited since the install? pip install -e . compiles it"
