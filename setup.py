@@ -21,6 +21,7 @@ class BuildKernels(build_ext):
         if os.environ.get("WELDOP_AOT", "1") == "0":
             print("weldop: WELDOP_AOT=0: the kernels are left for numba to compile on first use")
             return
+        saved = os.environ.get("WELDOP_AOT")
         os.environ["WELDOP_AOT"] = "0"  # the kernel modules as numba's functions, to compile
         sys.path.insert(0, str(Path(__file__).resolve().parent))
         try:
@@ -31,7 +32,10 @@ class BuildKernels(build_ext):
             print(f"weldop: the kernels were not compiled ahead of time ({type(exc).__name__}: {exc}); "
                   "numba compiles them on the first plan instead", file=sys.stderr)
         finally:
-            del os.environ["WELDOP_AOT"]
+            if saved is None:
+                del os.environ["WELDOP_AOT"]
+            else:
+                os.environ["WELDOP_AOT"] = saved
 
 
 setup(ext_modules=[Extension("weldop._kernels", sources=[], optional=True)], cmdclass={"build_ext": BuildKernels})

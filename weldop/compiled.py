@@ -65,7 +65,12 @@ class Kernel:
     @property
     def export(self) -> str:
         """The kernel's name in the extension (a C identifier)."""
-        return f"{self.module.replace('.', '_')}__{self.name}"
+        return _export_name(self.module, self.name)
+
+
+def _export_name(module: str, name: str) -> str:
+    """A module's function's name in the extension (a C identifier)."""
+    return f"{module.replace('.', '_')}__{name}"
 
 
 _kernels: dict[str, Kernel] = {}  # export name -> kernel
@@ -101,7 +106,7 @@ def _compiled_for(module: str):
     if ext is None:
         return None
     if module not in _fresh:
-        built = getattr(ext, f"{module.replace('.', '_')}__digest", None)
+        built = getattr(ext, _export_name(module, "digest"), None)
         _fresh[module] = built is not None and built() == _source_digest(module)
     return ext if _fresh[module] else None
 
@@ -259,6 +264,6 @@ def build(target: Path) -> None:
     for module in KERNEL_MODULES:
         scope: dict = {}
         exec(f"def digest():\n    return {_source_digest(module)}\n", scope)
-        cc.export(f"{module.replace('.', '_')}__digest", "i8()")(scope["digest"])
+        cc.export(_export_name(module, "digest"), "i8()")(scope["digest"])
     target.parent.mkdir(parents=True, exist_ok=True)
     cc.compile()

@@ -47,13 +47,11 @@ def _early_kernels() -> list:
 
 
 def cold(kernels: list | None = None) -> bool:
-    """Whether some kernel (default: every one) has no cache file yet (it would be
-    compiled on its first call). Never when the kernels were compiled at install."""
-    kernels = kernels or _kernels()
-    if all(ahead_of_time(k.__module__) for k in kernels):
-        return False
+    """Whether some kernel (default: every one) that numba compiles, not the install, has
+    no cache file yet (it would be compiled on its first call)."""
+    jitted = [k for k in kernels or _kernels() if not ahead_of_time(k.__module__)]
     try:
-        return any(not Path(k._cache._cache_file._index_path).exists() for k in kernels)
+        return any(not Path(k._cache._cache_file._index_path).exists() for k in jitted)
     except AttributeError:  # another numba's cache layout: just compile as the plan goes
         return False
 
