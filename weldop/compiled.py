@@ -43,8 +43,8 @@ EXTENSION = "weldop._kernels"
 # every module holding kernels, loaded by path at build time (their packages' __init__s
 # import pinocchio and coal, which the build environment does not have)
 KERNEL_MODULES = ("weldop.kinematics.batch", "weldop.collision.bounds", "weldop.collision.pair_kernels",
-                  "weldop.avoid.aco", "weldop.plan.kernels", "weldop.sequence.kernels", "weldop.sequence.ils",
-                  "weldop.sequence.bound")
+                  "weldop.avoid.aco", "weldop.avoid.grid_kernels", "weldop.plan.kernels", "weldop.sequence.kernels",
+                  "weldop.sequence.ils", "weldop.sequence.bound")
 # numba's scalar and element types the signatures use
 _DTYPES = {"b1": np.dtype(np.bool_), "u1": np.dtype(np.uint8), "i4": np.dtype(np.int32), "i8": np.dtype(np.int64),
            "f4": np.dtype(np.float32), "f8": np.dtype(np.float64)}

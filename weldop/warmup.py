@@ -34,16 +34,17 @@ def _kernels() -> list:
 
 
 def _early_kernels() -> list:
-    """The kernels ``start``'s process and ``compile_grid`` compile before the helper forks."""
-    from weldop.avoid import aco
+    """The kernels compiled before the helper forks: by ``start``'s process, by ``compile_grid``
+    and (the part's grid) by the avoidance context's first call."""
+    from weldop.avoid import aco, grid_kernels
     from weldop.collision import bounds
     from weldop.kinematics import batch
     from weldop.plan import costs
     from weldop.sequence import ils, kernels
 
-    return [batch.chain_points, bounds.sphere_box_gaps, aco.segment_mask_check, aco._astar_search, aco._colony,
-            costs.quickest_pairs, kernels.population_cost, kernels.random_velocities, kernels.move_particles,
-            ils.iterated_local_search]
+    return [grid_kernels.mark_triangles, batch.chain_points, bounds.sphere_box_gaps, aco.segment_mask_check,
+            aco._astar_search, aco._colony, costs.quickest_pairs, kernels.population_cost, kernels.random_velocities,
+            kernels.move_particles, ils.iterated_local_search]
 
 
 def cold(kernels: list | None = None) -> bool:
@@ -69,17 +70,19 @@ def compile_search() -> None:
 
 
 def compile_grid() -> None:
-    """The TCP forward kinematics (the plan's first call has usually compiled it), the
-    whole-arm bounds of many configurations, the grid's kernels (routes, detours),
-    through a tiny grid, and the cost matrices' shortlist."""
+    """The part's grid of one triangle and the TCP forward kinematics (the plan's first
+    calls have usually compiled them), the whole-arm bounds of many configurations, the
+    grid's kernels (routes, detours), through a tiny grid, and the cost matrices' shortlist."""
     import numpy as np
 
     from weldop.avoid.aco import ACOOptions, aco_path, shortest_grid_path
+    from weldop.avoid.grid_kernels import mark_triangles
     from weldop.avoid.route import segment_mask_check
     from weldop.collision.bounds import chain_frames, sphere_box_gaps
     from weldop.kinematics.batch import chain_arrays, chain_points
     from weldop.plan.costs import quickest_pairs
 
+    mark_triangles(np.eye(3)[None].copy(), np.zeros(3), 0.005, 0.006, 1e-6, np.zeros((4, 4, 4), dtype=bool))
     joint = (0, 0, np.eye(3), np.zeros(3), np.eye(3)[2], (0, 1))
     chain_points(np.zeros((1, 1)), *chain_arrays((joint,), np.eye(3), np.zeros(3), np.eye(4), np.eye(4)))
     one, box = np.zeros(1, dtype=np.int64), np.zeros((1, 3))

@@ -68,6 +68,40 @@ def test_cube_centres_on_a_side_count_to_a_micrometre(inset):
     assert len(expected) == {0.0: 19, 0.9e-6: 16}.get(inset, 7)
 
 
+def _rule_per_cube(tris, centres, threshold):
+    """The oracle: per cube centre, whether some triangle's plane is nearer than the
+    threshold and the centre's projection lies inside it (same-sign edge tests) or within
+    1 um of one of its sides."""
+    hit = np.zeros(len(centres), dtype=bool)
+    for a, b, c in tris:
+        n = np.cross(b - a, c - a)
+        n = n / np.linalg.norm(n)
+        d = (centres - a) @ n
+        p = centres - d[:, None] * n
+        signs = np.stack([np.cross(q - o, p - o) @ n for o, q in ((a, b), (b, c), (c, a))], axis=1)
+        inside = np.all(signs >= 0, axis=1) | np.all(signs <= 0, axis=1)
+        for o, q in ((a, b), (b, c), (c, a)):
+            t = np.clip((p - o) @ (q - o) / ((q - o) @ (q - o)), 0.0, 1.0)
+            inside |= np.linalg.norm(p - o - t[:, None] * (q - o), axis=1) <= 1e-6
+        hit |= (np.abs(d) < threshold) & inside
+    return hit
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_tilted_mesh_grid_matches_the_rule_cube_by_cube(seed):
+    """A rotated, shifted icosphere (80 tilted triangles): the compiled grid marks exactly
+    the cubes the per-cube oracle does."""
+    rng = np.random.default_rng(seed)
+    mesh = trimesh.creation.icosphere(subdivisions=1, radius=0.03)
+    mesh.apply_transform(trimesh.transformations.random_rotation_matrix(rng.random(3)))
+    mesh.apply_translation(rng.uniform(-0.01, 0.01, 3))
+    g = build_grid(mesh, 0.005, 0.006)
+    idx = np.argwhere(np.ones(g.occupied.shape, dtype=bool))
+    expected = _rule_per_cube(np.asarray(mesh.triangles), g.centre(idx), 0.006)
+    assert expected.sum() > 500
+    assert np.array_equal(g.occupied[tuple(idx.T)], expected)
+
+
 def wall_cell(tmp_path, fixtures=()):
     """A cell whose part is a 300 x 10 x 200 mm wall (x in [-5, 5] mm)."""
     mesh = trimesh.creation.box(extents=[0.01, 0.3, 0.2],

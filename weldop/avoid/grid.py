@@ -3,7 +3,7 @@
 The part's triangles over cubes of the grid pitch (5 mm): a cube is an obstacle when
 its centre projects inside a triangle and lies within the obstacle threshold (6 mm)
 of the triangle's plane. Built per triangle over the cubes of its bounding box
-(vectorised), never per cube. Everything here is in the workpiece frame, metres.
+(a compiled kernel: ``grid_kernels``). Everything here is in the workpiece frame, metres.
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import trimesh
+
+from weldop.avoid.grid_kernels import mark_triangles
 
 
 @dataclass(frozen=True)
@@ -61,55 +63,9 @@ def build_grid(mesh: trimesh.Trimesh, pitch: float, threshold: float) -> Grid:
     origin = np.floor(lo / pitch) * pitch
     shape = (np.ceil((hi - origin) / pitch).astype(int) + 1)
     occ = np.zeros(shape, dtype=bool)
-    tris = np.asarray(mesh.triangles, dtype=float)
-    for v0, v1, v2 in tris:
-        e1, e2 = v1 - v0, v2 - v0
-        normal = np.cross(e1, e2)
-        area2 = np.linalg.norm(normal)
-        if area2 < 1e-15:
-            continue
-        normal /= area2
-        t_lo = np.minimum(np.minimum(v0, v1), v2) - threshold
-        t_hi = np.maximum(np.maximum(v0, v1), v2) + threshold
-        i_lo = np.maximum(np.ceil((t_lo - origin) / pitch).astype(int), 0)
-        i_hi = np.minimum(np.floor((t_hi - origin) / pitch).astype(int), shape - 1)
-        if np.any(i_hi < i_lo):
-            continue
-        ax = [np.arange(i_lo[k], i_hi[k] + 1) for k in range(3)]
-        gi, gj, gk = np.meshgrid(*ax, indexing="ij")
-        idx = np.stack([gi.ravel(), gj.ravel(), gk.ravel()], axis=1)
-        c = origin + idx * pitch
-        rel = c - v0
-        dist = rel @ normal
-        near = np.abs(dist) < threshold
-        if not near.any():
-            continue
-        idx, rel, dist = idx[near], rel[near], dist[near]
-        p = rel - dist[:, None] * normal  # projection onto the plane, relative to v0
-        # barycentric coordinates of the projection
-        d00, d01, d11 = e1 @ e1, e1 @ e2, e2 @ e2
-        d20, d21 = p @ e1, p @ e2
-        den = d00 * d11 - d01 * d01
-        v = (d11 * d20 - d01 * d21) / den
-        w = (d00 * d21 - d01 * d20) / den
-        inside = (v >= 0.0) & (w >= 0.0) & (v + w <= 1.0)
-        if not inside.all():  # or within ON_EDGE (m) of one of its three sides (segments, not lines)
-            out = ~inside
-            inside[out] = _side_distance(p[out], e1, e2) <= ON_EDGE
-        hit = idx[inside]
-        occ[hit[:, 0], hit[:, 1], hit[:, 2]] = True
+    tris = np.array(mesh.triangles, dtype=float, order="C").reshape(-1, 3, 3)  # writeable: the one signature
+    mark_triangles(tris, np.ascontiguousarray(origin, dtype=float), float(pitch), float(threshold), ON_EDGE, occ)
     return Grid(origin, pitch, occ)
-
-
-def _side_distance(p: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
-    """Distance (m) of each point p (k, 3; in the triangle's plane, relative to its first
-    corner) to the nearest of the triangle's sides 0-e1, 0-e2 and e1-e2."""
-    best = np.full(len(p), np.inf)
-    for start, side in ((np.zeros(3), e1), (np.zeros(3), e2), (e1, e2 - e1)):
-        rel = p - start
-        t = np.clip(rel @ side / (side @ side), 0.0, 1.0)
-        best = np.minimum(best, np.linalg.norm(rel - t[:, None] * side, axis=1))
-    return best
 
 
 def ball_offsets(radius_cells: float) -> np.ndarray:

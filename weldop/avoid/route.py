@@ -55,6 +55,25 @@ class AvoidContext:
     wide: AvoidContext | None = field(default=None, repr=False)  # the gun-body-clearance context, once made
 
 
+def packed_context(ctx: AvoidContext) -> tuple:
+    """The context as plain data for another process: without its cell, memo and wide
+    context, its masks packed 8 cubes a byte (the sample's free mask: 14.4 MB as is)."""
+    grid, free = ctx.grid, ctx.free
+    return (grid.origin, grid.pitch, grid.occupied.shape, np.packbits(grid.occupied), ctx.wobj, ctx.wobj_inv,
+            ctx.safety, free.shape, np.packbits(free), ctx.free_lo, ctx.tool_clearance, ctx.floor_z, ctx.aco)
+
+
+def unpacked_context(cell: Cell, packed: tuple) -> AvoidContext:
+    """``packed_context``'s context again, on ``cell`` (the same values)."""
+    origin, pitch, occ_shape, occ, wobj, wobj_inv, safety, free_shape, free, lo, clear_r, floor, aco = packed
+
+    def mask(bits, shape):
+        return np.unpackbits(bits, count=int(np.prod(shape))).astype(bool).reshape(shape)
+
+    return AvoidContext(cell, Grid(origin, pitch, mask(occ, occ_shape)), wobj, wobj_inv, safety,
+                        mask(free, free_shape), lo, clear_r, floor, aco)
+
+
 def tool_clearance(cell: Cell) -> float:
     """How far (m) the TCP route keeps from the part beyond the paper's point model: the
     lateral half-extent of the tool primitive nearest the TCP (the electrode) plus the
@@ -112,9 +131,13 @@ def make_context(cell: Cell, fixture_clearance: float | None = None, aco: ACOOpt
                                                       a[2] + o[2]:b[2] + o[2]]
     floor = cell.process.floor_z + cell.process.safety_distance
     centres = [grid.origin[k] + (lo[k] + np.arange(shape[k])) * pitch for k in range(3)]
-    z_world = (wobj[2, 0] * centres[0][:, None, None] + wobj[2, 1] * centres[1][None, :, None]
-               + wobj[2, 2] * centres[2][None, None, :] + wobj[2, 3])
-    free &= z_world >= floor + pitch * np.sqrt(3.0) / 2.0
+    # world height of each cube centre, one x slab at a time (the whole array of them was
+    # 115 MB of float64 on the sample), summed in the same order as over the whole array
+    xy = wobj[2, 0] * centres[0][:, None] + wobj[2, 1] * centres[1][None, :]
+    z_part = wobj[2, 2] * centres[2]
+    above = floor + pitch * np.sqrt(3.0) / 2.0
+    for i in range(shape[0]):
+        free[i] &= (xy[i][:, None] + z_part[None, :]) + wobj[2, 3] >= above
     keep = clear_r if fixture_clearance is None else fixture_clearance
     need = max(cell.process.safety_distance, keep) + pitch * np.sqrt(3.0) / 2.0
     for fixture in cell.fixtures:  # only the cubes near each fixture need its distance

@@ -21,7 +21,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from weldop.avoid.route import AirPath, AvoidContext, air_path, make_context
+from weldop.avoid.route import (REGION_MARGIN, AirPath, AvoidContext, air_path, make_context, packed_context,
+                                unpacked_context)
 from weldop.cell.model import Cell, Tool
 from weldop.collision.arm import ArmCollision, build_arm_collision, clearance
 from weldop.collision.motion import clearance_check
@@ -682,17 +683,20 @@ def reachable(cell: Cell, robots: list[Robot], reports: dict[tuple[str, int], li
 
 
 def prepare(cell: Cell, robots: list[Robot], seed: int, options: PlannerOptions,
-            progress: Progress = lambda msg: None, with_reach: bool = True) -> Stages:
+            progress: Progress = lambda msg: None, with_reach: bool = True, with_context: bool = True) -> Stages:
     """Everything the stages share, up to the assignment's (still empty) time estimates:
     the home checks, the collision models, the avoidance context, the reach (or, with
     ``with_reach`` False, no candidates yet: ``find_reach`` finds them later, side by
-    side once the plan's helper runs)."""
+    side once the plan's helper runs; with ``with_context`` False too, no avoidance
+    context yet: ``find_reach`` makes it beside the helper's share of the reach)."""
     check_home_limits(cell, robots)
     arms = [build_arm_collision(cell, robot) for robot in robots]
     check_home_clearance(cell, robots, arms)
     check_homes_apart(cell, robots, arms)
-    progress("avoid: 3-D grid of the part and free space around the fixtures")
-    ctx = make_context(cell, aco=options.ant_colony)
+    ctx = None
+    if with_context or with_reach:
+        progress("avoid: 3-D grid of the part and free space around the fixtures")
+        ctx = make_context(cell, aco=options.ant_colony)
     memos: dict[str, dict] = {}
     candidates: dict[tuple[str, int], list] = {}  # filled in place: the time estimates hold it
     robot_time = RobotTimes(cell, robots, candidates, ctx, seed, memos=memos, options=options.assignment)
@@ -702,37 +706,71 @@ def prepare(cell: Cell, robots: list[Robot], seed: int, options: PlannerOptions,
     return env
 
 
-def _reach_job(env: Stages, pairs: list[tuple[int, int]]) -> list[list[PoseReach]]:
-    """``joint_reach`` of each (robot index, joint index)."""
+def _set_context(env: Stages, ctx: AvoidContext) -> None:
+    env.ctx = env.robot_time.ctx = ctx
+
+
+def _reach_job(env: Stages, pairs: list[tuple[int, int]], context: bool = False) -> list[list[PoseReach]]:
+    """``joint_reach`` of each (robot index, joint index); with ``context``, the avoidance
+    context is made first (the reach does not need it)."""
+    if context and env.ctx is None:
+        _set_context(env, make_context(env.cell, aco=env.options.ant_colony))
     return [joint_reach(env.cell, env.robots[i], env.arms[i], env.cell.joints[k], env.options.reach)
             for i, k in pairs]
 
 
-def _keep_candidates_job(env: Stages, candidates: dict) -> None:
-    """Keep the candidates this process does not have yet (the same values)."""
+def _keep_candidates_job(env: Stages, candidates: dict, ctx: tuple | None = None) -> None:
+    """Keep the candidates this process does not have yet (the same values), and the
+    avoidance context (``packed_context``) where it has none."""
     for key, found in candidates.items():
         env.candidates.setdefault(key, found)
+    if env.ctx is None and ctx is not None:
+        _set_context(env, unpacked_context(env.cell, ctx))
+
+
+REACH_PAIRS_PER_CELL = 1.0 / 500_000.0  # the context's cost in reach pairs per cube of its region (measured)
+
+
+def reach_shares(env: Stages, pairs: list) -> tuple[list, list]:
+    """(the helper's pairs, this process's): every other pair, or, where this process
+    makes the avoidance context too, fewer here by the context's estimated cost in pairs
+    (``REACH_PAIRS_PER_CELL`` per cube of its region: on the sample 0.2 s, some 30 of
+    its 7 ms pairs), spread evenly over the list. Fixed by the cell alone, never by timing."""
+    if env.ctx is not None:
+        return pairs[0::2], pairs[1::2]
+    cell = env.cell
+    size = cell.workpiece.mesh.bounds[1] - cell.workpiece.mesh.bounds[0] + 2.0 * REGION_MARGIN
+    cost = float(np.prod(np.floor(size / cell.process.grid_pitch) + 1.0)) * REACH_PAIRS_PER_CELL
+    here = max(0, min(len(pairs) // 2, round((len(pairs) - cost) / 2.0)))
+    mine = [(p + 1) * here // len(pairs) > p * here // len(pairs) for p in range(len(pairs))]
+    return [q for q, m in zip(pairs, mine) if not m], [q for q, m in zip(pairs, mine) if m]
 
 
 def find_reach(env: Stages) -> None:
     """Every robot's IK candidates per joint (refusing joints no robot reaches), half of
-    the (robot, joint) pairs in the helper when one runs. Each pair's reach depends on
+    the (robot, joint) pairs in the helper when one runs (more, where this process makes
+    the avoidance context beside them: ``reach_shares``). Each pair's reach depends on
     that pair alone, so where it is found changes nothing."""
     cell, robots = env.cell, env.robots
-    env.progress(f"reach: IK candidates of {len(cell.joints)} joints x {len(robots)} robots")
+    what = f"IK candidates of {len(cell.joints)} joints x {len(robots)} robots"
+    env.progress(f"reach: {what}" if env.ctx is not None else
+                 f"avoid and reach: 3-D grid of the part and free space around the fixtures, beside the {what}")
     pairs = [(i, k) for i in range(len(robots)) for k in range(len(cell.joints))]
-    halves = [pairs[0::2], pairs[1::2]]
+    shares = reach_shares(env, pairs)
     found: dict[tuple[int, int], list[PoseReach]] = {}
-    for half, results in zip(halves, env.side_by_side(_reach_job, [(h,) for h in halves])):
-        found.update(zip(half, results))
+    context = env.ctx is None
+    for share, results in zip(shares, env.side_by_side(_reach_job, [(shares[0],), (shares[1], context)])):
+        found.update(zip(share, results))
     reports = {(robots[i].task, cell.joints[k].id): found[(i, k)] for i, k in pairs}
     env.candidates.update(reachable(cell, robots, reports))
 
 
-def share_reach(env: Stages) -> None:
+def share_reach(env: Stages, context: bool = False) -> None:
     """The helper keeps this process's candidates (one it spawned, or forked before
-    ``find_reach``, has none)."""
-    env.side_by_side(_keep_candidates_job, [(env.candidates,), ({},)])
+    ``find_reach``, has none) and, with ``context`` (it was forked before the avoidance
+    context was made), the context."""
+    ctx = packed_context(env.ctx) if context else None
+    env.side_by_side(_keep_candidates_job, [(env.candidates, ctx), ({},)])
 
 
 def _quiet(message: str) -> None:
@@ -1231,17 +1269,18 @@ def plan_cell(cell: Cell, robots: list[Robot], *, seed: int | None = None,
     late = None
     try:
         with Helper(helper_stages, (cell, seed), len(robots) > 1) as helper:  # a spawned one builds its Stages now
-            env = prepare(cell, robots, seed, options, progress, with_reach=False)
             cold = compiling is not None
+            # warm: the helper forks before the avoidance context, made here beside its share of the reach
+            env = prepare(cell, robots, seed, options, progress, with_reach=False, with_context=cold)
             if cold:  # first run: the reach here, while the kernels compile beside it
                 find_reach(env)
             warmup.finish(compiling)  # the helper forked next finds every kernel compiled
             env.helper = helper
             helper.ready(env)
             if not cold:
-                find_reach(env)  # half in the helper
+                find_reach(env)  # the larger share in the helper
             if not (cold and helper.method == "fork"):  # a helper forked after the reach has it
-                share_reach(env)
+                share_reach(env, context=not cold and helper.method == "fork")
             if len(robots) > 1:  # the coordination's kernels, beside the assignment and the sequencing
                 late = warmup.start_late()
             progress("assign: the paper's principles, then balance the robots' times")
