@@ -152,9 +152,10 @@ def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
                     while any(abs(x - px) < 40.0 and abs(y - py) < 28.0 for px, py in placed):
                         y += 28.0 if p[1] >= 0 else -28.0
                     placed.append((x, y))
-                    ax.annotate(str(s.joint_id), (p[0], p[1]), xytext=(x, y), textcoords="data", ha="center",
-                                va="center", fontsize=8, color=colour, zorder=6,
-                                arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.4})
+                    label = ax.annotate(str(s.joint_id), (p[0], p[1]), xytext=(x, y), textcoords="data",
+                                        ha="center", va="center", fontsize=8, color=colour, zorder=6,
+                                        arrowprops={"arrowstyle": "-", "color": colour, "lw": 0.4})
+                    label.set_in_layout(False)
         ax.set_title(title)
         ax.set_xlabel("x [mm] (world)")
         ax.set_ylabel(ylabel)
