@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from weldop.avoid.route import (REGION_MARGIN, AirPath, AvoidContext, air_path, make_context, packed_context,
-                                unpacked_context)
+                                point_key, unpacked_context)
 from weldop.cell.model import Cell, Tool
 from weldop.collision.arm import ArmCollision, build_arm_collision, clearance
 from weldop.collision.motion import clearance_check
@@ -784,18 +784,51 @@ def helper_stages(cell: Cell, seed: int) -> Stages:
                    with_reach=False)
 
 
-def _matrix_job(env: Stages, index: int):
-    """The robot's cost matrix, its leg times and the routes found on the way."""
+def quick_route_ends(env: Stages) -> list[tuple[np.ndarray, np.ndarray, tuple]]:
+    """Every quick route (``air_path`` without a seed) the robots' cost matrices ask for,
+    once: (start, end, their ``point_key``s), in air_path's own order of the ends, over
+    every pair of each robot's home and the approach points of the joints it reaches."""
+    cell, ends = env.cell, {}
+    for robot in env.robots:
+        ids = [j.id for j in cell.joints if env.candidates[(robot.task, j.id)]]
+        pts = [home_pose(cell, robot)[:3, 3]] + [approach_point(cell, j) for j in ids]
+        keys = [point_key(p) for p in pts]
+        for i in range(len(pts)):
+            for k in range(i + 1, len(pts)):
+                a, b = (i, k) if keys[i] <= keys[k] else (k, i)
+                ends.setdefault((keys[a], keys[b]), (pts[a], pts[b]))
+    return [(s, e, key) for key, (s, e) in ends.items()]
+
+
+def _routes_job(env: Stages, ends: list[tuple]) -> dict:
+    """The quick routes of ``ends`` (``quick_route_ends``), as the routes this found (every
+    route is a function of its ends and the avoidance context alone)."""
+    known = set(env.ctx.cache)
+    for s, e, keys in ends:
+        air_path(env.ctx, s, e, None, keys=keys)
+    return {k: v for k, v in env.ctx.cache.items() if k not in known}
+
+
+def _matrix_job(env: Stages, index: int, routes: dict):
+    """The robot's cost matrix, its leg times and the routes found on the way (``routes``:
+    those the other process found first)."""
+    env.ctx.cache.update(routes)
     known, task = set(env.ctx.cache), env.robots[index].task
     full = env.robot_time.matrix(task)
     return full, env.memos[task], {k: v for k, v in env.ctx.cache.items() if k not in known}
 
 
 def estimate_times(env: Stages) -> None:
-    """The assignment's time estimates: every robot's cost matrix, side by side; then the
-    helper gets the matrices it did not compute (``solve_side_by_side`` solves on them)."""
-    for robot, (full, memo, routes) in zip(env.robots, env.side_by_side(_matrix_job, [(i,) for i in
-                                                                                     range(len(env.robots))])):
+    """The assignment's time estimates: the quick routes of every robot's cost matrix, half
+    of them in the helper (a robot's matrix is mostly its routes, and the robots reach
+    different numbers of joints: the sample's took 0.57 and 1.28 s), then every robot's
+    cost matrix, side by side; then the helper gets the matrices it did not compute
+    (``solve_side_by_side`` solves on them)."""
+    ends = quick_route_ends(env)
+    helper_routes, own_routes = env.side_by_side(_routes_job, [(ends[0::2],), (ends[1::2],)])
+    env.ctx.cache.update(helper_routes)
+    jobs = [(i, own_routes if i == 0 else {}) for i in range(len(env.robots))]
+    for robot, (full, memo, routes) in zip(env.robots, env.side_by_side(_matrix_job, jobs)):
         env.robot_time.full[robot.task], env.memos[robot.task] = full, memo
         env.ctx.cache.update(routes)
     env.side_by_side(_share_matrices_job, [(env.robot_time.full,), ({},)])
