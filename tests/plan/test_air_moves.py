@@ -245,3 +245,42 @@ def test_structured_detours_of_a_blocked_move_pass_the_whole_arm_check(world, go
             assert np.allclose(cell.workpiece.pose @ v.pose, fk_tcp(robot, v.q), atol=1e-9)
         times.append(sum(time_segment(robot, x, y, speed).duration for x, y in zip(qs, qs[1:])))
     assert times == sorted(times)
+
+
+@pytest.mark.parametrize("shared", [False, True])
+def test_the_shared_out_alternatives_are_the_quickest_of_the_detours_timed_in_turn(sample_cell, sample_robots,
+                                                                                   golden_steps, shared, monkeypatch):
+    """``_alternatives`` (each step's items shared out between two processes, or all here)
+    gives the blocked move T_ROB2 13 -> 9 the quickest of ``detour_moves``' detours,
+    each timed as the program times it one after the other: the same vias, the same time."""
+    import copy
+
+    from weldop.avoid.rrt import TightenOptions
+    from weldop.parallel import Helper
+    from weldop.plan.options import planner_options
+    from weldop.plan.pipeline import _alternatives, helper_stages, prepare, timed_program
+    from weldop.plan.program import detour_moves, name_vias
+
+    cell = sample_cell
+    env = prepare(cell, sample_robots, cell.seed, planner_options(cell.process.advanced))
+    steps = golden_steps["T_ROB2"]
+    a, b = raw(steps["pR013"]), raw(steps["pA009"], "approach")
+    options = env.options.program
+    found = detour_moves(cell, sample_robots[1], env.arms[1], a, b, options.detours, room=options.shortcut_keep,
+                         ctx=env.ctx, taut=TightenOptions(passes=options.tighten_passes))
+    assert len(found) >= 2
+    times = [timed_program(env, 1, [copy.copy(a)] + name_vias(vias, a, end) + [end]).end() for vias, end in found]
+    quickest = found[int(np.argmin(times))][0]
+    monkeypatch.delenv("WELDOP_JOBS", raising=False)
+    with Helper(helper_stages, (cell, cell.seed), shared) as helper:
+        if shared:
+            env.helper = helper
+            helper.ready(env)
+            assert helper.pool is not None
+        got = _alternatives(env, [(1, [(a, b, [1, 2], False)])])
+    (ends, (t, vias, end)), = got.values()
+    assert ends == (a, b) and t == min(times)
+    assert [v.target for v in vias] == [v.target for v in quickest]
+    assert all(np.array_equal(v.q, w.q) for v, w in zip(vias, quickest)) and len(vias) == len(quickest)
+    assert end.clearance == pytest.approx(check_motion(env.arms[1], [vias[-1].q, b.q],
+                                                       cell.process.clearance_margin).worst.distance, abs=1e-12)

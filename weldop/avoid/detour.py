@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +55,33 @@ def detour_path(qa: np.ndarray, qb: np.ndarray, shape: str, d: np.ndarray, m: fl
     return [qa, qa + m * d, qb + m * d, qb]
 
 
+def detour_combos(dof: int, axes: tuple[int, ...]) -> list[tuple[str, np.ndarray]]:
+    """Every (shape, direction) ``detour_search`` tries, in its order: ``mid`` ones first."""
+    return [(shape, d) for shape in ("mid", "lift") for d in detour_directions(dof, axes)]
+
+
+def detour_search(qa: np.ndarray, qb: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                  valid: Callable[[np.ndarray], bool], motion_valid: Motion,
+                  options: DetourOptions = DetourOptions(), picks: Collection[int] | None = None
+                  ) -> list[tuple[int, list[np.ndarray]]]:
+    """``detour_paths`` with the index of each path's (shape, direction) in
+    ``detour_combos``; with ``picks``, only those combos are tried (each combo's search
+    depends on that combo alone, so two processes can share them out)."""
+    qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+    found = []
+    for k, (shape, d) in enumerate(detour_combos(len(qa), options.axes)):
+        if picks is not None and k not in picks:
+            continue
+        for m in options.magnitudes:
+            path = detour_path(qa, qb, shape, d, m)
+            if any(np.any(q < lower) or np.any(q > upper) for q in path[1:-1]):
+                break  # farther along d only leaves the limits further
+            if all(valid(q) for q in path[1:-1]) and motion_valid(path):
+                found.append((k, path))
+                break
+    return found
+
+
 def detour_paths(qa: np.ndarray, qb: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                  valid: Callable[[np.ndarray], bool], motion_valid: Motion,
                  options: DetourOptions = DetourOptions()) -> list[list[np.ndarray]]:
@@ -63,15 +90,4 @@ def detour_paths(qa: np.ndarray, qb: np.ndarray, lower: np.ndarray, upper: np.nd
     path is asked of ``motion_valid`` whole, not piece by piece, so a caller can check
     its samples coarse to fine over all its pieces (a blocked last piece is found before
     the first is checked through)."""
-    qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
-    found = []
-    for shape in ("mid", "lift"):
-        for d in detour_directions(len(qa), options.axes):
-            for m in options.magnitudes:
-                path = detour_path(qa, qb, shape, d, m)
-                if any(np.any(q < lower) or np.any(q > upper) for q in path[1:-1]):
-                    break  # farther along d only leaves the limits further
-                if all(valid(q) for q in path[1:-1]) and motion_valid(path):
-                    found.append(path)
-                    break
-    return found
+    return [path for _, path in detour_search(qa, qb, lower, upper, valid, motion_valid, options)]

@@ -36,8 +36,10 @@ from weldop.plan.reach import PoseReach, ReachOptions, joint_reach
 from weldop.plan.costs import approach_point, cost_problem, joint_times
 from weldop.plan.model import Plan, RobotPlan, ToolLoad
 from weldop.plan.options import PlannerOptions, SequencingOptions, planner_options
+from weldop.avoid.detour import DetourOptions, detour_combos
 from weldop.avoid.rrt import TightenOptions
-from weldop.plan.program import (AirMoveFailure, detour_moves, home_pose, joint_space_move, name_vias, plan_program,
+from weldop.plan.program import (AirMoveFailure, detour_vias, detours_to_tighten, find_detours, home_pose,
+                                 joint_space_move, name_vias, plan_program, quickest_detours, tightened_detour,
                                  seed_for, to_steps)
 from weldop.plan.interlock import plan_syncs, write_interlocks
 from weldop.plan.jerk import rest_to_rest_time
@@ -928,39 +930,50 @@ def move_slack(robot: Robot, raws: list, timeline: Timeline, start: int, end: in
     return move_time(timeline, start, end) - float(bound)
 
 
-def _alternatives_job(env: Stages, legs: list[tuple]) -> list[tuple | None]:
-    """Per air move (robot index, start target, end target, seeds, direct): the quickest of the
-    ``program.detours`` quickest structured detours (``detour_moves``; not pulled taut for
-    a ``direct`` move, whose fly-by round the midpoint is what they offer) or, where none
-    clears, of the whole-arm joint-space planner's paths, one per seed, timed as the
-    program times them, as (s, via targets, the end target with its new clearance); None
-    where none was found. With detours found, the planner's paths gained 2-21 ms on 3 of
-    the side frame's 10 moves and nothing on the sample's 5, and cost a fifth of the
-    planning time."""
+def _detours_job(env: Stages, items: list[tuple]) -> list[list[tuple]]:
+    """``find_detours`` of each (robot index, start target, end target, the combos tried)."""
+    return [find_detours(env.cell, env.robots[i], env.arms[i], a, b, env.ctx, picks=picks) for i, a, b, picks in items]
+
+
+def _tighten_job(env: Stages, items: list[tuple]) -> list[list[np.ndarray]]:
+    """``tightened_detour`` of each (robot index, start target, end target, path)."""
+    options = env.options.program
+    taut = TightenOptions(passes=options.tighten_passes)
+    return [tightened_detour(env.cell, env.robots[i], env.arms[i], a, b, path, options.shortcut_keep, env.ctx, taut)
+            for i, a, b, path in items]
+
+
+def _timed_alternatives_job(env: Stages, items: list[tuple]) -> list[tuple | None]:
+    """Per (robot index, start target, end target, ("path", a detour) or ("seed", a seed of
+    the whole-arm joint-space planner)): the path's (s, via targets, the end target with
+    its new clearance) timed as the program times them; None where the planner found none."""
     cell, options = env.cell, env.options.program
     taut = TightenOptions(passes=options.tighten_passes)
     out = []
-    for index, a, b, seeds, direct in legs:
+    for index, a, b, (kind, what) in items:
         robot, arm = env.robots[index], env.arms[index]
-        best = None
-        paths = []
-        if options.detours > 0:
-            paths += detour_moves(cell, robot, arm, a, b, options.detours, room=options.shortcut_keep, ctx=env.ctx,
-                                  taut=None if direct else taut)
-        for seed in seeds if not paths else ():
+        if kind == "path":
+            vias, end = detour_vias(cell, robot, arm, a, b, what)
+        else:
             end = copy.copy(b)
             end.clearance = math.inf  # measured afresh on the new path's last motion
-            vias = joint_space_move(cell, robot, arm, a, end, seed, options.joint_space, options.shortcut_keep,
+            vias = joint_space_move(cell, robot, arm, a, end, what, options.joint_space, options.shortcut_keep,
                                     env.ctx, taut)
-            if vias is not None:
-                paths.append((vias, end))
-        for vias, end in paths:
-            chain = [copy.copy(a)] + name_vias(vias, a, end) + [end]
-            t = timed_program(env, index, chain).end()
-            if best is None or t < best[0]:
-                best = (t, chain[1:-1], end)
-        out.append(best)
+            if vias is None:
+                out.append(None)
+                continue
+        chain = [copy.copy(a)] + name_vias(vias, a, end) + [end]
+        out.append((timed_program(env, index, chain).end(), chain[1:-1], end))
     return out
+
+
+def _shared(env: Stages, fn: Callable, items: list) -> list:
+    """fn's answers for ``items``, every other item in the helper, in the items' order."""
+    halves = [items[0::2], items[1::2]]
+    answers = [None] * len(items)
+    for start, found in enumerate(env.side_by_side(fn, [(half,) for half in halves])):
+        answers[start::2] = found
+    return answers
 
 
 def direct_legs(raws: list) -> list[tuple[int, int]]:
@@ -991,11 +1004,11 @@ def _next_to_quicken(run: Coordinated, tried: set[int]) -> tuple[int, bool] | No
 
 def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coordinated:
     """Each robot's air moves through via points against the whole-arm joint-space
-    planner's paths (``program.alternative_seeds`` seeds a move, half of the moves in the
-    helper) and the structured detours (``program.detours``), and its direct moves held
-    back by the TCP speed against the detours alone (the moves with more than
-    ``program.alternative_from`` of ``move_slack``), robot by robot
-    (``_next_to_quicken``): where one is quicker on the robot's own clock, the robot's
+    planner's paths (``program.alternative_seeds`` seeds a move) and the structured
+    detours (``program.detours``), and its direct moves held back by the TCP speed
+    against the detours alone (the moves with more than ``program.alternative_from`` of
+    ``move_slack``; ``_alternatives``, shared out between the two processes), robot by
+    robot (``_next_to_quicken``): where one is quicker on the robot's own clock, the robot's
     program with those moves is coordinated with the others' again and kept if the plan
     ends earlier, or, for a robot that cannot shorten the plan, if it ends
     earlier and the plan no later (recorded in ``trace``). The TCP routes go round the part
@@ -1049,7 +1062,7 @@ def quicker_air_moves(env: Stages, run: Coordinated, trace: list[dict]) -> Coord
 
 def _slow_moves(env: Stages, run: Coordinated, index: int) -> tuple[list[tuple[int, int]], list[tuple]]:
     """Robot ``index``'s air moves ``quicker_air_moves`` looks at, as (start target, end
-    target) indices, and their ``_alternatives_job`` jobs: the moves through via points
+    target) indices, and their ``_alternatives`` jobs: the moves through via points
     with more than ``program.alternative_from`` of ``move_slack`` and, with detours on,
     the direct moves held back that much by the TCP speed."""
     program, timeline, robot = run.programs[index], run.timelines[index], env.robots[index]
@@ -1065,20 +1078,62 @@ def _slow_moves(env: Stages, run: Coordinated, index: int) -> tuple[list[tuple[i
     return legs, jobs
 
 
+DETOUR_SHARE_SEED = 20261222  # the fixed draw of which detour combos each process tries
+
+
 def _alternatives(env: Stages, batches: list[tuple[int, list]]) -> dict[tuple, tuple]:
-    """``_alternatives_job``'s answer for every job of ``batches`` ((robot index, its
-    ``_slow_moves`` jobs) each), every other job in the helper: (robot index, id of the
-    move's start target, id of its end target) -> (the targets, the answer), the targets
-    kept so that their ids stay theirs."""
-    flat = [(index, *job) for index, jobs in batches for job in jobs]
-    if not flat:
+    """Per air move of ``batches`` ((robot index, its ``_slow_moves`` jobs: start target,
+    end target, seeds, direct) each): the quickest of the ``program.detours`` quickest
+    structured detours (``detour_moves``' steps; not pulled taut for a ``direct`` move,
+    whose fly-by round the midpoint is what they offer) or, where none clears, of the
+    whole-arm joint-space planner's paths, one per seed, timed as the program times them,
+    as (s, via targets, the end target with its new clearance), None where none was
+    found; keyed (robot index, id of the move's start target, id of its end target) ->
+    (the targets, the answer), the targets kept so that their ids stay theirs. With
+    detours found, the planner's paths gained 2-21 ms on 3 of the side frame's 10 moves
+    and nothing on the sample's 5, and cost a fifth of the planning time.
+
+    Each step's items are shared out between the two processes (``_shared``): every
+    move's detour directions (half of each move's drawn at random, fixed: every other one
+    in their order, all one sign, left one process twice the other's time), then the
+    detours pulled taut, then the paths timed. A move's time varies too much to share
+    out whole moves (the sample's five took 0.41-0.92 s, and every other one left one
+    process 2.7 s against 1.3 s)."""
+    legs = [(index, *job) for index, jobs in batches for job in jobs]
+    if not legs:
         return {}
-    halves = [flat[0::2], flat[1::2]]
-    out = {}
-    for half, found in zip(halves, env.side_by_side(_alternatives_job, [(half,) for half in halves])):
-        for (index, a, b, _, _), alt in zip(half, found):
-            out[(index, id(a), id(b))] = ((a, b), alt)
-    return out
+    cell, options = env.cell, env.options.program
+    count = options.detours
+    found: list[list] = [[] for _ in legs]
+    if count > 0:
+        items = []  # each move's combos in two halves drawn at random (fixed): one per process
+        for n, (index, a, b, _, _) in enumerate(legs):
+            rank = np.random.default_rng([DETOUR_SHARE_SEED, n]).permutation(len(detour_combos(len(a.q),
+                                                                                              DetourOptions().axes)))
+            items += [(index, a, b, frozenset(np.nonzero(rank % 2 == parity)[0].tolist())) for parity in (0, 1)]
+        halves = _shared(env, _detours_job, items)
+        found = [sorted(halves[2 * n] + halves[2 * n + 1], key=lambda kp: kp[0]) for n in range(len(legs))]
+        taut = TightenOptions(passes=options.tighten_passes)
+        wanted = [detours_to_tighten(cell, env.robots[leg[0]], paths, count, DetourOptions(), None if leg[4] else taut)
+                  for leg, paths in zip(legs, found)]
+        taut_items = [(n, k, path) for n, leg in enumerate(legs) if not leg[4] for k, path in wanted[n]]
+        tight = _shared(env, _tighten_job, [(legs[n][0], legs[n][1], legs[n][2], path) for n, _, path in taut_items])
+        for n, leg in enumerate(legs):
+            found[n] = wanted[n] if leg[4] else []
+        for (n, k, _), path in zip(taut_items, tight):
+            found[n].append((k, path))
+    timed = []  # (move, what): the quickest detours, or where there is none the planner's seeds
+    for n, (index, _, _, seeds, _) in enumerate(legs):
+        if found[n]:
+            timed += [(n, ("path", path)) for path in quickest_detours(cell, env.robots[index], found[n], count)]
+        else:
+            timed += [(n, ("seed", seed)) for seed in seeds]
+    answers = _shared(env, _timed_alternatives_job, [(*legs[n][:3], what) for n, what in timed])
+    best: list = [None] * len(legs)
+    for (n, _), alt in zip(timed, answers):
+        if alt is not None and (best[n] is None or alt[0] < best[n][0]):
+            best[n] = alt
+    return {(index, id(a), id(b)): ((a, b), alt) for (index, a, b, _, _), alt in zip(legs, best)}
 
 
 def plan_ends_earlier(alt: Coordinated, run: Coordinated) -> bool:

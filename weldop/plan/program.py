@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from weldop.avoid.detour import DetourOptions, detour_paths
+from weldop.avoid.detour import DetourOptions, detour_search
 from weldop.avoid.route import AvoidContext, air_path, wide_context
 from weldop.cell.model import Cell
 from weldop.avoid.rrt import RRTOptions, TightenOptions, quicken, rrt_connect, tighten
@@ -254,29 +254,61 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
     ``joint_space_move`` checks its paths), ranked by their pieces' rest-to-rest times at
     the air speed; given ``taut``, the ``options.tightened_per_timed * count`` quickest pulled taut
     (``tighten``: the points it moves keep ``room`` m beyond the margin) and ranked again:
-    where a sampling planner's path swings round, the taught-by-hand one."""
+    where a sampling planner's path swings round, the taught-by-hand one. The steps are
+    ``find_detours``, ``detours_to_tighten``, ``tightened_detour``, ``quickest_detours``
+    and ``detour_vias`` (the plan shares each step's items out between two processes)."""
+    found = find_detours(cell, robot, ac, a, b, ctx, options)
+    ranked = detours_to_tighten(cell, robot, found, count, options, taut)
+    if taut is not None:
+        ranked = [(k, tightened_detour(cell, robot, ac, a, b, path, room, ctx, taut)) for k, path in ranked]
+    return [detour_vias(cell, robot, ac, a, b, path)
+            for path in quickest_detours(cell, robot, ranked, count)]
+
+
+def find_detours(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, ctx: AvoidContext | None,
+                 options: DetourOptions = DetourOptions(), picks=None) -> list[tuple[int, list[np.ndarray]]]:
+    """``detour_search`` a -> b (of the combos ``picks``, default all) with the checks of
+    ``joint_space_move`` at the clearance margin: (combo index, path) each."""
+    valid_with, _, motion_with = _joint_space_checks(robot, ac, ctx, a, b)
     margin = cell.process.clearance_margin
-    valid_with, segment_with, motion_with = _joint_space_checks(robot, ac, ctx, a, b)
-    keep = margin + room
+    return detour_search(a.q, b.q, robot.lower, robot.upper, valid_with(margin), motion_with(margin), options, picks)
+
+
+def quickest_detours(cell: Cell, robot: Robot, found: list[tuple[int, list[np.ndarray]]],
+                     count: int) -> list[list[np.ndarray]]:
+    """The ``count`` paths of ``found`` ((index, path), index breaking ties) with the
+    least summed rest-to-rest time of their pieces at the air speed, quickest first."""
     piece_time = _piece_time(robot, cell.process.tcp_speed)
+    ranked = sorted((sum(piece_time(x, y) for x, y in zip(path, path[1:])), k, path) for k, path in found)
+    return [path for _, _, path in ranked[:count]]
 
-    def cost(path):
-        return sum(piece_time(x, y) for x, y in zip(path, path[1:]))
 
-    found = detour_paths(a.q, b.q, robot.lower, robot.upper, valid_with(margin), motion_with(margin), options)
-    ranked = sorted((cost(path), k, path) for k, path in enumerate(found))
-    if taut is not None:  # None: as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
-        ranked = ranked[:options.tightened_per_timed * count]  # tightening costs whole-arm checks: the likeliest only
-        ranked = [(cost(p), k, p) for k, p in
-                  ((k, tighten(path, segment_with(keep), taut, valid=valid_with(keep), piece_cost=piece_time)[0])
-                   for _, k, path in ranked)]
-        ranked.sort(key=lambda r: r[:2])
-    out = []
-    for _, _, path in ranked[:count]:
-        end = copy.copy(b)
-        end.clearance = math.inf  # measured afresh on the new path's last motion
-        out.append((_path_vias(cell, robot, ac, a, end, path), end))
-    return out
+def detours_to_tighten(cell: Cell, robot: Robot, found: list[tuple[int, list[np.ndarray]]], count: int,
+                       options: DetourOptions, taut: TightenOptions | None) -> list[tuple[int, list[np.ndarray]]]:
+    """The detours ``detour_moves`` pulls taut given ``taut`` (the ``tightened_per_timed *
+    count`` quickest, quickest first), else all of ``found``, as (index, path)."""
+    if taut is None:  # as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
+        return found
+    index = {id(path): k for k, path in found}
+    # tightening costs whole-arm checks: the likeliest only
+    return [(index[id(p)], p) for p in quickest_detours(cell, robot, found, options.tightened_per_timed * count)]
+
+
+def tightened_detour(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, path: list[np.ndarray],
+                     room: float, ctx: AvoidContext | None, taut: TightenOptions) -> list[np.ndarray]:
+    """The detour pulled taut (``tighten``; the points it moves keep ``room`` m beyond the margin)."""
+    valid_with, segment_with, _ = _joint_space_checks(robot, ac, ctx, a, b)
+    keep = cell.process.clearance_margin + room
+    return tighten(path, segment_with(keep), taut, valid=valid_with(keep),
+                   piece_cost=_piece_time(robot, cell.process.tcp_speed))[0]
+
+
+def detour_vias(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw,
+                path: list[np.ndarray]) -> tuple[list[Raw], Raw]:
+    """(via targets of the detour, b's copy with the clearance of its new last motion)."""
+    end = copy.copy(b)
+    end.clearance = math.inf  # measured afresh on the new path's last motion
+    return _path_vias(cell, robot, ac, a, end, path), end
 
 
 def _joint_space_checks(robot: Robot, ac: ArmCollision, ctx: AvoidContext | None, a: Raw, b: Raw):
