@@ -289,6 +289,7 @@ class Stages:
     air_moves: dict = dataclasses.field(default_factory=dict)  # task -> the air moves built (build_program's legs)
     sequenced: dict = dataclasses.field(default_factory=dict)  # _sequence_job's results (this process's)
     conflicts: dict = dataclasses.field(default_factory=dict)  # plan_syncs' unit pairs looked at (this process's)
+    helper_reach: set = dataclasses.field(default_factory=set)  # the (task, joint id) whose reach the helper found
 
     def side_by_side(self, fn, argsets: list[tuple]) -> list:
         """fn(stages, *args) per argset, the first in the helper process (or all here)."""
@@ -712,13 +713,20 @@ def _set_context(env: Stages, ctx: AvoidContext) -> None:
     env.ctx = env.robot_time.ctx = ctx
 
 
-def _reach_job(env: Stages, pairs: list[tuple[int, int]], context: bool = False) -> list[list[PoseReach]]:
+def _reach_job(env: Stages, pairs: list[tuple[int, int]], context: bool = False,
+               keep: bool = False) -> list[list[PoseReach]]:
     """``joint_reach`` of each (robot index, joint index); with ``context``, the avoidance
-    context is made first (the reach does not need it)."""
+    context is made first (the reach does not need it); with ``keep``, their candidates
+    are kept here too (the helper's: ``share_reach`` then sends it only the others)."""
     if context and env.ctx is None:
         _set_context(env, make_context(env.cell, aco=env.options.ant_colony))
-    return [joint_reach(env.cell, env.robots[i], env.arms[i], env.cell.joints[k], env.options.reach)
-            for i, k in pairs]
+    found = [joint_reach(env.cell, env.robots[i], env.arms[i], env.cell.joints[k], env.options.reach)
+             for i, k in pairs]
+    if keep:
+        cell, robots = env.cell, env.robots
+        env.candidates.update(candidates_of({(robots[i].task, cell.joints[k].id): poses
+                                             for (i, k), poses in zip(pairs, found)}))
+    return found
 
 
 def _keep_candidates_job(env: Stages, candidates: dict, ctx: tuple | None = None) -> None:
@@ -761,18 +769,21 @@ def find_reach(env: Stages) -> None:
     shares = reach_shares(env, pairs)
     found: dict[tuple[int, int], list[PoseReach]] = {}
     context = env.ctx is None
-    for share, results in zip(shares, env.side_by_side(_reach_job, [(shares[0],), (shares[1], context)])):
+    for share, results in zip(shares, env.side_by_side(_reach_job, [(shares[0], False, True), (shares[1], context)])):
         found.update(zip(share, results))
     reports = {(robots[i].task, cell.joints[k].id): found[(i, k)] for i, k in pairs}
     env.candidates.update(reachable(cell, robots, reports))
+    if env.helper is not None:  # the helper kept its share's candidates
+        env.helper_reach = {(robots[i].task, cell.joints[k].id) for i, k in shares[0]}
 
 
 def share_reach(env: Stages, context: bool = False) -> None:
     """The helper keeps this process's candidates (one it spawned, or forked before
-    ``find_reach``, has none) and, with ``context`` (it was forked before the avoidance
-    context was made), the context."""
+    ``find_reach``, has none but those it found: ``helper_reach``) and, with ``context``
+    (it was forked before the avoidance context was made), the context."""
     ctx = packed_context(env.ctx) if context else None
-    env.side_by_side(_keep_candidates_job, [(env.candidates, ctx), ({},)])
+    missing = {key: found for key, found in env.candidates.items() if key not in env.helper_reach}
+    env.side_by_side(_keep_candidates_job, [(missing, ctx), ({},)])
 
 
 def _quiet(message: str) -> None:
