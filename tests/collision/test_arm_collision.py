@@ -72,7 +72,7 @@ def test_bounded_clearance_equals_every_pair_computed(sample_cell, sample_robots
     rng = np.random.default_rng(4)
     for robot in sample_robots:
         ac = build_arm_collision(sample_cell, robot)
-        tip = (ac.pair_robot == ac.tip) & (ac.pair_obstacle == ac.workpiece)
+        tip = (ac.pair_robot == ac.tip) & np.isin(ac.pair_obstacle, ac.workpiece)
         for _ in range(300):
             q = rng.uniform(robot.lower, robot.upper)
             d = distances(ac, q)
@@ -213,3 +213,101 @@ def test_check_motion_finds_the_smallest_clearance_of_every_sample(sample_cell, 
             least = min(every, key=lambda c: c.distance)
             assert res.worst.distance == pytest.approx(least.distance, abs=1e-6)
             assert res.ok == (least.distance >= 0.01) and res.samples == len(dense)
+
+
+@pytest.fixture(scope="module")
+def fine_part(sample_cell, sample_robots):
+    """The sample's part with each triangle split into 64 (4 608: the same surface), as
+    pieces of at most 2 048 (``workpiece_pieces``), and the same mesh whole (no pieces,
+    no collision test before a distance) as the reference."""
+    import dataclasses
+
+    import trimesh
+
+    from weldop.collision import arm
+
+    mesh = sample_cell.workpiece.mesh
+    v, f = mesh.vertices, mesh.faces
+    for _ in range(3):
+        v, f = trimesh.remesh.subdivide(v, f)
+    fine = trimesh.Trimesh(v, f, process=False)
+    cell = dataclasses.replace(sample_cell, workpiece=dataclasses.replace(sample_cell.workpiece, mesh=fine))
+    robot = sample_robots[1]
+    pieced = build_arm_collision(cell, robot)
+    saved = arm.PIECE_FACES, arm.PASS_FROM
+    arm.PIECE_FACES = arm.PASS_FROM = 10 ** 9
+    try:
+        whole = build_arm_collision(cell, robot)
+        clearance(whole, robot.spec.home)  # its caches made while the reference settings hold
+    finally:
+        arm.PIECE_FACES, arm.PASS_FROM = saved
+    whole.extra["mesh_pairs"] = [False] * len(whole.pair_robot)
+    return cell, robot, pieced, whole
+
+
+def test_workpiece_pieces_hold_every_triangle_once(fine_part):
+    from weldop.collision.arm import workpiece_pieces
+
+    cell = fine_part[0]
+    pieces = workpiece_pieces(cell.workpiece.mesh, 2048)
+    assert len(pieces) == 4 and max(len(p) for p in pieces) <= 2048
+    assert np.array_equal(np.sort(np.concatenate(pieces)), np.arange(4608))
+    assert len(workpiece_pieces(cell.workpiece.mesh, 5000)) == 1
+    assert len(fine_part[2].workpiece) == 4 and fine_part[3].workpiece == (0,)
+
+
+def test_a_pieced_mesh_measures_as_the_whole_mesh(fine_part):
+    """On the part in pieces, with the collision test before a piece's distance: the
+    clearance (tip excluded or not), its value under ``below``, the lower bound and
+    whether the tip touches are those of the whole mesh with every pair computed (coal's
+    GJK agrees to 1e-6 m; in contact, both are negative)."""
+    import pinocchio as pin
+
+    _, robot, pieced, whole = fine_part
+    tip = (whole.pair_robot == whole.tip) & np.isin(whole.pair_obstacle, whole.workpiece)
+    rng = np.random.default_rng(6)
+    home = np.asarray(robot.spec.home)
+    for _ in range(60):
+        q = np.clip(home + rng.normal(scale=0.6, size=6), robot.lower, robot.upper)
+        pin.computeDistances(whole.robot.model, whole.robot.data, whole.gmodel, whole.gdata, q)
+        d = np.array([r.min_distance for r in whole.gdata.distanceResults])
+        for allowed in (False, True):
+            dd = np.where(tip, np.inf, d) if allowed else d
+            c, lower = clearance_bound(pieced, q, allowed)
+            if dd.min() < 0.0:  # in contact: coal's depth of a mesh is that of the first triangle pair it meets
+                assert c.distance < 0.0 and lower <= c.distance
+                continue
+            assert c.distance == pytest.approx(dd.min(), abs=1e-6) and lower == pytest.approx(dd.min(), abs=1e-6)
+            if allowed:
+                assert (c.tip_distance <= 0.0) == (d[tip].min() <= 0.0)
+            below = float(dd.min()) + rng.uniform(-0.01, 0.01)
+            cb, lower = clearance_bound(pieced, q, allowed, below)
+            assert lower <= dd.min() + 1e-6
+            if dd.min() < below - 1e-6:
+                assert cb.distance == pytest.approx(dd.min(), abs=1e-6)
+            elif dd.min() > below + 1e-6:
+                assert cb.distance >= below
+
+
+def test_motions_past_a_pieced_mesh_are_judged_as_past_the_whole(fine_part):
+    """Straight joint motions from home towards the part's weld poses and beyond: the
+    yes/no of ``motion_clear`` and of ``check_motion`` and its smallest clearance (where
+    not in contact) are the whole mesh's."""
+    cell, robot, pieced, whole = fine_part
+    margin = cell.process.clearance_margin
+    home = np.asarray(robot.spec.home)
+    rng = np.random.default_rng(7)
+    blocked = 0
+    for joint in cell.joints[:18]:
+        target = cell.workpiece.pose @ weld_tcp_pose(joint, 1, rng.uniform(-0.02, 0.08))
+        for sol in ik_all(robot, target)[:1]:
+            qs = [home, sol.q]
+            assert motion_clear(pieced, qs, margin) == motion_clear(whole, qs, margin)
+            a, b = check_motion(pieced, qs, margin), check_motion(whole, qs, margin)
+            assert a.ok == b.ok
+            if b.worst.distance >= 0.0:  # in contact: a depth, of the first triangle pair coal meets
+                assert a.worst.distance == pytest.approx(b.worst.distance, abs=1e-6)
+            else:
+                assert a.worst.distance < 0.0
+            blocked += not b.ok
+    assert 0 < blocked < 18

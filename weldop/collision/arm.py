@@ -29,7 +29,7 @@ class ArmCollision:
     pair_robot: np.ndarray  # per collision pair: index into robot_names
     pair_obstacle: np.ndarray  # per collision pair: index into obstacle_names
     tip: int  # index (robot_names) of the tool primitive nearest the TCP
-    workpiece: int  # index (obstacle_names) of the workpiece
+    workpiece: tuple[int, ...]  # indices (obstacle_names) of the workpiece's pieces (``workpiece_pieces``)
     mounting: tuple = ()  # (base part, obstacle, distance m) closer than the margin: never checked
     extra: dict = field(default_factory=dict)
 
@@ -45,6 +45,44 @@ def _mesh_shape(mesh) -> object:
     bvh.beginModel(len(mesh.faces), len(mesh.vertices))
     bvh.addVertices(np.asarray(mesh.vertices, dtype=float))
     bvh.addTriangles(np.asarray(mesh.faces, dtype=np.int64))
+    bvh.endModel()
+    return bvh
+
+
+PIECE_FACES = 2048  # a workpiece mesh with more triangles is split into pieces of at most this many
+
+
+def workpiece_pieces(mesh, most: int | None = None) -> list[np.ndarray]:
+    """The workpiece's triangles (indices into ``mesh.faces``) in pieces of at most ``most``,
+    split at the median of their centroids along the longest side of each piece's box,
+    in order of the split (one piece when the mesh is small). coal's distance to a mesh
+    grows about linearly with its triangles (a 0.1 x 0.1 x 0.3 m box 20 mm from an
+    82 000-triangle sphere: 0.6 ms, 500 mm away: 1.6 ms); as pieces, each with its own
+    box, the whole-arm checks' box bounds leave out the pieces far from a part, and the
+    distance to the mesh is the least over its pieces. ``most`` defaults to ``PIECE_FACES``."""
+    most = PIECE_FACES if most is None else most
+    centroids = np.asarray(mesh.triangles_center)
+    out, todo = [], [np.arange(len(centroids))]
+    while todo:
+        faces = todo.pop(0)
+        if len(faces) <= most:
+            out.append(faces)
+            continue
+        pts = centroids[faces]
+        axis = int(np.argmax(pts.max(axis=0) - pts.min(axis=0)))
+        order = faces[np.argsort(pts[:, axis], kind="stable")]
+        half = len(order) // 2
+        todo += [np.sort(order[:half]), np.sort(order[half:])]
+    return out
+
+
+def _piece_shape(mesh, faces: np.ndarray) -> object:
+    """The BVH of the mesh's triangles ``faces`` (only the vertices they use)."""
+    used, tris = np.unique(np.asarray(mesh.faces)[faces], return_inverse=True)
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(faces), len(used))
+    bvh.addVertices(np.asarray(mesh.vertices, dtype=float)[used])
+    bvh.addTriangles(tris.reshape(-1, 3).astype(np.int64))
     bvh.endModel()
     return bvh
 
@@ -70,7 +108,10 @@ def build_arm_collision(cell: Cell, robot: Robot) -> ArmCollision:
     robot_ids = list(range(gmodel.ngeoms))
     robot_names = [gmodel.geometryObjects[i].name for i in robot_ids]
     base_inv = robot.base_inv
-    obstacles = [("workpiece", _mesh_shape(cell.workpiece.mesh), base_inv @ cell.workpiece.pose)]
+    pieces = workpiece_pieces(cell.workpiece.mesh)
+    part_pose = base_inv @ cell.workpiece.pose
+    obstacles = ([("workpiece", _mesh_shape(cell.workpiece.mesh), part_pose)] if len(pieces) == 1 else
+                 [("workpiece", _piece_shape(cell.workpiece.mesh, faces), part_pose) for faces in pieces])
     for f in cell.fixtures:
         if f.primitive is not None:
             obstacles.append((f.name, _shape(f.primitive), base_inv @ f.pose @ f.primitive.pose))
@@ -100,7 +141,7 @@ def build_arm_collision(cell: Cell, robot: Robot) -> ArmCollision:
                              "expected the robot clear of the part")
     gdata = pin.GeometryData(gmodel)
     return ArmCollision(robot, gmodel, gdata, robot_names, names, np.array(pr), np.array(po),
-                        robot_ids.index(tip) if tip >= 0 else -1, 0, mounting=tuple(mounting))
+                        robot_ids.index(tip) if tip >= 0 else -1, tuple(range(len(pieces))), mounting=tuple(mounting))
 
 
 def _static_pairs(robot: Robot, gmodel, robot_ids: list[int], obstacle_ids: list[int]) -> dict:
@@ -163,7 +204,7 @@ def _bounds_data(ac: ArmCollision):
         radius = np.array([r for _, r in parts])
         lo = np.array([b[0] for b in boxes])[ac.pair_obstacle]
         hi = np.array([b[1] for b in boxes])[ac.pair_obstacle]
-        tip_mask = (ac.pair_robot == ac.tip) & (ac.pair_obstacle == ac.workpiece)
+        tip_mask = (ac.pair_robot == ac.tip) & np.isin(ac.pair_obstacle, ac.workpiece)
         ac.extra["bounds"] = (centre, radius[ac.pair_robot], lo, hi, tip_mask)
     return ac.extra["bounds"]
 
@@ -259,26 +300,68 @@ def clearance_bound(ac: ArmCollision, q: np.ndarray, tip_contact_allowed: bool =
     bound = gap.tolist()  # Python floats: the loop below compares them one by one
     tip_d = min(bound[k] for k in tips) if tips else np.inf
     if tip_contact_allowed and tip_d <= 0.0:  # the tip may touch the part: its distance exactly
-        tip_d = pin.computeDistance(ac.gmodel, ac.gdata, tips[0]).min_distance
-    best, best_k, lower = np.inf, -1, None
+        tip_d = _tip_distance(ac, tips, bound)
+    best, best_k, lower, passed = np.inf, -1, None, np.inf
+    meshes = _mesh_pairs(ac)
     for k in np.argsort(gap, kind="stable").tolist():
         if tip_contact_allowed and is_tip[k]:
             continue
-        if bound[k] > max(min(best, below), 0.0):  # sorted: no further pair can be nearer (a pair in
-            lower = min(best, bound[k])  # contact has gap <= 0, and a penetration deeper than the
-            break  # best so far must be found); the pairs left are at least their bound away
+        limit = max(min(best, below), 0.0)
+        if bound[k] > limit:  # sorted: no further pair can be nearer (a pair in contact has gap <= 0,
+            lower = min(best, bound[k], passed)  # and a penetration deeper than the best so far must be
+            break  # found); the pairs left are at least their bound away
+        if meshes[k] and limit < np.inf and not _within(ac, k, limit + PASS_SLACK):
+            passed = min(passed, limit + PASS_SLACK - COLLIDE_TOLERANCE)  # cannot come under the limit
+            continue
         d = pin.computeDistance(ac.gmodel, ac.gdata, k).min_distance
         if is_tip[k]:
             tip_d = d
         if d < best or (d == best and k < best_k):
             best, best_k = d, int(k)
-    lower = best if lower is None else lower
+    lower = min(best, passed) if lower is None else lower
     if best_k < 0:  # no pair can come under ``below``: the smallest bound
         k = int(np.argmin(np.where(tip_mask & tip_contact_allowed, np.inf, gap)))
         return Clearance(max(float(gap[k]), below), ac.robot_names[ac.pair_robot[k]],
                          ac.obstacle_names[ac.pair_obstacle[k]], tip_d), lower
     return (Clearance(best, ac.robot_names[ac.pair_robot[best_k]], ac.obstacle_names[ac.pair_obstacle[best_k]],
                       tip_d), lower)
+
+
+PASS_SLACK = 0.002  # m: a mesh pair is computed only where it may come this much nearer than it must
+PASS_FROM = 512  # triangles: meshes with more are tested for collision before their distance is computed
+COLLIDE_TOLERANCE = 1e-5  # m: coal's collision with a security margin s says a pair is within s when
+# its distance is under s, to 1e-6 m (measured on a million pairs); 10x that is taken
+
+
+def _mesh_pairs(ac: ArmCollision) -> list[bool]:
+    """Per collision pair, whether its obstacle is a mesh of more than ``PASS_FROM``
+    triangles (a piece of the workpiece, a mesh fixture): a distance to a smaller one
+    costs little more than the collision test (16 us on the sample's 72 triangles)."""
+    if "mesh_pairs" not in ac.extra:
+        first = len(ac.robot_names)
+        geoms = [ac.gmodel.geometryObjects[first + k].geometry for k in range(len(ac.obstacle_names))]
+        is_mesh = [isinstance(g, coal.BVHModelBase) and g.num_tris > PASS_FROM for g in geoms]
+        ac.extra["mesh_pairs"] = [is_mesh[o] for o in ac.pair_obstacle.tolist()]
+    return ac.extra["mesh_pairs"]
+
+
+def _within(ac: ArmCollision, k: int, distance: float) -> bool:
+    """Whether pair k (placed) may be nearer than ``distance`` (m): coal's collision with
+    that security margin, which stops at the first pair of triangles that near and leaves
+    out every box farther (a distance query to a mesh looks for its nearest triangle)."""
+    ac.gdata.collisionRequests[k].security_margin = distance
+    return bool(pin.computeCollision(ac.gmodel, ac.gdata, k))
+
+
+def _tip_distance(ac: ArmCollision, tips: list[int], bound: list[float]) -> float:
+    """The tool tip's exact distance (m) to the workpiece: the least over its pieces' pairs,
+    nearest bound first, up to the first whose bound cannot come nearer."""
+    best = np.inf
+    for k in sorted(tips, key=lambda k: (bound[k], k)):
+        if bound[k] > best:
+            break
+        best = min(best, pin.computeDistance(ac.gmodel, ac.gdata, k).min_distance)
+    return best
 
 
 def reach_per_axis(ac: ArmCollision) -> np.ndarray:
