@@ -117,10 +117,28 @@ def _part_outline(ax, cell: Cell, dims: tuple[int, int]) -> None:
     part = cell.workpiece.mesh.copy()
     part.apply_transform(cell.workpiece.pose)
     meshes = [(part, "#b0b0b0", 0.6)] + [(f.world_mesh(), "#5a7a5a", 0.8) for f in cell.fixtures]
-    for mesh, colour, width in meshes:  # every edge, one artist per mesh
-        segs = (mesh.vertices[mesh.edges_unique] * 1000.0)[:, :, list(dims)]
+    for mesh, colour, width in meshes:  # one artist per mesh
+        segs = (mesh.vertices[_outline_edges(mesh)] * 1000.0)[:, :, list(dims)]
         ax.add_collection(LineCollection(segs, colors=colour, linewidths=width, zorder=1))
     ax.autoscale_view()
+
+
+OUTLINE_EDGES = 5000  # a mesh with more edges is outlined by its borders and creases only
+CREASE = np.radians(20.0)  # rad between neighbouring faces' normals: a crease
+
+
+def _outline_edges(mesh) -> np.ndarray:
+    """The edges (vertex index pairs) a picture draws of a mesh: all of them, or for a
+    fine mesh (a user's STL: the sample's part split to 295 000 triangles took 9.6 s to
+    draw) its borders (edges of one face) and creases (``CREASE``)."""
+    edges = mesh.edges_unique
+    if len(edges) <= OUTLINE_EDGES:
+        return edges
+    import trimesh
+
+    border = mesh.edges_sorted[trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1)]
+    crease = mesh.face_adjacency_edges[mesh.face_adjacency_angles > CREASE]
+    return np.concatenate([border.reshape(-1, 2), crease.reshape(-1, 2)])
 
 
 def _paths_png(plan: Plan, cell: Cell, path: Path) -> Path:
