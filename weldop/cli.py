@@ -170,6 +170,13 @@ def cmd_bench_cycle(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench_mesh(args: argparse.Namespace) -> int:
+    from weldop.bench.mesh import run
+
+    print(run(args.cell, args.splits, _progress(args.quiet)))
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
     import json
 
@@ -270,6 +277,13 @@ def build_parser() -> argparse.ArgumentParser:
     b = bsub.add_parser("cycle", help="each robot's planned cycle against the jerk-limited bound of its weld order")
     b.add_argument("cells", nargs="*", default=["cells/whitebody_dual_irb2400/cell.yaml"], help="cell files")
     b.set_defaults(func=cmd_bench_cycle)
+    b = bsub.add_parser("mesh", help="a cell planned with its part's mesh split finer (the same surface), as a "
+                                     "user's STL is")
+    b.add_argument("cell", nargs="?", default="cells/whitebody_dual_irb2400/cell.yaml", help="cell file")
+    b.add_argument("--splits", type=int, nargs="+", default=[0, 2, 4],
+                   help="k per plan: each triangle split into 4^k (0: the mesh as given)")
+    b.add_argument("--quiet", action="store_true")
+    b.set_defaults(func=cmd_bench_mesh)
     return parser
 
 
