@@ -95,7 +95,7 @@ def test_out_that_would_delete_inputs_is_refused(tmp_path, small_cell, where, mo
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("stage", ["avoid:", "assign:", "sequence T_ROB2", "program T_ROB2", "write "])
+@pytest.mark.parametrize("stage", ["avoid and reach:", "assign:", "sequence T_ROB2", "program T_ROB2", "write "])
 def test_sigterm_removes_the_staged_output_and_ends_in_one_line(tmp_path, small_cell, stage):
     import signal
     import subprocess
