@@ -515,16 +515,52 @@ def coordinate_assignment(env: Stages, assignment: dict[str, list[int]], both_di
     return coordinate_robots(env, programs, timelines, options, trace, beat=beat)
 
 
-def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> Syncs:
-    """The rendezvous of the robots' programs, or the error when no rendezvous keep them apart."""
+def _coordinate_job(env: Stages, raws: list[list], timelines: list) -> tuple[Syncs, dict]:
+    """The rendezvous of the robots' programs, or the error when no rendezvous keep them
+    apart; and the unit pairs the conflict search looked at for it (``conflicts_looked``)."""
     steps = [[(r.kind, r.joint_id) for r in rs] for rs in raws]
     tasks = [r.task for r in env.robots]
+    known = {pair: set(found) for pair, found in _unit_memos(env).items()}
     try:
         found = plan_syncs(timelines, steps, env.arms, env.cell.process.clearance_margin, tasks,
                            str(env.cell.path), env.options.interlocks, env.conflicts)
-        return Syncs(found.meets, found.end, found.clock_clearance, found.any_timing_clearance)
+        syncs = Syncs(found.meets, found.end, found.clock_clearance, found.any_timing_clearance)
     except InputError as exc:
-        return Syncs(None, math.inf, math.inf, math.inf, exc)
+        syncs = Syncs(None, math.inf, math.inf, math.inf, exc)
+    return syncs, {pair: {k: v for k, v in found.items() if k not in known.get(pair, ())}
+                   for pair, found in _unit_memos(env).items()}
+
+
+def _unit_memos(env: Stages) -> dict:
+    """The conflict search's memos of unit pairs, per pair of tasks (``plan_syncs``' memo
+    also holds each task's samples and part placements: arrays, kept where they were made)."""
+    return {key: found for key, found in env.conflicts.items() if key[0] != "samples"}
+
+
+def _keep_conflicts_job(env: Stages, looked: dict) -> None:
+    """Keep the unit pairs another process looked at (the same answers: a unit pair's
+    answer is a function of its samples and the margin alone)."""
+    for pair, found in looked.items():
+        memo = env.conflicts.setdefault(pair, {})
+        for key, answer in found.items():
+            memo.setdefault(key, answer)
+
+
+def share_conflicts(env: Stages, looked: list[dict]) -> None:
+    """Each process keeps the unit pairs the other looked at (``looked``: per job of the
+    batch just run, the first the helper's where there were two or more): the next batch
+    (a robot's phase shifts, the nearest-robot split) then finds in either process what
+    both found."""
+    if env.helper is None or env.helper.pool is None:
+        return
+    if len(looked) > 1:  # the first job ran in the helper
+        _keep_conflicts_job(env, looked[0])
+        looked = looked[1:]
+    mine: dict = {}
+    for found in looked:
+        for pair, entries in found.items():
+            mine.setdefault(pair, {}).update(entries)
+    env.side_by_side(_keep_conflicts_job, [(mine,), ({},)])
 
 
 def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list,
@@ -554,7 +590,9 @@ def coordinate_robots(env: Stages, programs: list[RobotProgram], timelines: list
         tls = list(timelines)
         raws[index], tls[index] = b.raws, b.timeline
         jobs.append((raws, tls))
-    results: list[Syncs] = env.side_by_side(_coordinate_job, jobs)
+    answers = env.side_by_side(_coordinate_job, jobs)
+    share_conflicts(env, [looked for _, looked in answers])
+    results: list[Syncs] = [syncs for syncs, _ in answers]
     best = min(range(len(options)), key=lambda k: (results[k].end, k))
     if results[best].at_steps is None:
         return Coordinated(programs, timelines, math.inf, [], trace, math.inf, results[0].error)
