@@ -908,10 +908,8 @@ def solve_side_by_side(env: Stages, sets: list[tuple[str, list[int]]]) -> None:
             todo.append((task, list(key[1])))
     if env.helper is None or len(todo) < 2:
         return
-    halves = [todo[0::2], todo[1::2]]
-    for half, results in zip(halves, env.side_by_side(_solves_job, [(h,) for h in halves])):
-        for (task, ids), result in zip(half, results):
-            env.robot_time.remember(task, ids, result)
+    for (task, ids), result in zip(todo, _shared(env, _solves_job, todo)):
+        env.robot_time.remember(task, ids, result)
 
 
 def cyclic_shifts(problem: Problem, pos: dict[int, int], order: list[int], count: int) -> list[list[int]]:
@@ -1174,7 +1172,7 @@ def _alternatives(env: Stages, batches: list[tuple[int, list]]) -> dict[tuple, t
     timed = []  # (move, what): the quickest detours, or where there is none the planner's seeds
     for n, (index, _, _, seeds, _) in enumerate(legs):
         if found[n]:
-            timed += [(n, ("path", path)) for path in quickest_detours(cell, env.robots[index], found[n], count)]
+            timed += [(n, ("path", path)) for _, path in quickest_detours(cell, env.robots[index], found[n], count)]
         else:
             timed += [(n, ("seed", seed)) for seed in seeds]
     answers = _shared(env, _timed_alternatives_job, [(*legs[n][:3], what) for n, what in timed])

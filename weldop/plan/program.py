@@ -262,11 +262,12 @@ def detour_moves(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, cou
     if taut is not None:
         ranked = [(k, tightened_detour(cell, robot, ac, a, b, path, room, ctx, taut)) for k, path in ranked]
     return [detour_vias(cell, robot, ac, a, b, path)
-            for path in quickest_detours(cell, robot, ranked, count)]
+            for _, path in quickest_detours(cell, robot, ranked, count)]
 
 
 def find_detours(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, ctx: AvoidContext | None,
-                 options: DetourOptions = DetourOptions(), picks=None) -> list[tuple[int, list[np.ndarray]]]:
+                 options: DetourOptions = DetourOptions(),
+                 picks: frozenset[int] | None = None) -> list[tuple[int, list[np.ndarray]]]:
     """``detour_search`` a -> b (of the combos ``picks``, default all) with the checks of
     ``joint_space_move`` at the clearance margin: (combo index, path) each."""
     valid_with, _, motion_with = _joint_space_checks(robot, ac, ctx, a, b)
@@ -275,12 +276,12 @@ def find_detours(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, ctx
 
 
 def quickest_detours(cell: Cell, robot: Robot, found: list[tuple[int, list[np.ndarray]]],
-                     count: int) -> list[list[np.ndarray]]:
-    """The ``count`` paths of ``found`` ((index, path), index breaking ties) with the
+                     count: int) -> list[tuple[int, list[np.ndarray]]]:
+    """The ``count`` detours of ``found`` ((index, path), index breaking ties) with the
     least summed rest-to-rest time of their pieces at the air speed, quickest first."""
     piece_time = _piece_time(robot, cell.process.tcp_speed)
     ranked = sorted((sum(piece_time(x, y) for x, y in zip(path, path[1:])), k, path) for k, path in found)
-    return [path for _, _, path in ranked[:count]]
+    return [(k, path) for _, k, path in ranked[:count]]
 
 
 def detours_to_tighten(cell: Cell, robot: Robot, found: list[tuple[int, list[np.ndarray]]], count: int,
@@ -289,9 +290,8 @@ def detours_to_tighten(cell: Cell, robot: Robot, found: list[tuple[int, list[np.
     count`` quickest, quickest first), else all of ``found``, as (index, path)."""
     if taut is None:  # as found (pulled taut, a fly-by round a clear move's midpoint may not clear)
         return found
-    index = {id(path): k for k, path in found}
     # tightening costs whole-arm checks: the likeliest only
-    return [(index[id(p)], p) for p in quickest_detours(cell, robot, found, options.tightened_per_timed * count)]
+    return quickest_detours(cell, robot, found, options.tightened_per_timed * count)
 
 
 def tightened_detour(cell: Cell, robot: Robot, ac: ArmCollision, a: Raw, b: Raw, path: list[np.ndarray],
